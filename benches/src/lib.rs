@@ -1,0 +1,2 @@
+//! Criterion benchmarks live in `benches/`; this library only holds shared bench helpers.
+pub mod specialised;

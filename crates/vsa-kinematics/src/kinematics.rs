@@ -1,0 +1,318 @@
+//! Forward kinematics, geometric Jacobians and their closed-form derivative dJ/dq.
+//!
+//! All algorithms are free functions `f(&chain, &mut data, q, ...)` in the Pinocchio style: the [`Chain`] is
+//! read-only, every result goes into the [`KinematicsData`], which is sized once and reused without
+//! allocation. Each function checks the length and finiteness of `q` on entry.
+
+use nalgebra::{Matrix3, Matrix6xX, MatrixView6xX, Rotation3, Vector3, Vector6};
+
+use crate::error::{Result, check_vector};
+use crate::model::Chain;
+use crate::se3::Pose;
+
+/// The frame a geometric Jacobian (and its derivative) is expressed in. Rows are always `[v; w]`
+/// (translation first), `v` in m/s per joint velocity unit and `w` in rad/s.
+///
+/// With `p` the tool origin, `R` the tool orientation (both in base coordinates) and `(v_p, w)` the tool's
+/// linear velocity and angular velocity in base coordinates:
+/// - [`JacobianFrame::World`]: base axes, base origin (the *spatial* Jacobian, Pinocchio `WORLD`):
+///   `v = v_p - w x p`, the velocity of the body-fixed point that momentarily coincides with the base origin.
+/// - [`JacobianFrame::WorldAligned`]: base axes, tool origin (Pinocchio `LOCAL_WORLD_ALIGNED`): `v = v_p`.
+///   Column `i` of a revolute joint is `[z_i x (p - p_i); z_i]`, of a prismatic joint `[z_i; 0]`.
+/// - [`JacobianFrame::Tool`]: tool axes, tool origin (the *body* Jacobian, Pinocchio `LOCAL`):
+///   `[R^T v_p; R^T w]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum JacobianFrame {
+    /// Base axes, base origin (spatial Jacobian).
+    World,
+    /// Base axes, tool origin.
+    #[default]
+    WorldAligned,
+    /// Tool axes, tool origin (body Jacobian).
+    Tool,
+}
+
+/// Every buffer the kinematics algorithms write, sized once from a [`Chain`].
+///
+/// Which fields an algorithm fills is stated on the algorithm. One data per thread for parallel work.
+#[derive(Debug, Clone)]
+pub struct KinematicsData {
+    n: usize,
+    /// Internal joint frames (joint axis = local z) after motion, base coordinates.
+    pub(crate) frames: Vec<Pose>,
+    pub(crate) tool: Pose,
+    pub(crate) jacobian: Matrix6xX<f64>,
+    pub(crate) jacobian_frame: JacobianFrame,
+    /// 6 x n^2: column `k * n + j` is dJ[:, j]/dq_k.
+    pub(crate) djdq: Matrix6xX<f64>,
+    /// Scratch for IK (joint step, trial configuration).
+    pub(crate) scratch_dq: Vec<f64>,
+    pub(crate) scratch_q: Vec<f64>,
+}
+
+impl KinematicsData {
+    /// Buffers for `chain`.
+    pub fn new(chain: &Chain) -> Self {
+        let n = chain.dof();
+        KinematicsData {
+            n,
+            frames: vec![Pose::identity(); n],
+            tool: Pose::identity(),
+            jacobian: Matrix6xX::zeros(n),
+            jacobian_frame: JacobianFrame::WorldAligned,
+            djdq: Matrix6xX::zeros(n * n),
+            scratch_dq: vec![0.0; n],
+            scratch_q: vec![0.0; n],
+        }
+    }
+
+    /// Number of joints this data was sized for.
+    pub fn dof(&self) -> usize {
+        self.n
+    }
+
+    /// Tool pose in base coordinates (filled by every algorithm of this module).
+    pub fn tool_pose(&self) -> &Pose {
+        &self.tool
+    }
+
+    /// Pose of joint `i`'s frame (URDF convention: the child link frame of the joint, after its motion) in
+    /// base coordinates. Filled by [`forward_kinematics`]. `None` if `i >= n`.
+    pub fn joint_frame(&self, chain: &Chain, i: usize) -> Option<Pose> {
+        let f = self.frames.get(i)?;
+        let g = chain.geom.get(i)?;
+        Some(*f * Pose::from_parts(nalgebra::Translation3::identity(), g.axis_rot.inverse()))
+    }
+
+    /// Unit axis of joint `i` in base coordinates. Filled by [`forward_kinematics`].
+    pub fn joint_axis(&self, i: usize) -> Option<Vector3<f64>> {
+        self.frames
+            .get(i)
+            .map(|f| f.rotation.matrix().column(2).into_owned())
+    }
+
+    /// Origin of joint `i` (a point on its axis) in base coordinates. Filled by [`forward_kinematics`].
+    pub fn joint_origin(&self, i: usize) -> Option<Vector3<f64>> {
+        self.frames.get(i).map(|f| f.translation.vector)
+    }
+
+    /// The 6 x n Jacobian last computed by [`compute_jacobian`] or [`compute_jacobian_derivative`].
+    pub fn jacobian(&self) -> &Matrix6xX<f64> {
+        &self.jacobian
+    }
+
+    /// The frame of [`KinematicsData::jacobian`] (and of the derivative tensor).
+    pub fn jacobian_frame(&self) -> JacobianFrame {
+        self.jacobian_frame
+    }
+
+    /// `dJ/dq_k` (6 x n), the derivative of every Jacobian column with respect to joint `k`, as filled by
+    /// [`compute_jacobian_derivative`]: entry `(r, j)` is `d J[r, j] / d q_k`. `None` if `k >= n`.
+    pub fn dj_dq(&self, k: usize) -> Option<MatrixView6xX<'_, f64>> {
+        (k < self.n).then(|| self.djdq.columns(k * self.n, self.n))
+    }
+
+    /// The whole tensor as a 6 x n^2 matrix: column `k * n + j` holds `dJ[:, j] / dq_k`.
+    pub fn dj_dq_tensor(&self) -> &Matrix6xX<f64> {
+        &self.djdq
+    }
+
+    fn check(&self, chain: &Chain) -> Result<()> {
+        if self.n != chain.dof() {
+            return Err(crate::KinematicsError::DimensionMismatch {
+                what: "KinematicsData (created for another chain)",
+                expected: chain.dof(),
+                got: self.n,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Forward kinematics: fills every joint frame and the tool pose of `data`; returns the tool pose.
+///
+/// `q` holds one value per joint (rad for rotational, m for prismatic joints), in chain order.
+pub fn forward_kinematics<'d>(
+    chain: &Chain,
+    data: &'d mut KinematicsData,
+    q: &[f64],
+) -> Result<&'d Pose> {
+    data.check(chain)?;
+    check_vector("q", q, chain.dof())?;
+    fk_unchecked(chain, data, q);
+    Ok(&data.tool)
+}
+
+#[inline]
+fn fk_unchecked(chain: &Chain, data: &mut KinematicsData, q: &[f64]) {
+    let mut t = Pose::identity();
+    for ((g, frame), &qi) in chain.geom.iter().zip(data.frames.iter_mut()).zip(q) {
+        t *= g.origin;
+        if g.rotational {
+            let (s, c) = qi.sin_cos();
+            let m: &mut Matrix3<f64> = rotation_matrix_mut(&mut t.rotation);
+            for r in 0..3 {
+                let x = m[(r, 0)];
+                let y = m[(r, 1)];
+                m[(r, 0)] = c * x + s * y;
+                m[(r, 1)] = c * y - s * x;
+            }
+        } else {
+            let z = t.rotation.matrix().column(2).into_owned();
+            t.translation.vector += z * qi;
+        }
+        *frame = t;
+    }
+    data.tool = t * chain.tool_internal;
+}
+
+/// Mutable access to the matrix of a rotation. Post-multiplying by a rotation about z keeps it orthonormal.
+#[inline]
+fn rotation_matrix_mut(r: &mut Rotation3<f64>) -> &mut Matrix3<f64> {
+    r.matrix_mut_unchecked()
+}
+
+/// Fills the world-aligned Jacobian from fresh frames.
+#[inline]
+fn jacobian_world_aligned(chain: &Chain, data: &mut KinematicsData) {
+    let p = data.tool.translation.vector;
+    for (i, (g, f)) in chain.geom.iter().zip(&data.frames).enumerate() {
+        let z = f.rotation.matrix().column(2).into_owned();
+        let mut col = data.jacobian.column_mut(i);
+        if g.rotational {
+            let v = z.cross(&(p - f.translation.vector));
+            col.copy_from(&Vector6::new(v.x, v.y, v.z, z.x, z.y, z.z));
+        } else {
+            col.copy_from(&Vector6::new(z.x, z.y, z.z, 0.0, 0.0, 0.0));
+        }
+    }
+}
+
+/// Re-expresses the world-aligned 6-vector columns of `m` in `frame`, given the tool pose.
+#[inline]
+fn convert_columns(m: &mut Matrix6xX<f64>, frame: JacobianFrame, tool: &Pose) {
+    match frame {
+        JacobianFrame::WorldAligned => {}
+        JacobianFrame::World => {
+            let p = tool.translation.vector;
+            for mut c in m.column_iter_mut() {
+                let w = Vector3::new(c[3], c[4], c[5]);
+                let dv = p.cross(&w);
+                c[0] += dv.x;
+                c[1] += dv.y;
+                c[2] += dv.z;
+            }
+        }
+        JacobianFrame::Tool => {
+            let rt = tool.rotation.matrix().transpose();
+            for mut c in m.column_iter_mut() {
+                let v = rt * Vector3::new(c[0], c[1], c[2]);
+                let w = rt * Vector3::new(c[3], c[4], c[5]);
+                c.copy_from(&Vector6::new(v.x, v.y, v.z, w.x, w.y, w.z));
+            }
+        }
+    }
+}
+
+/// Forward kinematics plus the 6 x n geometric Jacobian in `frame`: fills frames, tool pose,
+/// `jacobian` and `jacobian_frame` of `data`, and returns the Jacobian.
+pub fn compute_jacobian<'d>(
+    chain: &Chain,
+    data: &'d mut KinematicsData,
+    q: &[f64],
+    frame: JacobianFrame,
+) -> Result<&'d Matrix6xX<f64>> {
+    data.check(chain)?;
+    check_vector("q", q, chain.dof())?;
+    fk_unchecked(chain, data, q);
+    jacobian_world_aligned(chain, data);
+    convert_columns(&mut data.jacobian, frame, &data.tool);
+    data.jacobian_frame = frame;
+    Ok(&data.jacobian)
+}
+
+/// Forward kinematics, the Jacobian and the full derivative tensor `dJ/dq_k` for every `k`, all in `frame`,
+/// in closed form (no finite differences). Fills everything [`compute_jacobian`] fills plus the tensor read
+/// by [`KinematicsData::dj_dq`].
+///
+/// In the world-aligned frame, with `J_j = [v_j; w_j]` (`w_j = z_j` for rotational joints, 0 for prismatic):
+/// - for `k <= j`: `dJ_j/dq_k = [w_k x v_j; w_k x w_j]` (joint `k` rotates everything beyond it),
+/// - for `k > j`: `dJ_j/dq_k = [w_j x v_k; 0]` (joint `k` only moves the tool point),
+///
+/// The world frame adds the motion of the reference point, `[v_k x w_j; 0]`, and the tool frame the rotation
+/// of the tool axes, `-[w_k x v_j; w_k x w_j]`, each mapped like the Jacobian itself.
+pub fn compute_jacobian_derivative(
+    chain: &Chain,
+    data: &mut KinematicsData,
+    q: &[f64],
+    frame: JacobianFrame,
+) -> Result<()> {
+    data.check(chain)?;
+    check_vector("q", q, chain.dof())?;
+    fk_unchecked(chain, data, q);
+    jacobian_world_aligned(chain, data);
+    let n = chain.dof();
+    let jac = &data.jacobian;
+    let djdq = &mut data.djdq;
+    for k in 0..n {
+        let vk = Vector3::new(jac[(0, k)], jac[(1, k)], jac[(2, k)]);
+        let wk = Vector3::new(jac[(3, k)], jac[(4, k)], jac[(5, k)]);
+        for j in 0..n {
+            let vj = Vector3::new(jac[(0, j)], jac[(1, j)], jac[(2, j)]);
+            let wj = Vector3::new(jac[(3, j)], jac[(4, j)], jac[(5, j)]);
+            let (mut dv, mut dw) = if k <= j {
+                (wk.cross(&vj), wk.cross(&wj))
+            } else {
+                (wj.cross(&vk), Vector3::zeros())
+            };
+            match frame {
+                JacobianFrame::WorldAligned => {}
+                JacobianFrame::World => {
+                    // d/dq_k of (v + p x w): the Jacobian part is converted below; add dp/dq_k x w_j here.
+                    dv += vk.cross(&wj);
+                }
+                JacobianFrame::Tool => {
+                    dv -= wk.cross(&vj);
+                    dw -= wk.cross(&wj);
+                }
+            }
+            djdq.column_mut(k * n + j)
+                .copy_from(&Vector6::new(dv.x, dv.y, dv.z, dw.x, dw.y, dw.z));
+        }
+    }
+    convert_columns(djdq, frame, &data.tool);
+    convert_columns(&mut data.jacobian, frame, &data.tool);
+    data.jacobian_frame = frame;
+    Ok(())
+}
+
+/// The time derivative `J_dot = sum_k dJ/dq_k qdot_k` in `frame`, written into `out` (6 x n). Fills
+/// everything [`compute_jacobian_derivative`] fills.
+pub fn jacobian_time_derivative(
+    chain: &Chain,
+    data: &mut KinematicsData,
+    q: &[f64],
+    qdot: &[f64],
+    frame: JacobianFrame,
+    out: &mut Matrix6xX<f64>,
+) -> Result<()> {
+    check_vector("qdot", qdot, chain.dof())?;
+    if out.ncols() != chain.dof() {
+        return Err(crate::KinematicsError::DimensionMismatch {
+            what: "J_dot output columns",
+            expected: chain.dof(),
+            got: out.ncols(),
+        });
+    }
+    compute_jacobian_derivative(chain, data, q, frame)?;
+    let n = chain.dof();
+    out.fill(0.0);
+    for (k, &qd) in qdot.iter().enumerate() {
+        for j in 0..n {
+            for r in 0..6 {
+                out[(r, j)] += data.djdq[(r, k * n + j)] * qd;
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,27 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+mod dh;
+mod error;
+mod ik;
+mod kinematics;
+mod model;
+mod se3;
+mod svd;
+mod task;
+mod urdf;
+
+pub use dh::{DhConvention, DhRow};
+pub use error::{KinematicsError, Result};
+pub use ik::{IkOptions, IkReport, LimitHandling, project_to_pose, solve_ik};
+pub use kinematics::{
+    JacobianFrame, KinematicsData, compute_jacobian, compute_jacobian_derivative,
+    forward_kinematics, jacobian_time_derivative,
+};
+pub use model::{Chain, ChainBuilder, Joint, JointKind, JointLimits, SpatialInertia};
+pub use se3::{Pose, pose_error, pose_from_xyz_rpy, rotation_from_rpy, rotation_log, skew};
+pub use svd::{JacobianAnalysis, RankTolerance, SvdWorkspace, analyze_jacobian};
+pub use task::TaskSpace;
+
+/// Re-export of the `nalgebra` version used in this crate's API.
+pub use nalgebra;

@@ -1,2 +1,4 @@
-//! Criterion benchmarks live in `benches/`; this library only holds shared bench helpers.
+//! Helpers for the criterion benchmarks in `benches/`: a hand-specialised LWR4 kinematics routine that the
+//! model-agnostic URDF path is compared against (see `docs/PERFORMANCE.md`).
+
 pub mod specialised;

@@ -7,8 +7,8 @@
 use nalgebra::{Matrix3, Matrix6xX, MatrixView6xX, Rotation3, Vector3, Vector6};
 
 use crate::error::{Result, check_vector};
-use crate::model::Chain;
-use crate::se3::Pose;
+use crate::model::{AxisKind, Chain, RotKind};
+use crate::se3::{Pose, skew};
 
 /// The frame a geometric Jacobian (and its derivative) is expressed in. Rows are always `[v; w]`
 /// (translation first), `v` in m/s per joint velocity unit and `w` in rad/s.
@@ -38,8 +38,12 @@ pub enum JacobianFrame {
 #[derive(Debug, Clone)]
 pub struct KinematicsData {
     n: usize,
-    /// Internal joint frames (joint axis = local z) after motion, base coordinates.
-    pub(crate) frames: Vec<Pose>,
+    /// Joint frame rotations after motion, base coordinates.
+    pub(crate) rot: Vec<Matrix3<f64>>,
+    /// Joint frame origins, base coordinates.
+    pub(crate) pos: Vec<Vector3<f64>>,
+    /// Joint axes, base coordinates.
+    pub(crate) axes: Vec<Vector3<f64>>,
     pub(crate) tool: Pose,
     pub(crate) jacobian: Matrix6xX<f64>,
     pub(crate) jacobian_frame: JacobianFrame,
@@ -56,7 +60,9 @@ impl KinematicsData {
         let n = chain.dof();
         KinematicsData {
             n,
-            frames: vec![Pose::identity(); n],
+            rot: vec![Matrix3::identity(); n],
+            pos: vec![Vector3::zeros(); n],
+            axes: vec![Vector3::z(); n],
             tool: Pose::identity(),
             jacobian: Matrix6xX::zeros(n),
             jacobian_frame: JacobianFrame::WorldAligned,
@@ -78,22 +84,23 @@ impl KinematicsData {
 
     /// Pose of joint `i`'s frame (URDF convention: the child link frame of the joint, after its motion) in
     /// base coordinates. Filled by [`forward_kinematics`]. `None` if `i >= n`.
-    pub fn joint_frame(&self, chain: &Chain, i: usize) -> Option<Pose> {
-        let f = self.frames.get(i)?;
-        let g = chain.geom.get(i)?;
-        Some(*f * Pose::from_parts(nalgebra::Translation3::identity(), g.axis_rot.inverse()))
+    pub fn joint_frame(&self, i: usize) -> Option<Pose> {
+        let r = self.rot.get(i)?;
+        let p = self.pos.get(i)?;
+        Some(Pose::from_parts(
+            nalgebra::Translation3::from(*p),
+            Rotation3::from_matrix_unchecked(*r),
+        ))
     }
 
     /// Unit axis of joint `i` in base coordinates. Filled by [`forward_kinematics`].
     pub fn joint_axis(&self, i: usize) -> Option<Vector3<f64>> {
-        self.frames
-            .get(i)
-            .map(|f| f.rotation.matrix().column(2).into_owned())
+        self.axes.get(i).copied()
     }
 
     /// Origin of joint `i` (a point on its axis) in base coordinates. Filled by [`forward_kinematics`].
     pub fn joint_origin(&self, i: usize) -> Option<Vector3<f64>> {
-        self.frames.get(i).map(|f| f.translation.vector)
+        self.pos.get(i).copied()
     }
 
     /// The 6 x n Jacobian last computed by [`compute_jacobian`] or [`compute_jacobian_derivative`].
@@ -145,42 +152,76 @@ pub fn forward_kinematics<'d>(
 
 #[inline]
 fn fk_unchecked(chain: &Chain, data: &mut KinematicsData, q: &[f64]) {
-    let mut t = Pose::identity();
-    for ((g, frame), &qi) in chain.geom.iter().zip(data.frames.iter_mut()).zip(q) {
-        t *= g.origin;
+    let mut r = Matrix3::<f64>::identity();
+    let mut p = Vector3::<f64>::zeros();
+    for (i, (g, &qi)) in chain.geom.iter().zip(q).enumerate() {
+        // Joint origin: p += R t, R = R R_o.
+        p += r * g.origin_t;
+        match g.origin_r {
+            RotKind::Identity => {}
+            RotKind::Permutation { col, sign } => {
+                let c = [
+                    r.column(0).into_owned(),
+                    r.column(1).into_owned(),
+                    r.column(2).into_owned(),
+                ];
+                for j in 0..3 {
+                    r.set_column(j, &(c[col[j]] * sign[j]));
+                }
+            }
+            RotKind::General(ro) => r *= ro,
+        }
+        // Joint axis in base coordinates.
+        let z = match g.axis {
+            AxisKind::Aligned { index, sign } => r.column(index) * sign,
+            AxisKind::General(a) => r * a,
+        };
         if g.rotational {
-            let (s, c) = qi.sin_cos();
-            let m: &mut Matrix3<f64> = rotation_matrix_mut(&mut t.rotation);
-            for r in 0..3 {
-                let x = m[(r, 0)];
-                let y = m[(r, 1)];
-                m[(r, 0)] = c * x + s * y;
-                m[(r, 1)] = c * y - s * x;
+            match g.axis {
+                AxisKind::Aligned { index, sign } => {
+                    let (s, c) = (qi * sign).sin_cos();
+                    // R * Rot(e_index, q) rotates the two other columns (a, b) in their plane.
+                    let (ia, ib) = match index {
+                        0 => (1, 2),
+                        1 => (2, 0),
+                        _ => (0, 1),
+                    };
+                    let a = r.column(ia).into_owned();
+                    let b = r.column(ib).into_owned();
+                    r.set_column(ia, &(a * c + b * s));
+                    r.set_column(ib, &(b * c - a * s));
+                }
+                AxisKind::General(a) => {
+                    let (s, c) = qi.sin_cos();
+                    // Rodrigues: Rot(a, q) = c I + s [a]x + (1 - c) a a^T.
+                    let rot =
+                        Matrix3::identity() * c + skew(&a) * s + a * a.transpose() * (1.0 - c);
+                    r *= rot;
+                }
             }
         } else {
-            let z = t.rotation.matrix().column(2).into_owned();
-            t.translation.vector += z * qi;
+            p += z * qi;
         }
-        *frame = t;
+        data.rot[i] = r;
+        data.pos[i] = p;
+        data.axes[i] = z;
     }
-    data.tool = t * chain.tool_internal;
-}
-
-/// Mutable access to the matrix of a rotation. Post-multiplying by a rotation about z keeps it orthonormal.
-#[inline]
-fn rotation_matrix_mut(r: &mut Rotation3<f64>) -> &mut Matrix3<f64> {
-    r.matrix_mut_unchecked()
+    let t = &chain.tool_total;
+    data.tool = Pose::from_parts(
+        nalgebra::Translation3::from(p + r * t.translation.vector),
+        Rotation3::from_matrix_unchecked(r * t.rotation.matrix()),
+    );
 }
 
 /// Fills the world-aligned Jacobian from fresh frames.
 #[inline]
 fn jacobian_world_aligned(chain: &Chain, data: &mut KinematicsData) {
     let p = data.tool.translation.vector;
-    for (i, (g, f)) in chain.geom.iter().zip(&data.frames).enumerate() {
-        let z = f.rotation.matrix().column(2).into_owned();
+    for (i, g) in chain.geom.iter().enumerate() {
+        let z = data.axes[i];
         let mut col = data.jacobian.column_mut(i);
         if g.rotational {
-            let v = z.cross(&(p - f.translation.vector));
+            let v = z.cross(&(p - data.pos[i]));
             col.copy_from(&Vector6::new(v.x, v.y, v.z, z.x, z.y, z.z));
         } else {
             col.copy_from(&Vector6::new(z.x, z.y, z.z, 0.0, 0.0, 0.0));

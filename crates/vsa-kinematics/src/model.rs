@@ -1,6 +1,6 @@
 //! The immutable chain model and its builder.
 
-use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{Matrix3, Unit, Vector3};
 
 use crate::error::{KinematicsError, Result};
 use crate::kinematics::KinematicsData;
@@ -130,15 +130,85 @@ pub struct Joint {
     pub inertia: SpatialInertia,
 }
 
-/// Precomputed geometry for the hot path: every joint frame is re-oriented so that the joint axis is its
-/// local z axis (`internal = user * axis_rot`), which makes every joint motion a rotation about or
-/// translation along z.
+/// How a fixed rotation acts when multiplied on the right of a frame rotation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum RotKind {
+    /// No rotation.
+    Identity,
+    /// A signed permutation: column `j` of `R * P` is `sign[j] * R.column(col[j])` (e.g. URDF rpy of +-pi/2).
+    Permutation { col: [usize; 3], sign: [f64; 3] },
+    /// Any other rotation.
+    General(Matrix3<f64>),
+}
+
+impl RotKind {
+    fn classify(r: &Matrix3<f64>) -> RotKind {
+        let tol = 4.0 * f64::EPSILON;
+        if (r - Matrix3::identity()).amax() <= tol {
+            return RotKind::Identity;
+        }
+        let mut col = [0usize; 3];
+        let mut sign = [0.0; 3];
+        for j in 0..3 {
+            let mut found = None;
+            for k in 0..3 {
+                let x = r[(k, j)];
+                if (x.abs() - 1.0).abs() <= tol {
+                    if found.is_some() {
+                        return RotKind::General(*r);
+                    }
+                    found = Some((k, x.signum()));
+                } else if x.abs() > tol {
+                    return RotKind::General(*r);
+                }
+            }
+            match found {
+                Some((k, sg)) => {
+                    col[j] = k;
+                    sign[j] = sg;
+                }
+                None => return RotKind::General(*r),
+            }
+        }
+        RotKind::Permutation { col, sign }
+    }
+}
+
+/// The joint axis in its own frame, classified so that axis-aligned joints cost a plane rotation of two
+/// columns.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum AxisKind {
+    /// `sign * e_index`.
+    Aligned { index: usize, sign: f64 },
+    /// Any other unit axis.
+    General(Vector3<f64>),
+}
+
+impl AxisKind {
+    fn classify(a: &Vector3<f64>) -> AxisKind {
+        let tol = 4.0 * f64::EPSILON;
+        for index in 0..3 {
+            if (a[index].abs() - 1.0).abs() <= tol
+                && (0..3).all(|k| k == index || a[k].abs() <= tol)
+            {
+                return AxisKind::Aligned {
+                    index,
+                    sign: a[index].signum(),
+                };
+            }
+        }
+        AxisKind::General(*a)
+    }
+}
+
+/// Precomputed geometry for the hot path.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct JointGeom {
-    /// Previous internal frame (after motion) to this internal frame.
-    pub(crate) origin: Pose,
-    /// Rotation from the internal frame to the user frame's axes (`user = internal * axis_rot^T`).
-    pub(crate) axis_rot: Rotation3<f64>,
+    /// Translation of the origin (previous joint frame after motion to this joint frame).
+    pub(crate) origin_t: Vector3<f64>,
+    /// Rotation of the origin.
+    pub(crate) origin_r: RotKind,
+    pub(crate) axis: AxisKind,
     pub(crate) rotational: bool,
 }
 
@@ -156,8 +226,8 @@ pub struct Chain {
     tip_offset: Pose,
     tool_offset: Pose,
     pub(crate) geom: Vec<JointGeom>,
-    /// Last internal frame to the tool frame.
-    pub(crate) tool_internal: Pose,
+    /// Last joint frame to the tool frame (tip offset then tool offset).
+    pub(crate) tool_total: Pose,
     lower: Vec<f64>,
     upper: Vec<f64>,
 }
@@ -221,14 +291,7 @@ impl Chain {
     }
 
     fn refresh_tool(&mut self) {
-        let last = self
-            .geom
-            .last()
-            .map(|g| g.axis_rot.inverse())
-            .unwrap_or_else(Rotation3::identity);
-        self.tool_internal = Pose::from_parts(nalgebra::Translation3::identity(), last)
-            * self.tip_offset
-            * self.tool_offset;
+        self.tool_total = self.tip_offset * self.tool_offset;
     }
 
     /// A fresh data/workspace sized for this chain.
@@ -513,16 +576,6 @@ fn check_limits(name: &str, kind: JointKind, l: &JointLimits) -> Result<()> {
     Ok(())
 }
 
-/// Rotation that maps the z axis onto `axis` (identity when they coincide).
-fn rotation_z_to(axis: &Unit<Vector3<f64>>) -> Rotation3<f64> {
-    let z = Vector3::z();
-    if (axis.into_inner() - z).norm() < 1e-15 {
-        return Rotation3::identity();
-    }
-    Rotation3::rotation_between(&z, axis)
-        .unwrap_or_else(|| Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI))
-}
-
 fn assemble(
     name: String,
     base_link: String,
@@ -530,20 +583,15 @@ fn assemble(
     joints: Vec<Joint>,
     tip_offset: Pose,
 ) -> Chain {
-    let mut geom = Vec::with_capacity(joints.len());
-    let mut prev_inv = Rotation3::identity();
-    for j in &joints {
-        let axis_rot = rotation_z_to(&j.axis);
-        let origin = Pose::from_parts(nalgebra::Translation3::identity(), prev_inv)
-            * j.origin
-            * Pose::from_parts(nalgebra::Translation3::identity(), axis_rot);
-        geom.push(JointGeom {
-            origin,
-            axis_rot,
+    let geom = joints
+        .iter()
+        .map(|j| JointGeom {
+            origin_t: j.origin.translation.vector,
+            origin_r: RotKind::classify(j.origin.rotation.matrix()),
+            axis: AxisKind::classify(&j.axis),
             rotational: j.kind.is_rotational(),
-        });
-        prev_inv = axis_rot.inverse();
-    }
+        })
+        .collect();
     let lower = joints.iter().map(|j| j.limits.lower).collect();
     let upper = joints.iter().map(|j| j.limits.upper).collect();
     let mut chain = Chain {
@@ -554,7 +602,7 @@ fn assemble(
         tip_offset,
         tool_offset: Pose::identity(),
         geom,
-        tool_internal: Pose::identity(),
+        tool_total: Pose::identity(),
         lower,
         upper,
     };

@@ -138,13 +138,94 @@ fn joint_frames_follow_urdf_convention() {
     let q = [0.3, -0.4, 0.5, 1.0, -0.7, 0.2, 0.9];
     forward_kinematics(&chain, &mut data, &q).unwrap();
     for i in 0..7 {
-        let f = data.joint_frame(&chain, i).unwrap();
+        let f = data.joint_frame(i).unwrap();
         let axis = f.rotation * chain.joints()[i].axis.into_inner();
         assert!((axis - data.joint_axis(i).unwrap()).norm() < 1e-14);
         assert!((f.translation.vector - data.joint_origin(i).unwrap()).norm() < 1e-15);
     }
     // The tool frame is the last joint frame followed by the tip offset.
-    let last = data.joint_frame(&chain, 6).unwrap() * chain.tip_offset();
+    let last = data.joint_frame(6).unwrap() * chain.tip_offset();
     assert!((last.translation.vector - data.tool_pose().translation.vector).norm() < 1e-15);
-    assert!(data.joint_frame(&chain, 7).is_none());
+    assert!(data.joint_frame(7).is_none());
+}
+
+/// A chain with skewed (non axis-aligned) axes, general origin rotations, prismatic and continuous joints.
+fn skewed_chain() -> Chain {
+    use vsa_kinematics::{ChainBuilder, JointLimits, pose_from_xyz_rpy};
+    ChainBuilder::new("skewed")
+        .revolute(
+            "a",
+            pose_from_xyz_rpy([0.1, 0.0, 0.2], [0.3, -0.2, 0.1]),
+            Vector3::new(0.3, -0.5, 0.8),
+            JointLimits::symmetric(3.0),
+        )
+        .prismatic(
+            "b",
+            pose_from_xyz_rpy([0.0, 0.3, 0.1], [0.0, 0.7, 0.0]),
+            Vector3::new(1.0, 1.0, 0.0),
+            JointLimits::new(-0.5, 0.5),
+        )
+        .continuous(
+            "c",
+            pose_from_xyz_rpy([0.2, -0.1, 0.3], [1.1, 0.4, -0.6]),
+            Vector3::new(-0.2, 0.9, 0.1),
+        )
+        .fixed(pose_from_xyz_rpy([0.05, 0.0, 0.0], [0.0, 0.0, 0.9]))
+        .revolute(
+            "d",
+            pose_from_xyz_rpy([0.0, 0.0, 0.25], [0.0; 3]),
+            Vector3::new(0.0, -1.0, 0.0),
+            JointLimits::symmetric(2.0),
+        )
+        .prismatic(
+            "e",
+            pose_from_xyz_rpy([0.1, 0.1, 0.1], [0.2, 0.2, 0.2]),
+            Vector3::new(0.0, 0.0, -1.0),
+            JointLimits::new(-0.2, 0.3),
+        )
+        .revolute(
+            "f",
+            pose_from_xyz_rpy([0.0, 0.0, 0.1], [0.0; 3]),
+            Vector3::new(1.0, 2.0, 3.0),
+            JointLimits::symmetric(2.5),
+        )
+        .fixed(pose_from_xyz_rpy([0.0, 0.05, 0.12], [0.3, 0.0, 0.0]))
+        .build()
+        .unwrap()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(48))]
+    #[test]
+    fn skewed_chain_jacobian_matches_finite_differences(u in unit_configs(6)) {
+        let chain = skewed_chain();
+        let q = common::config_from_unit(&chain, &u);
+        check_jacobian(&chain, &q)?;
+    }
+    #[test]
+    fn skewed_chain_djdq_matches_finite_differences(u in unit_configs(6)) {
+        let chain = skewed_chain();
+        let q = common::config_from_unit(&chain, &u);
+        check_djdq(&chain, &q)?;
+    }
+    #[test]
+    fn skewed_chain_fk_equals_product_of_transforms(u in unit_configs(6)) {
+        // Independent evaluation: compose the user-level joint transforms with nalgebra's axis-angle rotation.
+        let chain = skewed_chain();
+        let q = common::config_from_unit(&chain, &u);
+        let mut t = Pose::identity();
+        for (j, &qi) in chain.joints().iter().zip(&q) {
+            let motion = if j.kind.is_rotational() {
+                Pose::from_parts(nalgebra::Translation3::identity(), nalgebra::Rotation3::from_axis_angle(&j.axis, qi))
+            } else {
+                Pose::from_parts(nalgebra::Translation3::from(j.axis.into_inner() * qi), nalgebra::Rotation3::identity())
+            };
+            t = t * j.origin * motion;
+        }
+        t *= chain.tip_offset();
+        let mut data = chain.new_data();
+        let fk = *forward_kinematics(&chain, &mut data, &q).unwrap();
+        prop_assert!((fk.translation.vector - t.translation.vector).amax() < 1e-14);
+        prop_assert!((fk.rotation.matrix() - t.rotation.matrix()).amax() < 1e-14);
+    }
 }

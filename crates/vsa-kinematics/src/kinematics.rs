@@ -7,7 +7,7 @@
 use nalgebra::{Matrix3, Matrix6xX, MatrixView6xX, Rotation3, Vector3, Vector6};
 
 use crate::error::{Result, check_vector};
-use crate::model::{AxisKind, Chain, RotKind};
+use crate::model::{AxisKind, Chain, RotKind, TransKind};
 use crate::se3::{Pose, skew};
 
 /// The frame a geometric Jacobian (and its derivative) is expressed in. Rows are always `[v; w]`
@@ -44,6 +44,10 @@ pub struct KinematicsData {
     pub(crate) pos: Vec<Vector3<f64>>,
     /// Joint axes, base coordinates.
     pub(crate) axes: Vec<Vector3<f64>>,
+    /// (sin, cos) of each rotational joint's angle.
+    pub(crate) sincos: Vec<(f64, f64)>,
+    /// Whether `rot` belongs to the last evaluated configuration.
+    pub(crate) frames_valid: bool,
     pub(crate) tool: Pose,
     pub(crate) jacobian: Matrix6xX<f64>,
     pub(crate) jacobian_frame: JacobianFrame,
@@ -63,6 +67,8 @@ impl KinematicsData {
             rot: vec![Matrix3::identity(); n],
             pos: vec![Vector3::zeros(); n],
             axes: vec![Vector3::z(); n],
+            sincos: vec![(0.0, 1.0); n],
+            frames_valid: false,
             tool: Pose::identity(),
             jacobian: Matrix6xX::zeros(n),
             jacobian_frame: JacobianFrame::WorldAligned,
@@ -83,8 +89,12 @@ impl KinematicsData {
     }
 
     /// Pose of joint `i`'s frame (URDF convention: the child link frame of the joint, after its motion) in
-    /// base coordinates. Filled by [`forward_kinematics`]. `None` if `i >= n`.
+    /// base coordinates. Filled by [`forward_kinematics`] only (the Jacobian algorithms skip the joint
+    /// rotations to save time). `None` if `i >= n` or if the last algorithm run did not fill the frames.
     pub fn joint_frame(&self, i: usize) -> Option<Pose> {
+        if !self.frames_valid {
+            return None;
+        }
         let r = self.rot.get(i)?;
         let p = self.pos.get(i)?;
         Some(Pose::from_parts(
@@ -93,12 +103,13 @@ impl KinematicsData {
         ))
     }
 
-    /// Unit axis of joint `i` in base coordinates. Filled by [`forward_kinematics`].
+    /// Unit axis of joint `i` in base coordinates. Filled by every algorithm of this module.
     pub fn joint_axis(&self, i: usize) -> Option<Vector3<f64>> {
         self.axes.get(i).copied()
     }
 
-    /// Origin of joint `i` (a point on its axis) in base coordinates. Filled by [`forward_kinematics`].
+    /// Origin of joint `i` (a point on its axis) in base coordinates. Filled by every algorithm of this
+    /// module.
     pub fn joint_origin(&self, i: usize) -> Option<Vector3<f64>> {
         self.pos.get(i).copied()
     }
@@ -146,67 +157,111 @@ pub fn forward_kinematics<'d>(
 ) -> Result<&'d Pose> {
     data.check(chain)?;
     check_vector("q", q, chain.dof())?;
-    fk_unchecked(chain, data, q);
+    fk_pass::<true>(chain, data, q);
     Ok(&data.tool)
 }
 
+/// Forward kinematics. `STORE_ROT` selects whether the joint frame rotations are stored (only
+/// [`forward_kinematics`] needs them; the Jacobian needs joint origins and axes only).
 #[inline]
-fn fk_unchecked(chain: &Chain, data: &mut KinematicsData, q: &[f64]) {
-    let mut r = Matrix3::<f64>::identity();
+fn fk_pass<const STORE_ROT: bool>(chain: &Chain, data: &mut KinematicsData, q: &[f64]) {
+    data.frames_valid = STORE_ROT;
+    // All sines and cosines first: a call to sincos clobbers every vector register, so keeping calls out of
+    // the geometry loop lets the frame stay in registers.
+    for ((sc, g), &qi) in data.sincos.iter_mut().zip(&chain.geom).zip(q) {
+        if g.angle_sign != 0.0 {
+            *sc = (qi * g.angle_sign).sin_cos();
+        }
+    }
+    // The frame rotation as three columns, kept in registers (constant indices only).
+    let (mut c0, mut c1, mut c2) = (
+        Vector3::<f64>::x(),
+        Vector3::<f64>::y(),
+        Vector3::<f64>::z(),
+    );
     let mut p = Vector3::<f64>::zeros();
-    for (i, (g, &qi)) in chain.geom.iter().zip(q).enumerate() {
+    let outputs = data
+        .pos
+        .iter_mut()
+        .zip(data.axes.iter_mut())
+        .zip(data.rot.iter_mut());
+    for (((g, &qi), &(s, co)), ((pos_out, axis_out), rot_out)) in
+        chain.geom.iter().zip(q).zip(&data.sincos).zip(outputs)
+    {
         // Joint origin: p += R t, R = R R_o.
-        p += r * g.origin_t;
+        match g.origin_t {
+            TransKind::Zero => {}
+            TransKind::Axis(0, d) => p += c0 * d,
+            TransKind::Axis(1, d) => p += c1 * d,
+            TransKind::Axis(_, d) => p += c2 * d,
+            TransKind::General(t) => p += c0 * t.x + c1 * t.y + c2 * t.z,
+        }
         match g.origin_r {
             RotKind::Identity => {}
-            RotKind::Permutation { col, sign } => {
-                let c = [
-                    r.column(0).into_owned(),
-                    r.column(1).into_owned(),
-                    r.column(2).into_owned(),
-                ];
-                for j in 0..3 {
-                    r.set_column(j, &(c[col[j]] * sign[j]));
-                }
+            RotKind::Plane { index: 0, cos, sin } => {
+                (c1, c2) = (c1 * cos + c2 * sin, c2 * cos - c1 * sin)
             }
-            RotKind::General(ro) => r *= ro,
+            RotKind::Plane { index: 1, cos, sin } => {
+                (c2, c0) = (c2 * cos + c0 * sin, c0 * cos - c2 * sin)
+            }
+            RotKind::Plane { cos, sin, .. } => {
+                (c0, c1) = (c0 * cos + c1 * sin, c1 * cos - c0 * sin)
+            }
+            RotKind::General(ro) => {
+                (c0, c1, c2) = (
+                    c0 * ro[(0, 0)] + c1 * ro[(1, 0)] + c2 * ro[(2, 0)],
+                    c0 * ro[(0, 1)] + c1 * ro[(1, 1)] + c2 * ro[(2, 1)],
+                    c0 * ro[(0, 2)] + c1 * ro[(1, 2)] + c2 * ro[(2, 2)],
+                );
+            }
         }
-        // Joint axis in base coordinates.
+        // Joint axis in base coordinates and, for rotational joints, R = R Rot(axis, q).
         let z = match g.axis {
-            AxisKind::Aligned { index, sign } => r.column(index) * sign,
-            AxisKind::General(a) => r * a,
-        };
-        if g.rotational {
-            match g.axis {
-                AxisKind::Aligned { index, sign } => {
-                    let (s, c) = (qi * sign).sin_cos();
-                    // R * Rot(e_index, q) rotates the two other columns (a, b) in their plane.
-                    let (ia, ib) = match index {
-                        0 => (1, 2),
-                        1 => (2, 0),
-                        _ => (0, 1),
-                    };
-                    let a = r.column(ia).into_owned();
-                    let b = r.column(ib).into_owned();
-                    r.set_column(ia, &(a * c + b * s));
-                    r.set_column(ib, &(b * c - a * s));
+            AxisKind::Aligned { index: 0, sign } => {
+                if g.rotational {
+                    (c1, c2) = (c1 * co + c2 * s, c2 * co - c1 * s);
                 }
-                AxisKind::General(a) => {
-                    let (s, c) = qi.sin_cos();
-                    // Rodrigues: Rot(a, q) = c I + s [a]x + (1 - c) a a^T.
-                    let rot =
-                        Matrix3::identity() * c + skew(&a) * s + a * a.transpose() * (1.0 - c);
-                    r *= rot;
-                }
+                c0 * sign
             }
-        } else {
+            AxisKind::Aligned { index: 1, sign } => {
+                if g.rotational {
+                    (c2, c0) = (c2 * co + c0 * s, c0 * co - c2 * s);
+                }
+                c1 * sign
+            }
+            AxisKind::Aligned { sign, .. } => {
+                if g.rotational {
+                    (c0, c1) = (c0 * co + c1 * s, c1 * co - c0 * s);
+                }
+                c2 * sign
+            }
+            AxisKind::General(a) => {
+                let z = c0 * a.x + c1 * a.y + c2 * a.z;
+                if g.rotational {
+                    // Rodrigues: Rot(a, q) = cos I + sin [a]x + (1 - cos) a a^T.
+                    let ro =
+                        Matrix3::identity() * co + skew(&a) * s + a * a.transpose() * (1.0 - co);
+                    (c0, c1, c2) = (
+                        c0 * ro[(0, 0)] + c1 * ro[(1, 0)] + c2 * ro[(2, 0)],
+                        c0 * ro[(0, 1)] + c1 * ro[(1, 1)] + c2 * ro[(2, 1)],
+                        c0 * ro[(0, 2)] + c1 * ro[(1, 2)] + c2 * ro[(2, 2)],
+                    );
+                }
+                z
+            }
+        };
+        if !g.rotational {
             p += z * qi;
         }
-        data.rot[i] = r;
-        data.pos[i] = p;
-        data.axes[i] = z;
+        if STORE_ROT {
+            *rot_out = Matrix3::from_columns(&[c0, c1, c2]);
+        }
+        *pos_out = p;
+        *axis_out = z;
     }
+    let c = [c0, c1, c2];
     let t = &chain.tool_total;
+    let r = Matrix3::from_columns(&c);
     data.tool = Pose::from_parts(
         nalgebra::Translation3::from(p + r * t.translation.vector),
         Rotation3::from_matrix_unchecked(r * t.rotation.matrix()),
@@ -265,7 +320,7 @@ pub fn compute_jacobian<'d>(
 ) -> Result<&'d Matrix6xX<f64>> {
     data.check(chain)?;
     check_vector("q", q, chain.dof())?;
-    fk_unchecked(chain, data, q);
+    fk_pass::<false>(chain, data, q);
     jacobian_world_aligned(chain, data);
     convert_columns(&mut data.jacobian, frame, &data.tool);
     data.jacobian_frame = frame;
@@ -290,7 +345,7 @@ pub fn compute_jacobian_derivative(
 ) -> Result<()> {
     data.check(chain)?;
     check_vector("q", q, chain.dof())?;
-    fk_unchecked(chain, data, q);
+    fk_pass::<false>(chain, data, q);
     jacobian_world_aligned(chain, data);
     let n = chain.dof();
     let jac = &data.jacobian;

@@ -130,47 +130,40 @@ pub struct Joint {
     pub inertia: SpatialInertia,
 }
 
-/// How a fixed rotation acts when multiplied on the right of a frame rotation.
+/// A fixed rotation, with the identity singled out (it costs nothing).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum RotKind {
     /// No rotation.
     Identity,
-    /// A signed permutation: column `j` of `R * P` is `sign[j] * R.column(col[j])` (e.g. URDF rpy of +-pi/2).
-    Permutation { col: [usize; 3], sign: [f64; 3] },
+    /// A rotation about one coordinate axis (`index`) with the given cosine and sine (DH twists, URDF rpy
+    /// with one non-zero angle).
+    Plane { index: usize, cos: f64, sin: f64 },
     /// Any other rotation.
     General(Matrix3<f64>),
 }
 
 impl RotKind {
     fn classify(r: &Matrix3<f64>) -> RotKind {
-        let tol = 4.0 * f64::EPSILON;
-        if (r - Matrix3::identity()).amax() <= tol {
+        if *r == Matrix3::identity() {
             return RotKind::Identity;
         }
-        let mut col = [0usize; 3];
-        let mut sign = [0.0; 3];
-        for j in 0..3 {
-            let mut found = None;
-            for k in 0..3 {
-                let x = r[(k, j)];
-                if (x.abs() - 1.0).abs() <= tol {
-                    if found.is_some() {
-                        return RotKind::General(*r);
-                    }
-                    found = Some((k, x.signum()));
-                } else if x.abs() > tol {
-                    return RotKind::General(*r);
-                }
-            }
-            match found {
-                Some((k, sg)) => {
-                    col[j] = k;
-                    sign[j] = sg;
-                }
-                None => return RotKind::General(*r),
+        for index in 0..3 {
+            let (a, b) = ((index + 1) % 3, (index + 2) % 3);
+            let axis_fixed = r[(index, index)] == 1.0
+                && r[(index, a)] == 0.0
+                && r[(index, b)] == 0.0
+                && r[(a, index)] == 0.0
+                && r[(b, index)] == 0.0;
+            // Rotation about e_index: [[c, -s], [s, c]] in the (a, b) plane, exactly.
+            if axis_fixed && r[(a, a)] == r[(b, b)] && r[(b, a)] == -r[(a, b)] {
+                return RotKind::Plane {
+                    index,
+                    cos: r[(a, a)],
+                    sin: r[(b, a)],
+                };
             }
         }
-        RotKind::Permutation { col, sign }
+        RotKind::General(*r)
     }
 }
 
@@ -201,11 +194,33 @@ impl AxisKind {
     }
 }
 
+/// A fixed translation, with single-axis offsets singled out (the usual case in URDFs and DH tables).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum TransKind {
+    Zero,
+    /// Offset along one axis of the frame: (axis index, length).
+    Axis(usize, f64),
+    General(Vector3<f64>),
+}
+
+impl TransKind {
+    fn classify(t: &Vector3<f64>) -> TransKind {
+        let nonzero: Vec<usize> = (0..3).filter(|&k| t[k] != 0.0).collect();
+        match nonzero.as_slice() {
+            [] => TransKind::Zero,
+            [k] => TransKind::Axis(*k, t[*k]),
+            _ => TransKind::General(*t),
+        }
+    }
+}
+
 /// Precomputed geometry for the hot path.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct JointGeom {
     /// Translation of the origin (previous joint frame after motion to this joint frame).
-    pub(crate) origin_t: Vector3<f64>,
+    pub(crate) origin_t: TransKind,
+    /// +-1 for rotational joints (the sign of an axis-aligned axis, 1 for a general one), 0 for prismatic.
+    pub(crate) angle_sign: f64,
     /// Rotation of the origin.
     pub(crate) origin_r: RotKind,
     pub(crate) axis: AxisKind,
@@ -586,7 +601,12 @@ fn assemble(
     let geom = joints
         .iter()
         .map(|j| JointGeom {
-            origin_t: j.origin.translation.vector,
+            origin_t: TransKind::classify(&j.origin.translation.vector),
+            angle_sign: match (j.kind.is_rotational(), AxisKind::classify(&j.axis)) {
+                (false, _) => 0.0,
+                (true, AxisKind::Aligned { sign, .. }) => sign,
+                (true, AxisKind::General(_)) => 1.0,
+            },
             origin_r: RotKind::classify(j.origin.rotation.matrix()),
             axis: AxisKind::classify(&j.axis),
             rotational: j.kind.is_rotational(),

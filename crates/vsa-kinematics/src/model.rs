@@ -481,10 +481,11 @@ impl ChainBuilder {
                     pending *= t;
                 }
                 Pending::Inertia(b) => {
-                    if !(b.mass.is_finite() && b.mass >= 0.0)
-                        || !b.com.iter().all(|x| x.is_finite())
-                        || !b.inertia.iter().all(|x| x.is_finite())
-                    {
+                    let valid = b.mass.is_finite()
+                        && b.mass >= 0.0
+                        && b.com.iter().all(|x| x.is_finite())
+                        && b.inertia.iter().all(|x| x.is_finite());
+                    if !valid {
                         let joint = joints.last().map(|j| j.name.clone()).unwrap_or_default();
                         return Err(KinematicsError::InvalidJoint {
                             joint,

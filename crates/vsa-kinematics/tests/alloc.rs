@@ -1,5 +1,6 @@
 //! FK, Jacobian, dJ/dq and IK evaluations allocate nothing after warm-up (counting global allocator).
 #![allow(unsafe_code)]
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
 

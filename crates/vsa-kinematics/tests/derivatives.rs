@@ -1,6 +1,7 @@
 //! Every derivative against central finite differences: Jacobian columns against FK in all three frames,
 //! and the closed-form tensor dJ/dq against differences of the Jacobian (property tests over random
 //! configurations inside the limits of every robot fixture).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
 

@@ -1,4 +1,5 @@
 //! Bad input: each case gives a clear error naming what is wrong, never a panic.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
 

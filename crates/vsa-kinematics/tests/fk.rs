@@ -1,5 +1,6 @@
 //! Forward kinematics against closed forms, and the DH and URDF versions of the same robots against each
 //! other.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
 

@@ -1,4 +1,5 @@
 //! Inverse kinematics round trips and the projection onto a pose.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
 

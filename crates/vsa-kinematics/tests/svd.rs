@@ -1,4 +1,5 @@
 //! Singular values, rank and the nullspace basis (faer SVD).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod common;
 

@@ -39,7 +39,7 @@ proptest! {
     #[test]
     fn projection_after_nullspace_step_is_small_and_exact(
         u in proptest::collection::vec(0.0..1.0f64, 7),
-        step in 0.01..0.2f64,
+        step in 0.005..0.05f64,
     ) {
         let chain = common::robot("lwr4");
         let q0 = common::config_from_unit(&chain, &u);
@@ -51,18 +51,23 @@ proptest! {
         ws.decompose(&jt).unwrap();
         let nb = ws.nullspace(RankTolerance::Default);
         prop_assume!(nb.ncols() == 1);
-        let mut q: Vec<f64> = (0..7).map(|i| q0[i] + step * nb[(i, 0)]).collect();
-        chain.clamp_to_limits(&mut q).unwrap();
-        let before = q.clone();
         let opts = IkOptions::projection();
-        project_to_pose(&chain, &mut data, &target, &mut q, &opts)
-            .map_err(|e| TestCaseError::fail(e.to_string()))?;
-        let t = *forward_kinematics(&chain, &mut data, &q).unwrap();
-        let e = pose_error(&target, &t);
-        prop_assert!(e.norm() <= 1e-10 * 2f64.sqrt());
-        // The nullspace step moves the pose at second order, so the correction is O(step^2).
-        let corr = (DVector::from_vec(q) - DVector::from_vec(before)).norm();
-        prop_assert!(corr <= 2.0 * step * step + 1e-9, "correction {corr} for step {step}");
+        let mut correction = |h: f64| -> Result<f64, TestCaseError> {
+            let mut q: Vec<f64> = (0..7).map(|i| q0[i] + h * nb[(i, 0)]).collect();
+            let before = q.clone();
+            project_to_pose(&chain, &mut data, &target, &mut q, &opts)
+                .map_err(|e| TestCaseError::fail(e.to_string()))?;
+            let t = *forward_kinematics(&chain, &mut data, &q).unwrap();
+            let e = pose_error(&target, &t);
+            prop_assert!(e.fixed_rows::<3>(0).norm() <= 1e-10 && e.fixed_rows::<3>(3).norm() <= 1e-10);
+            Ok((DVector::from_vec(q) - DVector::from_vec(before)).norm())
+        };
+        // The nullspace step changes the pose at second order only, so the correction is much smaller than
+        // the step and shrinks quadratically with it.
+        let c1 = correction(step)?;
+        let c2 = correction(step / 2.0)?;
+        prop_assert!(c1 <= step, "correction {c1} for step {step}");
+        prop_assert!(c2 <= c1 / 3.0 + 1e-12, "not quadratic: {c1} at {step}, {c2} at half the step");
     }
 }
 

@@ -25,3 +25,8 @@ pub use task::TaskSpace;
 
 /// Re-export of the `nalgebra` version used in this crate's API.
 pub use nalgebra;
+
+/// The workspace README's example, compiled and run as a doctest of this crate.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct WorkspaceReadme;

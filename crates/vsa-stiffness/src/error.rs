@@ -1,0 +1,115 @@
+//! The crate's one error type.
+
+use thiserror::Error;
+
+/// Everything that can go wrong in `vsa-stiffness`. Every variant names what was wrong and carries the
+/// offending values; no function of this crate panics on bad input or returns NaN silently.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum StiffnessError {
+    /// A matrix or vector had the wrong size.
+    #[error("wrong size of {what}: expected {expected}, got {got}")]
+    DimensionMismatch {
+        /// Which argument.
+        what: &'static str,
+        /// Expected size.
+        expected: String,
+        /// Given size.
+        got: String,
+    },
+    /// A NaN or infinity in an input.
+    #[error("non-finite value in {what} at index {index}: {value}")]
+    NonFinite {
+        /// Which argument.
+        what: &'static str,
+        /// Column-major index of the first offending entry.
+        index: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// A stiffness matrix that should be symmetric is not.
+    #[error(
+        "{what} is not symmetric: |K - K^T| = {asymmetry:.3e} at ({row}, {col}) exceeds {tolerance:.3e}"
+    )]
+    NotSymmetric {
+        /// Which matrix.
+        what: &'static str,
+        /// Largest absolute difference `|K[r, c] - K[c, r]|`.
+        asymmetry: f64,
+        /// Its row.
+        row: usize,
+        /// Its column.
+        col: usize,
+        /// The tolerance used (relative to the largest entry).
+        tolerance: f64,
+    },
+    /// A stiffness matrix that should be positive definite is not.
+    #[error("{what} is not positive definite (smallest eigenvalue {min_eigenvalue:.6e})")]
+    NotPositiveDefinite {
+        /// Which matrix.
+        what: &'static str,
+        /// Its smallest eigenvalue.
+        min_eigenvalue: f64,
+    },
+    /// The Jacobian lost rank: the Cartesian stiffness is unbounded in some direction (eq. 4 needs full row
+    /// rank).
+    #[error("Jacobian is rank deficient (rank {rank} < {m}); singular values {singular_values:?}")]
+    RankDeficient {
+        /// Numerical rank.
+        rank: usize,
+        /// Task dimension.
+        m: usize,
+        /// All singular values, descending.
+        singular_values: Vec<f64>,
+    },
+    /// Joint stiffness bounds that describe no spring.
+    #[error(
+        "invalid stiffness bounds for joint {joint}: k_min = {k_min}, k_max = {k_max} ({reason})"
+    )]
+    InvalidBounds {
+        /// Joint index.
+        joint: usize,
+        /// Lower bound.
+        k_min: f64,
+        /// Upper bound.
+        k_max: f64,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// A joint stiffness that is not a spring (zero, negative or non-finite).
+    #[error("joint stiffness k[{joint}] = {value} is not positive and finite")]
+    InvalidJointStiffness {
+        /// Joint index.
+        joint: usize,
+        /// The value.
+        value: f64,
+    },
+    /// A weight matrix entry that is not positive and finite.
+    #[error("weight G[{row}, {col}] = {value} must be positive and finite")]
+    InvalidWeight {
+        /// Row.
+        row: usize,
+        /// Column.
+        col: usize,
+        /// Value.
+        value: f64,
+    },
+}
+
+/// Shorthand for `Result<T, StiffnessError>`.
+pub type Result<T> = std::result::Result<T, StiffnessError>;
+
+pub(crate) fn check_finite(what: &'static str, v: &[f64]) -> Result<()> {
+    match v.iter().position(|x| !x.is_finite()) {
+        Some(index) => Err(StiffnessError::NonFinite {
+            what,
+            index,
+            value: v[index],
+        }),
+        None => Ok(()),
+    }
+}
+
+pub(crate) fn shape(r: usize, c: usize) -> String {
+    format!("{r}x{c}")
+}

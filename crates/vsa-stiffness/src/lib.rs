@@ -29,8 +29,10 @@
 //! assert!((k_j[(0, 0)] - 100.0).abs() < 1e-9 && (k_j[(1, 1)] - 50.0).abs() < 1e-9 && k_j[(0, 1)].abs() < 1e-9);
 //! ```
 
+mod boxls;
 mod error;
 mod maps;
+mod solve;
 mod types;
 
 pub use error::{Result, StiffnessError};
@@ -38,6 +40,10 @@ pub use maps::{
     PseudoinverseMetric, cartesian_compliance, cartesian_stiffness,
     cartesian_stiffness_pseudoinverse, jacobian_transpose_derivative_times, joint_stiffness,
     joint_stiffness_displaced, joint_stiffness_under_load,
+};
+pub use solve::{
+    BoundState, MethodUsed, SolveMethod, SolveOptions, StiffnessSolution, StiffnessSolver,
+    StopReason, diagonal_baseline, unconstrained_linear,
 };
 pub use types::{
     CartesianStiffness, JointStiffnessBounds, PrincipalAxes, SYMMETRY_TOLERANCE, StiffnessBlocks,

@@ -1,0 +1,1122 @@
+//! The best joint stiffness at a fixed posture: eq. (12) of the paper, done right.
+//!
+//! Problem: `min_k ||K_C(k) - K_CD||_G` subject to `k_min <= k <= k_max` (rigid joints excluded), with
+//! `K_C(k) = (J diag(1/k) J^T)^-1` (eq. 4).
+//!
+//! - `n = m`: `K_C = sum_i k_i w_i w_i^T` (`w_i` the columns of `J^-T`) is linear in `k`, the problem is a
+//!   convex bounded linear least squares, solved exactly by an active-set method ([`MethodUsed::ExactLinear`]).
+//! - `n > m`: `K_C` is not linear in `k` but `C_C = sum_i c_i J_i J_i^T` is linear in the compliances
+//!   `c = 1/k`. The compliance-space fit (bounded, exact in compliance space) is a fast approximation and the
+//!   starting point; the true objective is minimised in stiffness space by a projected Levenberg-Marquardt
+//!   method on `u = ln k` with an active set and the analytic derivative
+//!   `dK_C/dk_i = K_C J_i J_i^T K_C / k_i^2` ([`MethodUsed::Local`]). The objective is not convex, so the
+//!   default ([`MethodUsed::Global`]) runs several starts (compliance fit, exact solves on m-joint subsets
+//!   with the others stiff, seeded log-uniform random starts) and keeps the best.
+//!
+//! All buffers live in a [`StiffnessSolver`]; after the first call with a given (m, n) the warm re-solve
+//! [`StiffnessSolver::solve_warm_into`] allocates nothing.
+
+use nalgebra::{DMatrix, Matrix6, Vector6};
+
+use crate::boxls::{self, BoxLsWorkspace};
+use crate::error::{Result, StiffnessError, check_finite, shape};
+use crate::types::{CartesianStiffness, JointStiffnessBounds, WeightMatrix};
+
+/// Which algorithm [`StiffnessSolver::solve`] runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SolveMethod {
+    /// `ExactLinear` for n = m, `Global` for n > m.
+    #[default]
+    Auto,
+    /// The exact bounded linear least squares (n = m only).
+    ExactLinear,
+    /// The bounded compliance-space fit only (a fast approximation).
+    ComplianceFit,
+    /// One stiffness-space solve started from the compliance fit.
+    Local,
+    /// Several stiffness-space solves from different starts; the best is kept.
+    Global,
+}
+
+/// The algorithm that produced a solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MethodUsed {
+    /// Exact bounded linear least squares (n = m).
+    ExactLinear,
+    /// Bounded fit in compliance space (approximate for n > m).
+    ComplianceFit,
+    /// One projected Levenberg-Marquardt solve in stiffness space.
+    Local,
+    /// Best of several stiffness-space solves.
+    Global,
+    /// A warm-started stiffness-space solve.
+    Warm,
+}
+
+/// Why the solver stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StopReason {
+    /// A direct method finished (exact linear, compliance fit).
+    Exact,
+    /// The projected gradient (KKT residual) fell below the tolerance.
+    Converged,
+    /// No further decrease of the objective was possible at machine precision.
+    Stalled,
+    /// The iteration cap was reached.
+    MaxIterations,
+}
+
+/// The state of one joint at the solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BoundState {
+    /// Strictly inside its bounds.
+    Free,
+    /// At `k_min`.
+    Lower,
+    /// At `k_max`.
+    Upper,
+    /// Declared rigid (no spring).
+    Rigid,
+}
+
+/// Options of [`StiffnessSolver::solve`], with documented defaults.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolveOptions {
+    /// Algorithm (default [`SolveMethod::Auto`]).
+    pub method: SolveMethod,
+    /// Number of starts of the global mode (default 10: the compliance fit, up to 3 subset solves, the rest
+    /// log-uniform random).
+    pub starts: usize,
+    /// Seed of the random starts (default 0). The result is a deterministic function of the inputs and seed.
+    pub seed: u64,
+    /// Iteration cap of the final (polishing) stiffness-space solve (default 200).
+    pub max_iterations: usize,
+    /// Iteration cap of each global start before the best is polished (default 30).
+    pub start_iterations: usize,
+    /// Stop when the projected gradient in log-stiffness, relative to `||K_CD||_G^2`, is below this
+    /// (default 1e-12).
+    pub kkt_tolerance: f64,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        SolveOptions {
+            method: SolveMethod::Auto,
+            starts: 10,
+            seed: 0,
+            max_iterations: 200,
+            start_iterations: 30,
+            kkt_tolerance: 1e-12,
+        }
+    }
+}
+
+/// A best joint stiffness and how it was obtained.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StiffnessSolution {
+    /// Joint stiffnesses (N/m or Nm/rad); rigid joints report `+inf`.
+    pub k: Vec<f64>,
+    /// The weighted Frobenius error `||K_C(k) - K_CD||_G`.
+    pub objective: f64,
+    /// The obtained Cartesian stiffness `K_C(k)` (m x m).
+    pub cartesian: DMatrix<f64>,
+    /// Which bound each joint sits on.
+    pub bounds: Vec<BoundState>,
+    /// The algorithm used.
+    pub method: MethodUsed,
+    /// Iterations (summed over starts).
+    pub iterations: usize,
+    /// Evaluations of `K_C(k)` (summed over starts).
+    pub evaluations: usize,
+    /// Number of starts (1 unless global).
+    pub starts: usize,
+    /// Why the (final) solve stopped.
+    pub stop: StopReason,
+    /// Projected gradient in log-stiffness relative to `||K_CD||_G^2` at the solution.
+    pub kkt_residual: f64,
+}
+
+impl StiffnessSolution {
+    fn empty() -> Self {
+        StiffnessSolution {
+            k: Vec::new(),
+            objective: f64::INFINITY,
+            cartesian: DMatrix::zeros(0, 0),
+            bounds: Vec::new(),
+            method: MethodUsed::Local,
+            iterations: 0,
+            evaluations: 0,
+            starts: 0,
+            stop: StopReason::MaxIterations,
+            kkt_residual: f64::INFINITY,
+        }
+    }
+}
+
+/// `diag(J^T K_CD J)`: the joint stiffness that existing LWR drivers command (eq. 2 projected to the
+/// diagonal). A baseline, not an optimum; entries may be zero or tiny.
+pub fn diagonal_baseline(j: &DMatrix<f64>, target: &CartesianStiffness) -> Result<Vec<f64>> {
+    let kj = crate::maps::joint_stiffness(j, target)?;
+    Ok((0..j.ncols()).map(|i| kj[(i, i)]).collect())
+}
+
+/// The unconstrained `A^-1 b` of eq. (12) for n = m: the weighted linear least squares solution without
+/// bounds, solved by faer's QR of the weighted design matrix. Its entries can be negative or huge (no
+/// spring): compare with the bounded optimum.
+pub fn unconstrained_linear(
+    j: &DMatrix<f64>,
+    target: &CartesianStiffness,
+    weights: &WeightMatrix,
+) -> Result<Vec<f64>> {
+    use faer::prelude::SolveLstsq;
+    let (m, n) = j.shape();
+    if m != n {
+        return Err(StiffnessError::DimensionMismatch {
+            what: "Jacobian for the linear solve (square: n = m)",
+            expected: shape(m, m),
+            got: shape(m, n),
+        });
+    }
+    check_inputs(j, target, weights)?;
+    let w = inverse_transpose(j)?;
+    let pairs = pairs(m);
+    let sw = sqrt_weights(&pairs, weights);
+    let a = faer::Mat::from_fn(pairs.len(), n, |r, i| {
+        let (x, y) = pairs[r];
+        sw[r] * w[(x, i)] * w[(y, i)]
+    });
+    let b = faer::Mat::from_fn(pairs.len(), 1, |r, _| {
+        let (x, y) = pairs[r];
+        sw[r] * target.matrix()[(x, y)]
+    });
+    let sol = a.qr().solve_lstsq(&b);
+    Ok((0..n).map(|i| sol[(i, 0)]).collect())
+}
+
+fn inverse_transpose(j: &DMatrix<f64>) -> Result<DMatrix<f64>> {
+    let m = j.nrows();
+    let sv = j.clone().svd(false, false).singular_values;
+    let smax = sv.max();
+    if sv.min() <= (m as f64) * f64::EPSILON * smax * 16.0 {
+        let mut s: Vec<f64> = sv.iter().copied().collect();
+        s.sort_by(|a, b| b.total_cmp(a));
+        return Err(StiffnessError::RankDeficient {
+            rank: sv
+                .iter()
+                .filter(|&&x| x > (m as f64) * f64::EPSILON * smax * 16.0)
+                .count(),
+            m,
+            singular_values: s,
+        });
+    }
+    match j.clone().try_inverse() {
+        Some(inv) => Ok(inv.transpose()),
+        None => Err(StiffnessError::RankDeficient {
+            rank: m - 1,
+            m,
+            singular_values: sv.iter().copied().collect(),
+        }),
+    }
+}
+
+/// Upper-triangle index pairs (row <= col) of an m x m symmetric matrix.
+fn pairs(m: usize) -> Vec<(usize, usize)> {
+    let mut v = Vec::with_capacity(m * (m + 1) / 2);
+    for a in 0..m {
+        for b in a..m {
+            v.push((a, b));
+        }
+    }
+    v
+}
+
+/// `sqrt` of the weight of each upper-triangle entry: `g_aa` on the diagonal, `g_ab + g_ba` off it (both
+/// symmetric entries of the error count).
+fn sqrt_weights(pairs: &[(usize, usize)], weights: &WeightMatrix) -> Vec<f64> {
+    let g = weights.matrix();
+    pairs
+        .iter()
+        .map(|&(a, b)| {
+            if a == b {
+                g[(a, a)].sqrt()
+            } else {
+                (g[(a, b)] + g[(b, a)]).sqrt()
+            }
+        })
+        .collect()
+}
+
+fn check_inputs(
+    j: &DMatrix<f64>,
+    target: &CartesianStiffness,
+    weights: &WeightMatrix,
+) -> Result<()> {
+    let (m, n) = j.shape();
+    if m == 0 || m > 6 || n == 0 {
+        return Err(StiffnessError::DimensionMismatch {
+            what: "Jacobian (m x n, 1 <= m <= 6)",
+            expected: "m x n".into(),
+            got: shape(m, n),
+        });
+    }
+    check_finite("Jacobian", j.as_slice())?;
+    if target.dim() != m {
+        return Err(StiffnessError::DimensionMismatch {
+            what: "desired stiffness (m x m, m = rows of J)",
+            expected: shape(m, m),
+            got: shape(target.dim(), target.dim()),
+        });
+    }
+    if weights.dim() != m {
+        return Err(StiffnessError::DimensionMismatch {
+            what: "weight matrix G (m x m, m = rows of J)",
+            expected: shape(m, m),
+            got: shape(weights.dim(), weights.dim()),
+        });
+    }
+    Ok(())
+}
+
+/// splitmix64: a tiny deterministic generator for the random starts.
+fn splitmix(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64
+}
+
+/// Reusable solver state for one (m, n). See the module documentation for the algorithms.
+///
+/// ```
+/// use nalgebra::DMatrix;
+/// use vsa_stiffness::{CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolver, WeightMatrix, cartesian_stiffness};
+/// // A redundant planar task: 2 x 3 Jacobian; a target realisable by k* = (50, 80, 20).
+/// let j = DMatrix::from_row_slice(2, 3, &[1.0, 0.4, -0.3, 0.2, 1.0, 0.8]);
+/// let target = cartesian_stiffness(&j, &[50.0, 80.0, 20.0]).unwrap();
+/// let bounds = JointStiffnessBounds::uniform(3, 1.0, 1000.0).unwrap();
+/// let mut solver = StiffnessSolver::new();
+/// let sol = solver.solve(&j, &target, &WeightMatrix::uniform(2), &bounds, &SolveOptions::default()).unwrap();
+/// assert!(sol.objective < 1e-6 * target.matrix().norm());
+/// ```
+#[derive(Debug, Clone)]
+pub struct StiffnessSolver {
+    m: usize,
+    n: usize,
+    pairs: Vec<(usize, usize)>,
+    sw: Vec<f64>,
+    /// Weighted target entries `sw_p * T_p`.
+    tw: Vec<f64>,
+    /// Squared weighted norm of the target.
+    tnorm2: f64,
+    cols: Vec<Vector6<f64>>,
+    rigid: Vec<bool>,
+    /// Log bounds.
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    kmin: Vec<f64>,
+    kmax: Vec<f64>,
+    // Iteration state.
+    u: Vec<f64>,
+    ut: Vec<f64>,
+    best: Vec<f64>,
+    start: Vec<f64>,
+    c: Vec<f64>,
+    v: Vec<Vector6<f64>>,
+    r: Vec<f64>,
+    jr: Vec<f64>,
+    g: Vec<f64>,
+    h: Vec<f64>,
+    hred: Vec<f64>,
+    lfac: Vec<f64>,
+    gred: Vec<f64>,
+    d: Vec<f64>,
+    free: Vec<bool>,
+    idx: Vec<usize>,
+    kmat: Matrix6<f64>,
+    // Linear fits.
+    design: Vec<f64>,
+    rhs: Vec<f64>,
+    xlo: Vec<f64>,
+    xhi: Vec<f64>,
+    xfix: Vec<bool>,
+    boxls: BoxLsWorkspace,
+    evaluations: usize,
+    /// Reference stiffness: the largest entry of diag(J^T K_CD J) (at least the largest k_min).
+    kref: f64,
+}
+
+impl Default for StiffnessSolver {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// Outcome of one local solve.
+struct LocalRun {
+    f: f64,
+    iterations: usize,
+    stop: StopReason,
+}
+
+impl StiffnessSolver {
+    /// An empty solver; buffers are sized on the first call (and re-sized only when (m, n) changes).
+    pub fn new() -> Self {
+        StiffnessSolver {
+            m: 0,
+            n: 0,
+            pairs: Vec::new(),
+            sw: Vec::new(),
+            tw: Vec::new(),
+            tnorm2: 0.0,
+            cols: Vec::new(),
+            rigid: Vec::new(),
+            lo: Vec::new(),
+            hi: Vec::new(),
+            kmin: Vec::new(),
+            kmax: Vec::new(),
+            u: Vec::new(),
+            ut: Vec::new(),
+            best: Vec::new(),
+            start: Vec::new(),
+            c: Vec::new(),
+            v: Vec::new(),
+            r: Vec::new(),
+            jr: Vec::new(),
+            g: Vec::new(),
+            h: Vec::new(),
+            hred: Vec::new(),
+            lfac: Vec::new(),
+            gred: Vec::new(),
+            d: Vec::new(),
+            free: Vec::new(),
+            idx: Vec::new(),
+            kmat: Matrix6::identity(),
+            design: Vec::new(),
+            rhs: Vec::new(),
+            xlo: Vec::new(),
+            xhi: Vec::new(),
+            xfix: Vec::new(),
+            boxls: BoxLsWorkspace::new(0),
+            evaluations: 0,
+            kref: 1.0,
+        }
+    }
+
+    fn resize(&mut self, m: usize, n: usize) {
+        if self.m == m && self.n == n {
+            return;
+        }
+        self.m = m;
+        self.n = n;
+        self.pairs = pairs(m);
+        let p = self.pairs.len();
+        self.sw = vec![0.0; p];
+        self.tw = vec![0.0; p];
+        self.cols = vec![Vector6::zeros(); n];
+        self.rigid = vec![false; n];
+        for v in [
+            &mut self.lo,
+            &mut self.hi,
+            &mut self.kmin,
+            &mut self.kmax,
+            &mut self.u,
+            &mut self.ut,
+            &mut self.best,
+            &mut self.start,
+            &mut self.c,
+            &mut self.g,
+            &mut self.gred,
+            &mut self.d,
+            &mut self.xlo,
+            &mut self.xhi,
+        ] {
+            *v = vec![0.0; n];
+        }
+        self.v = vec![Vector6::zeros(); n];
+        self.r = vec![0.0; p];
+        self.jr = vec![0.0; p * n];
+        self.h = vec![0.0; n * n];
+        self.hred = vec![0.0; n * n];
+        self.lfac = vec![0.0; n * n];
+        self.free = vec![false; n];
+        self.xfix = vec![false; n];
+        self.idx = vec![0; n];
+        self.design = vec![0.0; p * n];
+        self.rhs = vec![0.0; p];
+        self.boxls = BoxLsWorkspace::new(n);
+    }
+
+    fn prepare(
+        &mut self,
+        j: &DMatrix<f64>,
+        target: &CartesianStiffness,
+        weights: &WeightMatrix,
+        bounds: &JointStiffnessBounds,
+    ) -> Result<()> {
+        check_inputs(j, target, weights)?;
+        let (m, n) = j.shape();
+        if bounds.len() != n {
+            return Err(StiffnessError::DimensionMismatch {
+                what: "joint stiffness bounds (one per Jacobian column)",
+                expected: n.to_string(),
+                got: bounds.len().to_string(),
+            });
+        }
+        self.resize(m, n);
+        let g = weights.matrix();
+        let t = target.matrix();
+        self.tnorm2 = 0.0;
+        for (p, &(a, b)) in self.pairs.iter().enumerate() {
+            self.sw[p] = if a == b {
+                g[(a, a)].sqrt()
+            } else {
+                (g[(a, b)] + g[(b, a)]).sqrt()
+            };
+            self.tw[p] = self.sw[p] * t[(a, b)];
+            self.tnorm2 += self.tw[p] * self.tw[p];
+        }
+        for i in 0..n {
+            let mut col = Vector6::zeros();
+            for r in 0..m {
+                col[r] = j[(r, i)];
+            }
+            self.cols[i] = col;
+            self.rigid[i] = bounds.rigid()[i];
+            self.kmin[i] = bounds.k_min()[i];
+            self.kmax[i] = bounds.k_max()[i];
+            self.lo[i] = self.kmin[i].ln();
+            self.hi[i] = self.kmax[i].ln();
+        }
+        self.kref = self.kmin.iter().cloned().fold(0.0, f64::max);
+        for i in 0..n {
+            let col = j.column(i);
+            self.kref = self.kref.max((t * col).dot(&col));
+        }
+        let compliant = self.rigid.iter().filter(|r| !**r).count();
+        if compliant < m {
+            return Err(StiffnessError::RankDeficient {
+                rank: compliant,
+                m,
+                singular_values: j
+                    .clone()
+                    .svd(false, false)
+                    .singular_values
+                    .iter()
+                    .copied()
+                    .collect(),
+            });
+        }
+        Ok(())
+    }
+
+    /// Builds `C = J diag(c) J^T` (padded with the identity beyond m) and inverts it into `kmat`.
+    fn eval_k(&mut self, u: &[f64]) -> bool {
+        self.evaluations += 1;
+        let m = self.m;
+        let mut cmat = Matrix6::<f64>::zeros();
+        for i in m..6 {
+            cmat[(i, i)] = 1.0;
+        }
+        for i in 0..self.n {
+            let ci = if self.rigid[i] { 0.0 } else { (-u[i]).exp() };
+            self.c[i] = ci;
+            if ci == 0.0 {
+                continue;
+            }
+            let col = &self.cols[i];
+            for b in 0..m {
+                let cb = ci * col[b];
+                for a in b..m {
+                    cmat[(a, b)] += cb * col[a];
+                }
+            }
+        }
+        for b in 0..m {
+            for a in b + 1..m {
+                cmat[(b, a)] = cmat[(a, b)];
+            }
+        }
+        match cmat.cholesky() {
+            Some(ch) => {
+                self.kmat = ch.inverse();
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// Weighted residuals `r_p = sw_p K_p - tw_p`; returns `f = |r|^2`.
+    fn residuals(&mut self) -> f64 {
+        let mut f = 0.0;
+        for (p, &(a, b)) in self.pairs.iter().enumerate() {
+            let r = self.sw[p] * self.kmat[(a, b)] - self.tw[p];
+            self.r[p] = r;
+            f += r * r;
+        }
+        f
+    }
+
+    /// Jacobian of the residuals with respect to `u = ln k`: `sw_p c_i v_a v_b`, `v = K J_i`; gradient
+    /// `g = Jr^T r` and Gauss-Newton matrix `H = Jr^T Jr`.
+    fn derivatives(&mut self) {
+        let (n, p) = (self.n, self.pairs.len());
+        for i in 0..n {
+            self.v[i] = self.kmat * self.cols[i];
+            let ci = self.c[i];
+            for (q, &(a, b)) in self.pairs.iter().enumerate() {
+                self.jr[q * n + i] = self.sw[q] * ci * self.v[i][a] * self.v[i][b];
+            }
+        }
+        for i in 0..n {
+            let mut s = 0.0;
+            for q in 0..p {
+                s += self.jr[q * n + i] * self.r[q];
+            }
+            self.g[i] = s;
+            for k in 0..=i {
+                let mut s = 0.0;
+                for q in 0..p {
+                    s += self.jr[q * n + i] * self.jr[q * n + k];
+                }
+                self.h[i * n + k] = s;
+                self.h[k * n + i] = s;
+            }
+        }
+    }
+
+    /// Projected-gradient violation of joint i (log space).
+    fn violation(&self, i: usize, u: &[f64]) -> f64 {
+        if self.rigid[i] {
+            return 0.0;
+        }
+        let g = self.g[i];
+        if u[i] <= self.lo[i] {
+            (-g).max(0.0)
+        } else if u[i] >= self.hi[i] {
+            g.max(0.0)
+        } else {
+            g.abs()
+        }
+    }
+
+    fn kkt(&self, u: &[f64]) -> f64 {
+        let mut v: f64 = 0.0;
+        for i in 0..self.n {
+            v = v.max(self.violation(i, u));
+        }
+        v / self.tnorm2.max(f64::MIN_POSITIVE)
+    }
+
+    /// Multiplies all stiffnesses by the best global scale `s = <K, T>_G / <K, K>_G` (exact, since
+    /// `K_C(s k) = s K_C(k)`), then clamps into the bounds.
+    fn scale_start(&mut self, u: &mut [f64]) -> bool {
+        if !self.eval_k(u) {
+            return false;
+        }
+        let (mut kt, mut kk) = (0.0, 0.0);
+        for (p, &(a, b)) in self.pairs.iter().enumerate() {
+            let kw = self.sw[p] * self.kmat[(a, b)];
+            kt += kw * self.tw[p];
+            kk += kw * kw;
+        }
+        if kt > 0.0 && kk > 0.0 {
+            let ls = (kt / kk).ln();
+            for i in 0..self.n {
+                if !self.rigid[i] {
+                    u[i] = (u[i] + ls).clamp(self.lo[i], self.hi[i]);
+                }
+            }
+        }
+        true
+    }
+
+    /// Projected Levenberg-Marquardt in `u = ln k` with an active set, from the start in `self.u`.
+    fn local(&mut self, max_iterations: usize, kkt_tol: f64) -> Result<LocalRun> {
+        let n = self.n;
+        let mut u = std::mem::take(&mut self.u);
+        let mut ut = std::mem::take(&mut self.ut);
+        for i in 0..n {
+            u[i] = u[i].clamp(self.lo[i], self.hi[i]);
+        }
+        if !self.eval_k(&u) {
+            self.u = u;
+            self.ut = ut;
+            return Err(self.rank_error());
+        }
+        let mut f = self.residuals();
+        self.derivatives();
+        let mut lambda = 1e-3;
+        let mut iterations = 0;
+        let mut stop = StopReason::MaxIterations;
+        while iterations < max_iterations {
+            if self.kkt(&u) <= kkt_tol {
+                stop = StopReason::Converged;
+                break;
+            }
+            iterations += 1;
+            // Active set: joints on a bound whose gradient pushes outwards are held.
+            let mut k = 0;
+            for i in 0..n {
+                let held = self.rigid[i]
+                    || (u[i] <= self.lo[i] && self.g[i] > 0.0)
+                    || (u[i] >= self.hi[i] && self.g[i] < 0.0);
+                self.free[i] = !held;
+                if !held {
+                    self.idx[k] = i;
+                    k += 1;
+                }
+            }
+            if k == 0 {
+                stop = StopReason::Converged;
+                break;
+            }
+            for a in 0..k {
+                let i = self.idx[a];
+                self.gred[a] = -self.g[i];
+                for b in 0..k {
+                    let j = self.idx[b];
+                    let mut hij = self.h[i * n + j];
+                    if a == b {
+                        hij += lambda * (hij + 1e-12 * self.tnorm2.max(f64::MIN_POSITIVE));
+                    }
+                    self.hred[a * k + b] = hij;
+                }
+            }
+            let ok = boxls::cholesky_solve(
+                &self.hred,
+                k,
+                k,
+                &self.gred,
+                &mut self.lfac[..k * k],
+                &mut self.d,
+            );
+            if !ok {
+                lambda *= 10.0;
+                if lambda > 1e12 {
+                    stop = StopReason::Stalled;
+                    break;
+                }
+                continue;
+            }
+            ut.copy_from_slice(&u);
+            let mut moved = 0.0f64;
+            for a in 0..k {
+                let i = self.idx[a];
+                let step = self.d[a].clamp(-3.0, 3.0);
+                ut[i] = (u[i] + step).clamp(self.lo[i], self.hi[i]);
+                moved = moved.max((ut[i] - u[i]).abs());
+            }
+            if moved < 1e-15 {
+                stop = StopReason::Stalled;
+                break;
+            }
+            let ok = self.eval_k(&ut);
+            let ft = if ok { self.residuals() } else { f64::INFINITY };
+            if ft < f {
+                let decrease = f - ft;
+                std::mem::swap(&mut u, &mut ut);
+                f = ft;
+                self.derivatives();
+                lambda = (lambda * 0.3).max(1e-9);
+                if decrease <= 1e-15 * f.max(self.tnorm2 * 1e-30) && self.kkt(&u) <= kkt_tol.sqrt()
+                {
+                    stop = StopReason::Stalled;
+                    break;
+                }
+            } else {
+                // Restore K for the accepted point.
+                if !self.eval_k(&u) {
+                    break;
+                }
+                let _ = self.residuals();
+                lambda *= 4.0;
+                if lambda > 1e12 {
+                    stop = StopReason::Stalled;
+                    break;
+                }
+            }
+        }
+        self.u = u;
+        self.ut = ut;
+        Ok(LocalRun {
+            f,
+            iterations,
+            stop,
+        })
+    }
+
+    fn rank_error(&self) -> StiffnessError {
+        let j = DMatrix::from_fn(self.m, self.n, |r, c| self.cols[c][r]);
+        let sv: Vec<f64> = j
+            .svd(false, false)
+            .singular_values
+            .iter()
+            .copied()
+            .collect();
+        let smax = sv.iter().cloned().fold(0.0, f64::max);
+        StiffnessError::RankDeficient {
+            rank: sv.iter().filter(|&&s| s > 1e-12 * smax).count(),
+            m: self.m,
+            singular_values: sv,
+        }
+    }
+
+    /// Bounded linear fit; `compliance = true` fits `C = sum c_i J_i J_i^T` to `K_CD^-1` in compliance space
+    /// (bounds `1/k_max <= c <= 1/k_min`), otherwise (n = m) fits `K = sum k_i w_i w_i^T` exactly. The result
+    /// goes into `self.u` as log-stiffness. Returns the active-set iterations.
+    fn linear_fit(
+        &mut self,
+        compliance: bool,
+        target: &CartesianStiffness,
+        basis: &DMatrix<f64>,
+    ) -> usize {
+        let (n, p) = (self.n, self.pairs.len());
+        let tgt = if compliance {
+            target.compliance()
+        } else {
+            target.matrix().clone()
+        };
+        for (q, &(a, b)) in self.pairs.iter().enumerate() {
+            self.rhs[q] = self.sw[q] * tgt[(a, b)];
+            for i in 0..n {
+                self.design[q * n + i] = self.sw[q] * basis[(a, i)] * basis[(b, i)];
+            }
+        }
+        let mut x = std::mem::take(&mut self.start);
+        for i in 0..n {
+            self.xfix[i] = self.rigid[i];
+            if compliance {
+                // An infinite k_max is taken as 1e6 x the reference stiffness in this starting fit.
+                self.xlo[i] = 1.0 / self.kmax[i].min(1e6 * self.kref);
+                self.xhi[i] = 1.0 / self.kmin[i];
+                x[i] = if self.rigid[i] {
+                    0.0
+                } else {
+                    (self.xlo[i] * self.xhi[i]).sqrt().max(self.xlo[i])
+                };
+                if self.rigid[i] {
+                    self.xlo[i] = 0.0;
+                }
+            } else {
+                self.xlo[i] = self.kmin[i];
+                self.xhi[i] = self.kmax[i];
+                x[i] = self.kmin[i];
+            }
+        }
+        let its = boxls::solve(
+            &mut self.boxls,
+            &self.design,
+            p,
+            &self.rhs,
+            &self.xlo,
+            &self.xhi,
+            &self.xfix,
+            &mut x,
+        );
+        for i in 0..n {
+            self.u[i] = if self.rigid[i] {
+                f64::INFINITY
+            } else if compliance {
+                (1.0 / x[i].max(1e-300)).ln()
+            } else {
+                x[i].max(self.kmin[i]).ln()
+            };
+            self.u[i] = self.u[i].clamp(self.lo[i], self.hi[i]);
+        }
+        self.start = x;
+        its
+    }
+
+    fn finish(
+        &mut self,
+        method: MethodUsed,
+        iterations: usize,
+        starts: usize,
+        stop: StopReason,
+        out: &mut StiffnessSolution,
+    ) -> Result<()> {
+        let u = std::mem::take(&mut self.u);
+        let ok = self.eval_k(&u);
+        self.u = u;
+        if !ok {
+            return Err(self.rank_error());
+        }
+        let f = self.residuals();
+        self.derivatives();
+        let (m, n) = (self.m, self.n);
+        out.k.clear();
+        out.bounds.clear();
+        for i in 0..n {
+            if self.rigid[i] {
+                out.k.push(f64::INFINITY);
+                out.bounds.push(BoundState::Rigid);
+            } else {
+                let k = self.u[i].exp();
+                out.k.push(k);
+                out.bounds.push(if self.u[i] <= self.lo[i] {
+                    BoundState::Lower
+                } else if self.u[i] >= self.hi[i] {
+                    BoundState::Upper
+                } else {
+                    BoundState::Free
+                });
+            }
+        }
+        // Snap stiffnesses on a bound to the exact bound value (exp(ln k) may differ in the last bit).
+        for i in 0..n {
+            match out.bounds[i] {
+                BoundState::Lower => out.k[i] = self.kmin[i],
+                BoundState::Upper => out.k[i] = self.kmax[i],
+                _ => {}
+            }
+        }
+        if out.cartesian.shape() != (m, m) {
+            out.cartesian = DMatrix::zeros(m, m);
+        }
+        for a in 0..m {
+            for b in 0..m {
+                out.cartesian[(a, b)] = self.kmat[(a, b)];
+            }
+        }
+        out.objective = f.max(0.0).sqrt();
+        out.method = method;
+        out.iterations = iterations;
+        out.evaluations = self.evaluations;
+        out.starts = starts;
+        out.stop = stop;
+        let u = std::mem::take(&mut self.u);
+        out.kkt_residual = self.kkt(&u);
+        self.u = u;
+        Ok(())
+    }
+
+    /// The best joint stiffness for the task Jacobian `j` (m x n, in the frame of `target`), the desired
+    /// stiffness `target`, weights `weights` and bounds `bounds`.
+    pub fn solve(
+        &mut self,
+        j: &DMatrix<f64>,
+        target: &CartesianStiffness,
+        weights: &WeightMatrix,
+        bounds: &JointStiffnessBounds,
+        options: &SolveOptions,
+    ) -> Result<StiffnessSolution> {
+        let mut out = StiffnessSolution::empty();
+        self.solve_into(j, target, weights, bounds, options, &mut out)?;
+        Ok(out)
+    }
+
+    /// Like [`StiffnessSolver::solve`], writing into `out` (reusing its buffers).
+    pub fn solve_into(
+        &mut self,
+        j: &DMatrix<f64>,
+        target: &CartesianStiffness,
+        weights: &WeightMatrix,
+        bounds: &JointStiffnessBounds,
+        options: &SolveOptions,
+        out: &mut StiffnessSolution,
+    ) -> Result<()> {
+        self.prepare(j, target, weights, bounds)?;
+        self.evaluations = 0;
+        let (m, n) = (self.m, self.n);
+        let method = match options.method {
+            SolveMethod::Auto if n == m => SolveMethod::ExactLinear,
+            SolveMethod::Auto => SolveMethod::Global,
+            other => other,
+        };
+        let tol = options.kkt_tolerance;
+        match method {
+            SolveMethod::ExactLinear => {
+                if n != m {
+                    return Err(StiffnessError::DimensionMismatch {
+                        what: "Jacobian for the exact linear solve (square: n = m)",
+                        expected: shape(m, m),
+                        got: shape(m, n),
+                    });
+                }
+                if self.rigid.iter().any(|r| *r) {
+                    return Err(self.rank_error());
+                }
+                let w = inverse_transpose(j)?;
+                let its = self.linear_fit(false, target, &w);
+                self.finish(MethodUsed::ExactLinear, its, 1, StopReason::Exact, out)
+            }
+            SolveMethod::ComplianceFit => {
+                let its = self.linear_fit(true, target, j);
+                self.finish(MethodUsed::ComplianceFit, its, 1, StopReason::Exact, out)
+            }
+            SolveMethod::Local => {
+                let its0 = self.linear_fit(true, target, j);
+                let mut u = std::mem::take(&mut self.u);
+                let ok = self.scale_start(&mut u);
+                self.u = u;
+                if !ok {
+                    return Err(self.rank_error());
+                }
+                let run = self.local(options.max_iterations, tol)?;
+                self.finish(MethodUsed::Local, its0 + run.iterations, 1, run.stop, out)
+            }
+            SolveMethod::Global | SolveMethod::Auto => self.global(j, target, options, out),
+        }
+    }
+
+    fn global(
+        &mut self,
+        j: &DMatrix<f64>,
+        target: &CartesianStiffness,
+        options: &SolveOptions,
+        out: &mut StiffnessSolution,
+    ) -> Result<()> {
+        let (m, n) = (self.m, self.n);
+        let starts = options.starts.max(1);
+        let mut rng = options.seed ^ 0x5EED_0F57_1FF0_0000;
+        let mut best_f = f64::INFINITY;
+        let mut total_its = 0;
+        let mut used = 0;
+        // Baseline scale for random starts: diag(J^T K_CD J), clamped into the bounds.
+        let tm = target.matrix();
+        let mut base = vec![0.0; n];
+        for i in 0..n {
+            let col = j.column(i);
+            let d = (tm * col).dot(&col);
+            base[i] = d.max(self.kmin[i]).min(self.kmax[i]).max(self.kmin[i]).ln();
+        }
+        // Exact subset solves: m compliant joints, the others (nearly) rigid. Candidates drop a window of
+        // (compliant - m) consecutive joints at every position; singular subsets are skipped.
+        let compliant: Vec<usize> = (0..n).filter(|&i| !self.rigid[i]).collect();
+        let subset_budget = if n > m { ((starts - 1) / 3).min(3) } else { 0 };
+        let mut candidates: Vec<Vec<usize>> = Vec::new();
+        if subset_budget > 0 && compliant.len() > m {
+            let extra = compliant.len() - m;
+            let len = compliant.len();
+            // Spread the first candidates over the chain, then the rest in order.
+            let mut order: Vec<usize> = (0..subset_budget)
+                .map(|s| (s * len) / subset_budget)
+                .collect();
+            let rest: Vec<usize> = (0..len).filter(|p| !order.contains(p)).collect();
+            order.extend(rest);
+            for startpos in order {
+                let drop: Vec<usize> = (0..extra)
+                    .map(|e| compliant[(startpos + e) % len])
+                    .collect();
+                candidates.push(
+                    compliant
+                        .iter()
+                        .copied()
+                        .filter(|i| !drop.contains(i))
+                        .collect(),
+                );
+            }
+        }
+        let mut next_candidate = 0;
+        let mut subsets_used = 0;
+        for s in 0..starts {
+            used += 1;
+            let mut started = false;
+            if s == 0 {
+                let its = self.linear_fit(true, target, j);
+                total_its += its;
+                started = true;
+            }
+            while !started && subsets_used < subset_budget && next_candidate < candidates.len() {
+                let sub = candidates[next_candidate].clone();
+                next_candidate += 1;
+                let js = DMatrix::from_fn(m, m, |r, c| j[(r, sub[c])]);
+                let Ok(w) = inverse_transpose(&js) else {
+                    continue;
+                };
+                // Fit the subset exactly with a temporary m-joint problem of the same weights.
+                let mut inner = StiffnessSolver::new();
+                let kmin: Vec<f64> = sub.iter().map(|&i| self.kmin[i]).collect();
+                let kmax: Vec<f64> = sub.iter().map(|&i| self.kmax[i]).collect();
+                let b = JointStiffnessBounds::new(kmin, kmax)?;
+                let g = DMatrix::from_fn(m, m, |a, c| {
+                    let p = self
+                        .pairs
+                        .iter()
+                        .position(|&pp| pp == (a.min(c), a.max(c)))
+                        .unwrap_or(0);
+                    if a == c {
+                        self.sw[p] * self.sw[p]
+                    } else {
+                        0.5 * self.sw[p] * self.sw[p]
+                    }
+                });
+                let gw = WeightMatrix::new(g)?;
+                inner.prepare(&js, target, &gw, &b)?;
+                inner.linear_fit(false, target, &w);
+                let kmax_sub = inner.u.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+                for i in 0..n {
+                    self.u[i] = (kmax_sub + 3.0 * 10f64.ln()).min(self.hi[i]);
+                }
+                for (a, &i) in sub.iter().enumerate() {
+                    self.u[i] = inner.u[a];
+                }
+                subsets_used += 1;
+                started = true;
+            }
+            if !started {
+                for i in 0..n {
+                    let r = splitmix(&mut rng) * 2.0 - 1.0;
+                    self.u[i] = (base[i] + r * 30f64.ln() * 1.5).clamp(self.lo[i], self.hi[i]);
+                }
+            }
+            let mut u = std::mem::take(&mut self.u);
+            let ok = self.scale_start(&mut u);
+            self.u = u;
+            if !ok {
+                continue;
+            }
+            let run = self.local(options.start_iterations, options.kkt_tolerance)?;
+            total_its += run.iterations;
+            if run.f < best_f {
+                best_f = run.f;
+                self.best.copy_from_slice(&self.u);
+            }
+        }
+        if !best_f.is_finite() {
+            return Err(self.rank_error());
+        }
+        self.u.copy_from_slice(&self.best);
+        let run = self.local(options.max_iterations, options.kkt_tolerance)?;
+        total_its += run.iterations;
+        self.finish(MethodUsed::Global, total_its, used, run.stop, out)
+    }
+
+    /// Warm-started stiffness-space solve from `k0` (e.g. the solution at a nearby posture): no global search,
+    /// no allocation once the solver and `out` have been used with this (m, n).
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve_warm_into(
+        &mut self,
+        j: &DMatrix<f64>,
+        target: &CartesianStiffness,
+        weights: &WeightMatrix,
+        bounds: &JointStiffnessBounds,
+        k0: &[f64],
+        options: &SolveOptions,
+        out: &mut StiffnessSolution,
+    ) -> Result<()> {
+        self.prepare(j, target, weights, bounds)?;
+        if k0.len() != self.n {
+            return Err(StiffnessError::DimensionMismatch {
+                what: "warm-start stiffness k0",
+                expected: self.n.to_string(),
+                got: k0.len().to_string(),
+            });
+        }
+        self.evaluations = 0;
+        for (i, &k) in k0.iter().enumerate() {
+            if self.rigid[i] {
+                self.u[i] = f64::INFINITY;
+                continue;
+            }
+            if !(k > 0.0) {
+                return Err(StiffnessError::InvalidJointStiffness { joint: i, value: k });
+            }
+            self.u[i] = k.ln().clamp(self.lo[i], self.hi[i]);
+        }
+        let run = self.local(options.max_iterations, options.kkt_tolerance)?;
+        self.finish(MethodUsed::Warm, run.iterations, 1, run.stop, out)
+    }
+}

@@ -1,0 +1,218 @@
+//! The best bounded joint stiffness (eq. 12 done right): exactness, KKT conditions, global quality.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use nalgebra::DMatrix;
+use proptest::prelude::*;
+use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian};
+use vsa_stiffness::{
+    BoundState, CartesianStiffness, JointStiffnessBounds, MethodUsed, SolveMethod, SolveOptions,
+    StiffnessSolver, WeightMatrix, cartesian_stiffness, unconstrained_linear,
+};
+
+fn robot(name: &str, tip: &str) -> Chain {
+    let path = format!(
+        "{}/../../fixtures/robots/{name}.urdf",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    Chain::from_urdf_file(path, None, tip).unwrap()
+}
+
+/// Tool-frame task Jacobian of a fixture at a posture given by unit samples.
+fn tool_jacobian(chain: &Chain, u: &[f64]) -> DMatrix<f64> {
+    let q: Vec<f64> = chain
+        .lower_limits()
+        .iter()
+        .zip(chain.upper_limits())
+        .zip(u)
+        .map(|((l, h), t)| {
+            let (l, h) = (l.max(-3.0), h.min(3.0));
+            l + (h - l) * (0.1 + 0.8 * t)
+        })
+        .collect();
+    let mut data = chain.new_data();
+    let j = compute_jacobian(chain, &mut data, &q, JacobianFrame::Tool).unwrap();
+    TaskSpace::SPATIAL.jacobian(j)
+}
+
+fn objective(j: &DMatrix<f64>, k: &[f64], target: &CartesianStiffness, g: &WeightMatrix) -> f64 {
+    let kc = cartesian_stiffness(j, k).unwrap();
+    g.norm(&(kc.matrix() - target.matrix())).unwrap()
+}
+
+/// Checks the KKT conditions by central differences in log-stiffness.
+fn check_kkt(
+    j: &DMatrix<f64>,
+    k: &[f64],
+    bounds: &[BoundState],
+    target: &CartesianStiffness,
+    g: &WeightMatrix,
+) -> Result<(), TestCaseError> {
+    let f0 = objective(j, k, target, g).powi(2);
+    let scale = g.norm(target.matrix()).unwrap().powi(2);
+    let h: f64 = 1e-6;
+    for i in 0..k.len() {
+        let mut kp = k.to_vec();
+        let mut km = k.to_vec();
+        kp[i] *= h.exp();
+        km[i] *= (-h).exp();
+        let d = (objective(j, &kp, target, g).powi(2) - objective(j, &km, target, g).powi(2))
+            / (2.0 * h)
+            / scale;
+        let tol = 1e-6 + 1e-6 * f0 / scale;
+        match bounds[i] {
+            BoundState::Free => prop_assert!(d.abs() < tol, "joint {i} free but df/dln k = {d:e}"),
+            BoundState::Lower => {
+                prop_assert!(d > -tol, "joint {i} at k_min but df/dln k = {d:e} < 0")
+            }
+            BoundState::Upper => {
+                prop_assert!(d < tol, "joint {i} at k_max but df/dln k = {d:e} > 0")
+            }
+            BoundState::Rigid => {}
+        }
+    }
+    Ok(())
+}
+
+fn log_k(n: usize) -> impl Strategy<Value = Vec<f64>> {
+    proptest::collection::vec(1.0..3.5f64, n)
+        .prop_map(|e| e.iter().map(|x| 10f64.powf(*x)).collect())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    #[test]
+    fn realisable_target_is_recovered_by_the_exact_solver_n6(u in proptest::collection::vec(0.0..1.0f64, 6), k_star in log_k(6)) {
+        let j = tool_jacobian(&robot("ur5", "ur_tool"), &u);
+        let target = cartesian_stiffness(&j, &k_star).unwrap();
+        let bounds = JointStiffnessBounds::uniform(6, 1.0, 1e5).unwrap();
+        let g = WeightMatrix::paper_eq17();
+        let sol = StiffnessSolver::new().solve(&j, &target, &g, &bounds, &SolveOptions::default()).unwrap();
+        prop_assert_eq!(sol.method, MethodUsed::ExactLinear);
+        for i in 0..6 {
+            prop_assert!((sol.k[i] - k_star[i]).abs() < 1e-6 * k_star[i], "k[{i}] = {} vs {}", sol.k[i], k_star[i]);
+        }
+        prop_assert!(sol.objective < 1e-8 * g.norm(target.matrix()).unwrap());
+    }
+
+    #[test]
+    fn realisable_target_is_recovered_for_redundant_arms(u in proptest::collection::vec(0.0..1.0f64, 10), k_star in log_k(10), which in 0usize..2) {
+        let chain = if which == 0 { robot("lwr4", "lwr_flange") } else { robot("lwr4_on_base", "lwr_flange") };
+        let n = chain.dof();
+        let j = tool_jacobian(&chain, &u[..n]);
+        let target = cartesian_stiffness(&j, &k_star[..n]).unwrap();
+        let bounds = JointStiffnessBounds::uniform(n, 1.0, 1e5).unwrap();
+        let g = WeightMatrix::paper_eq17();
+        let sol = StiffnessSolver::new().solve(&j, &target, &g, &bounds, &SolveOptions::default()).unwrap();
+        prop_assert_eq!(sol.method, MethodUsed::Global);
+        let rel = sol.objective / g.norm(target.matrix()).unwrap();
+        prop_assert!(rel < 1e-7, "relative objective {rel:e}, k = {:?}, k* = {:?}", sol.k, &k_star[..n]);
+    }
+
+    #[test]
+    fn kkt_conditions_hold_at_every_returned_optimum(u in proptest::collection::vec(0.0..1.0f64, 10),
+        diag in proptest::collection::vec(1.0..4.0f64, 6), which in 0usize..3) {
+        let (chain, tip) = [("ur5", "ur_tool"), ("lwr4", "lwr_flange"), ("lwr4_on_base", "lwr_flange")][which];
+        let chain = robot(chain, tip);
+        let n = chain.dof();
+        let j = tool_jacobian(&chain, &u[..n]);
+        // A target that is generally not realisable: diagonal, random scales.
+        let vals: Vec<f64> = diag.iter().enumerate().map(|(i, x)| if i < 3 { 10f64.powf(*x) } else { 10f64.powf(*x - 2.0) }).collect();
+        let target = CartesianStiffness::diagonal(&vals).unwrap();
+        let bounds = JointStiffnessBounds::uniform(n, 10.0, 2e4).unwrap();
+        let g = WeightMatrix::paper_eq17();
+        let sol = StiffnessSolver::new().solve(&j, &target, &g, &bounds, &SolveOptions::default()).unwrap();
+        prop_assert!((sol.objective - objective(&j, &sol.k, &target, &g)).abs() < 1e-9 * sol.objective.max(1.0));
+        for i in 0..n {
+            prop_assert!(sol.k[i] >= 10.0 && sol.k[i] <= 2e4);
+        }
+        check_kkt(&j, &sol.k, &sol.bounds, &target, &g)?;
+    }
+
+    #[test]
+    fn scaling_the_target_and_bounds_scales_the_optimum(u in proptest::collection::vec(0.0..1.0f64, 7),
+        diag in proptest::collection::vec(1.0..3.0f64, 6), s in 0.1..10.0f64) {
+        let j = tool_jacobian(&robot("lwr4", "lwr_flange"), &u);
+        let vals: Vec<f64> = diag.iter().map(|x| 10f64.powf(*x)).collect();
+        let t1 = CartesianStiffness::diagonal(&vals).unwrap();
+        let t2 = CartesianStiffness::diagonal(&vals.iter().map(|v| v * s).collect::<Vec<_>>()).unwrap();
+        // K_C(s k) = s K_C(k): scaling the target and the bounds by s scales the optimum by s.
+        let b1 = JointStiffnessBounds::uniform(7, 1.0, 1e5).unwrap();
+        let b2 = JointStiffnessBounds::uniform(7, s, 1e5 * s).unwrap();
+        let g = WeightMatrix::uniform(6);
+        let mut solver = StiffnessSolver::new();
+        let a = solver.solve(&j, &t1, &g, &b1, &SolveOptions::default()).unwrap();
+        let b = solver.solve(&j, &t2, &g, &b2, &SolveOptions::default()).unwrap();
+        prop_assert!((b.objective - s * a.objective).abs() < 1e-6 * b.objective.max(1e-9) + 1e-9,
+            "{} vs {} * {}", b.objective, s, a.objective);
+    }
+}
+
+#[test]
+fn exact_linear_equals_qr_when_the_bounds_are_inactive() {
+    let j = tool_jacobian(&robot("ur5", "ur_tool"), &[0.3, 0.6, 0.2, 0.7, 0.4, 0.5]);
+    let k_star = [300.0, 800.0, 150.0, 90.0, 40.0, 25.0];
+    let target = cartesian_stiffness(&j, &k_star).unwrap();
+    let g = WeightMatrix::paper_eq17();
+    let k = unconstrained_linear(&j, &target, &g).unwrap();
+    for i in 0..6 {
+        assert!((k[i] - k_star[i]).abs() < 1e-7 * k_star[i], "{k:?}");
+    }
+}
+
+#[test]
+fn method_choice_is_reported() {
+    let j = tool_jacobian(
+        &robot("lwr4", "lwr_flange"),
+        &[0.3, 0.6, 0.2, 0.7, 0.4, 0.5, 0.5],
+    );
+    let target = CartesianStiffness::diagonal(&[1000.0, 800.0, 500.0, 20.0, 30.0, 10.0]).unwrap();
+    let g = WeightMatrix::paper_eq17();
+    let b = JointStiffnessBounds::uniform(7, 1.0, 1e4).unwrap();
+    let mut s = StiffnessSolver::new();
+    let fit = s
+        .solve(
+            &j,
+            &target,
+            &g,
+            &b,
+            &SolveOptions {
+                method: SolveMethod::ComplianceFit,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    let local = s
+        .solve(
+            &j,
+            &target,
+            &g,
+            &b,
+            &SolveOptions {
+                method: SolveMethod::Local,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+    let global = s
+        .solve(&j, &target, &g, &b, &SolveOptions::default())
+        .unwrap();
+    assert_eq!(fit.method, MethodUsed::ComplianceFit);
+    assert_eq!(local.method, MethodUsed::Local);
+    assert_eq!((global.method, global.starts), (MethodUsed::Global, 10));
+    assert!(local.objective <= fit.objective * (1.0 + 1e-12));
+    assert!(global.objective <= local.objective * (1.0 + 1e-9));
+    assert!(
+        s.solve(
+            &j,
+            &target,
+            &g,
+            &b,
+            &SolveOptions {
+                method: SolveMethod::ExactLinear,
+                ..Default::default()
+            }
+        )
+        .is_err()
+    );
+}

@@ -1111,7 +1111,7 @@ impl StiffnessSolver {
                 self.u[i] = f64::INFINITY;
                 continue;
             }
-            if !(k > 0.0) {
+            if k.is_nan() || k <= 0.0 {
                 return Err(StiffnessError::InvalidJointStiffness { joint: i, value: k });
             }
             self.u[i] = k.ln().clamp(self.lo[i], self.hi[i]);

@@ -32,6 +32,7 @@
 mod boxls;
 mod error;
 mod maps;
+mod measures;
 mod solve;
 mod types;
 
@@ -40,6 +41,10 @@ pub use maps::{
     PseudoinverseMetric, cartesian_compliance, cartesian_stiffness,
     cartesian_stiffness_pseudoinverse, jacobian_transpose_derivative_times, joint_stiffness,
     joint_stiffness_displaced, joint_stiffness_under_load,
+};
+pub use measures::{
+    AXIS_SEPARATION, AxisDefinition, AxisError, ErrorVector, axis_error, error_vector,
+    relative_eigenvalue_error,
 };
 pub use solve::{
     BoundState, MethodUsed, SolveMethod, SolveOptions, StiffnessSolution, StiffnessSolver,

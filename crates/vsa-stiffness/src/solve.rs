@@ -16,10 +16,11 @@
 //! All buffers live in a [`StiffnessSolver`]; after the first call with a given (m, n) the warm re-solve
 //! [`StiffnessSolver::solve_warm_into`] allocates nothing.
 
-use nalgebra::{DMatrix, Matrix6, Vector6};
+use nalgebra::{DMatrix, Matrix3, Matrix6, Vector6};
 
 use crate::boxls::{self, BoxLsWorkspace};
 use crate::error::{Result, StiffnessError, check_finite, shape};
+use crate::measures::ErrorVector;
 use crate::types::{CartesianStiffness, JointStiffnessBounds, WeightMatrix};
 
 /// Which algorithm [`StiffnessSolver::solve`] runs.
@@ -134,6 +135,8 @@ pub struct StiffnessSolution {
     pub stop: StopReason,
     /// Projected gradient in log-stiffness relative to `||K_CD||_G^2` at the solution.
     pub kkt_residual: f64,
+    /// The error vector of eq. (11) of the obtained against the desired stiffness (m = 6 only).
+    pub errors: Option<ErrorVector>,
 }
 
 impl StiffnessSolution {
@@ -149,6 +152,7 @@ impl StiffnessSolution {
             starts: 0,
             stop: StopReason::MaxIterations,
             kkt_residual: f64::INFINITY,
+            errors: None,
         }
     }
 }
@@ -343,6 +347,8 @@ pub struct StiffnessSolver {
     xfix: Vec<bool>,
     boxls: BoxLsWorkspace,
     evaluations: usize,
+    /// Desired K_T and K_R blocks (m = 6).
+    target_blocks: Option<(Matrix3<f64>, Matrix3<f64>)>,
     /// Reference stiffness: the largest entry of diag(J^T K_CD J) (at least the largest k_min).
     kref: f64,
 }
@@ -401,6 +407,7 @@ impl StiffnessSolver {
             boxls: BoxLsWorkspace::new(0),
             evaluations: 0,
             kref: 1.0,
+            target_blocks: None,
         }
     }
 
@@ -489,6 +496,7 @@ impl StiffnessSolver {
             self.lo[i] = self.kmin[i].ln();
             self.hi[i] = self.kmax[i].ln();
         }
+        self.target_blocks = target.blocks().map(|b| (b.k_t, b.k_r));
         self.kref = self.kmin.iter().cloned().fold(0.0, f64::max);
         for i in 0..n {
             let col = j.column(i);
@@ -889,6 +897,10 @@ impl StiffnessSolver {
         let u = std::mem::take(&mut self.u);
         out.kkt_residual = self.kkt(&u);
         self.u = u;
+        out.errors = self.target_blocks.map(|(d_t, d_r)| {
+            let blk = |r: usize, c: usize| Matrix3::from_fn(|i, j| self.kmat[(r + i, c + j)]);
+            crate::measures::from_blocks(&d_t, &d_r, &blk(0, 0), &blk(3, 3), &blk(0, 3), &blk(3, 0))
+        });
         Ok(())
     }
 

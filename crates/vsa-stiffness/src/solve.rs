@@ -85,8 +85,8 @@ pub enum BoundState {
 pub struct SolveOptions {
     /// Algorithm (default [`SolveMethod::Auto`]).
     pub method: SolveMethod,
-    /// Number of starts of the global mode (default 10: the compliance fit, up to 3 subset solves, the rest
-    /// log-uniform random).
+    /// Number of starts of the global mode; 0 (the default) means automatic, `8 + 2 (n - m)` (10 for a 7-DoF
+    /// arm, 16 for 10 DoF): the compliance fit, up to 3 exact subset solves, the rest log-uniform random.
     pub starts: usize,
     /// Seed of the random starts (default 0). The result is a deterministic function of the inputs and seed.
     pub seed: u64,
@@ -103,7 +103,7 @@ impl Default for SolveOptions {
     fn default() -> Self {
         SolveOptions {
             method: SolveMethod::Auto,
-            starts: 10,
+            starts: 0,
             seed: 0,
             max_iterations: 200,
             start_iterations: 30,
@@ -981,7 +981,11 @@ impl StiffnessSolver {
         out: &mut StiffnessSolution,
     ) -> Result<()> {
         let (m, n) = (self.m, self.n);
-        let starts = options.starts.max(1);
+        let starts = if options.starts == 0 {
+            8 + 2 * (n - m)
+        } else {
+            options.starts
+        };
         let mut rng = options.seed ^ 0x5EED_0F57_1FF0_0000;
         let mut best_f = f64::INFINITY;
         let mut total_its = 0;

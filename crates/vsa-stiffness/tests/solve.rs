@@ -199,7 +199,7 @@ fn method_choice_is_reported() {
         .unwrap();
     assert_eq!(fit.method, MethodUsed::ComplianceFit);
     assert_eq!(local.method, MethodUsed::Local);
-    assert_eq!((global.method, global.starts), (MethodUsed::Global, 10));
+    assert_eq!((global.method, global.starts), (MethodUsed::Global, 10)); // automatic: 8 + 2 (n - m)
     assert!(local.objective <= fit.objective * (1.0 + 1e-12));
     assert!(global.objective <= local.objective * (1.0 + 1e-9));
     assert!(

@@ -19,6 +19,9 @@ pub(crate) struct BoxLsWorkspace {
     res: Vec<f64>,
     /// QR work space (p x n).
     qr: Vec<f64>,
+    colscale: Vec<f64>,
+    /// Variables held because the free set was rank deficient.
+    stuck: Vec<bool>,
     idx: Vec<usize>,
 }
 
@@ -31,6 +34,8 @@ impl BoxLsWorkspace {
             rhs: vec![0.0; 21.max(n)],
             res: vec![0.0; 21],
             qr: vec![0.0; 21 * n],
+            colscale: vec![0.0; n],
+            stuck: vec![false; n],
             idx: vec![0; n],
         }
     }
@@ -90,7 +95,7 @@ pub(crate) fn cholesky_solve(
 
 /// Least squares `min |A_F y - rhs|` over the columns `idx[..k]` of the row-major `p x n` matrix `a`, by
 /// Householder QR (no normal equations: the conditioning is that of `A_F`, not its square). `work` holds
-/// `p * k` entries, `y` receives `k`. Returns false if `A_F` is numerically rank deficient.
+/// `p * k` entries, `colscale` `k`, `y` receives `k`. Returns false if `A_F` is numerically rank deficient.
 #[allow(clippy::too_many_arguments)]
 fn qr_lstsq(
     a: &[f64],
@@ -100,13 +105,21 @@ fn qr_lstsq(
     k: usize,
     rhs: &mut [f64],
     work: &mut [f64],
+    colscale: &mut [f64],
     y: &mut [f64],
 ) -> bool {
-    // Column-major copy of A_F.
+    // Column-major copy of A_F, each column scaled to unit norm (undone after the solve): the rank test
+    // then judges directions, not units.
     for (c, &i) in idx[..k].iter().enumerate() {
+        let mut nrm = 0.0;
         for r in 0..p {
-            work[c * p + r] = a[r * n + i];
+            nrm += a[r * n + i] * a[r * n + i];
         }
+        let inv = if nrm > 0.0 { 1.0 / nrm.sqrt() } else { 0.0 };
+        for r in 0..p {
+            work[c * p + r] = a[r * n + i] * inv;
+        }
+        colscale[c] = inv;
     }
     let mut rmax: f64 = 0.0;
     for c in 0..k {
@@ -165,7 +178,9 @@ fn qr_lstsq(
         }
         rhs[c] = s / y[c];
     }
-    y[..k].copy_from_slice(&rhs[..k]);
+    for c in 0..k {
+        y[c] = rhs[c] * colscale[c];
+    }
     true
 }
 
@@ -196,6 +211,7 @@ pub(crate) fn solve(
     }
     for i in 0..n {
         ws.free[i] = !fixed[i] && x[i] > lo[i] && x[i] < hi[i];
+        ws.stuck[i] = false;
     }
     let mut iterations = 0;
     let max_iter = 6 * n + 10;
@@ -220,10 +236,22 @@ pub(crate) fn solve(
                 }
                 ws.rhs[r] = s;
             }
-            if !qr_lstsq(a, p, n, &ws.idx, k, &mut ws.rhs, &mut ws.qr, &mut ws.sub) {
-                // Rank-deficient free set: hold the last freed variable and retry.
+            if !qr_lstsq(
+                a,
+                p,
+                n,
+                &ws.idx,
+                k,
+                &mut ws.rhs,
+                &mut ws.qr,
+                &mut ws.colscale,
+                &mut ws.sub,
+            ) {
+                // Rank-deficient free set (more free variables than independent equations): hold the last
+                // freed variable where it is and never release it again in this solve.
                 let i = ws.idx[k - 1];
                 ws.free[i] = false;
+                ws.stuck[i] = true;
                 continue;
             }
             let mut alpha: f64 = 1.0;
@@ -270,7 +298,7 @@ pub(crate) fn solve(
         let mut worst = 0.0;
         let mut release = None;
         for i in 0..n {
-            if ws.free[i] || fixed[i] {
+            if ws.free[i] || fixed[i] || ws.stuck[i] {
                 continue;
             }
             let (mut gr, mut cn) = (0.0, 0.0);
@@ -298,4 +326,124 @@ pub(crate) fn solve(
         }
     }
     iterations
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Brute force: every assignment of (lower, upper, free) to the variables; keep the best feasible one.
+    fn brute(a: &[f64], p: usize, n: usize, t: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
+        let mut best = f64::INFINITY;
+        let total = 3usize.pow(n as u32);
+        for code in 0..total {
+            let mut c = code;
+            let mut x = vec![0.0; n];
+            let mut free = Vec::new();
+            for i in 0..n {
+                match c % 3 {
+                    0 => x[i] = lo[i],
+                    1 => x[i] = hi[i],
+                    _ => free.push(i),
+                }
+                c /= 3;
+            }
+            if !free.is_empty() {
+                let af = nalgebra::DMatrix::from_fn(p, free.len(), |r, k| a[r * n + free[k]]);
+                let rhs = nalgebra::DVector::from_fn(p, |r, _| {
+                    t[r] - (0..n)
+                        .filter(|i| !free.contains(i))
+                        .map(|i| a[r * n + i] * x[i])
+                        .sum::<f64>()
+                });
+                let Ok(sol) = af.clone().svd(true, true).solve(&rhs, 1e-14) else {
+                    continue;
+                };
+                for (k, &i) in free.iter().enumerate() {
+                    x[i] = sol[k];
+                }
+                if free
+                    .iter()
+                    .any(|&i| x[i] < lo[i] - 1e-12 || x[i] > hi[i] + 1e-12)
+                {
+                    continue;
+                }
+            }
+            let f: f64 = (0..p)
+                .map(|r| ((0..n).map(|i| a[r * n + i] * x[i]).sum::<f64>() - t[r]).powi(2))
+                .sum();
+            best = best.min(f);
+        }
+        best
+    }
+
+    #[test]
+    fn active_set_matches_brute_force() {
+        let mut state = 12345u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..300 {
+            let (n, p) = (2 + case % 4, 6 + case % 5);
+            let scale: Vec<f64> = (0..n).map(|_| 10f64.powf(4.0 * rnd() - 2.0)).collect();
+            let a: Vec<f64> = (0..p * n).map(|k| (rnd() - 0.5) * scale[k % n]).collect();
+            let t: Vec<f64> = (0..p).map(|_| rnd() - 0.5).collect();
+            let lo: Vec<f64> = (0..n).map(|i| (rnd() - 0.8) / scale[i]).collect();
+            let hi: Vec<f64> = (0..n).map(|i| lo[i] + rnd() / scale[i]).collect();
+            let mut ws = BoxLsWorkspace::new(n);
+            let mut x: Vec<f64> = (0..n).map(|i| 0.5 * (lo[i] + hi[i])).collect();
+            solve(&mut ws, &a, p, &t, &lo, &hi, &vec![false; n], &mut x);
+            let f: f64 = (0..p)
+                .map(|r| ((0..n).map(|i| a[r * n + i] * x[i]).sum::<f64>() - t[r]).powi(2))
+                .sum();
+            let b = brute(&a, p, n, &t, &lo, &hi);
+            assert!(
+                f <= b * (1.0 + 1e-9) + 1e-14,
+                "case {case}: active set {f} vs brute force {b}"
+            );
+            assert!((0..n).all(|i| x[i] >= lo[i] && x[i] <= hi[i]));
+        }
+    }
+}
+
+#[cfg(test)]
+mod exact_tests {
+    use super::*;
+
+    #[test]
+    fn interior_exact_solution_is_recovered() {
+        let mut state = 777u64;
+        let mut rnd = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for case in 0..50 {
+            let (n, p) = (6 + case % 5, 21);
+            let a: Vec<f64> = (0..p * n).map(|_| rnd() - 0.5).collect();
+            let xs: Vec<f64> = (0..n).map(|_| 0.2 + 0.6 * rnd()).collect();
+            let t: Vec<f64> = (0..p)
+                .map(|r| (0..n).map(|i| a[r * n + i] * xs[i]).sum())
+                .collect();
+            let mut ws = BoxLsWorkspace::new(n);
+            let mut x = vec![0.5; n];
+            solve(
+                &mut ws,
+                &a,
+                p,
+                &t,
+                &vec![0.0; n],
+                &vec![1.0; n],
+                &vec![false; n],
+                &mut x,
+            );
+            for i in 0..n {
+                assert!((x[i] - xs[i]).abs() < 1e-10, "case {case}: {x:?} vs {xs:?}");
+            }
+        }
+    }
 }

@@ -92,11 +92,19 @@ pub struct SolveOptions {
     pub seed: u64,
     /// Iteration cap of the final (polishing) stiffness-space solve (default 200).
     pub max_iterations: usize,
-    /// Iteration cap of each global start before the best is polished (default 30).
+    /// Iterations every global start gets before the most promising half is continued (default 15).
+    pub probe_iterations: usize,
+    /// Iteration cap of each continued global start before the best is polished (default 30).
     pub start_iterations: usize,
     /// Stop when the projected gradient in log-stiffness, relative to `||K_CD||_G^2`, is below this
     /// (default 1e-12).
     pub kkt_tolerance: f64,
+    /// Compute the error vector of eq. (11) for the solution (default true; two 3 x 3 eigen-decompositions,
+    /// about 3 us; hot loops that only need the objective turn it off).
+    pub error_vector: bool,
+    /// Use the full Hessian (Gauss-Newton plus the second-order term) when it is positive definite on the
+    /// free joints, else Gauss-Newton (default true). With false, pure Gauss-Newton.
+    pub newton: bool,
 }
 
 impl Default for SolveOptions {
@@ -106,8 +114,11 @@ impl Default for SolveOptions {
             starts: 0,
             seed: 0,
             max_iterations: 200,
+            probe_iterations: 15,
             start_iterations: 30,
             kkt_tolerance: 1e-12,
+            error_vector: true,
+            newton: true,
         }
     }
 }
@@ -281,6 +292,74 @@ fn check_inputs(
     Ok(())
 }
 
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    // Four independent accumulators let the compiler pipeline the multiply-adds.
+    let mut acc = [0.0f64; 4];
+    let chunks = a.len() / 4;
+    for c in 0..chunks {
+        for l in 0..4 {
+            acc[l] += a[4 * c + l] * b[4 * c + l];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for i in 4 * chunks..a.len().min(b.len()) {
+        s += a[i] * b[i];
+    }
+    s
+}
+
+/// Inverse of a symmetric positive definite 6 x 6 matrix through its Cholesky factor, written out for the
+/// fixed size (the generic routine is about a third slower). `None` if a pivot is not positive.
+#[inline]
+fn spd_inverse6(a: &Matrix6<f64>) -> Option<Matrix6<f64>> {
+    let mut l = [[0.0f64; 6]; 6];
+    for j in 0..6 {
+        let mut d = a[(j, j)];
+        for k in 0..j {
+            d -= l[j][k] * l[j][k];
+        }
+        if d.is_nan() || d <= 0.0 {
+            return None;
+        }
+        let djj = d.sqrt();
+        l[j][j] = djj;
+        let inv = 1.0 / djj;
+        for i in j + 1..6 {
+            let mut s = a[(i, j)];
+            for k in 0..j {
+                s -= l[i][k] * l[j][k];
+            }
+            l[i][j] = s * inv;
+        }
+    }
+    // W = L^-1 (lower triangular).
+    let mut w = [[0.0f64; 6]; 6];
+    for i in 0..6 {
+        w[i][i] = 1.0 / l[i][i];
+        for j in 0..i {
+            let mut s = 0.0;
+            for k in j..i {
+                s -= l[i][k] * w[k][j];
+            }
+            w[i][j] = s * w[i][i];
+        }
+    }
+    // A^-1 = W^T W.
+    let mut out = Matrix6::zeros();
+    for i in 0..6 {
+        for j in 0..=i {
+            let mut s = 0.0;
+            for k in i..6 {
+                s += w[k][i] * w[k][j];
+            }
+            out[(i, j)] = s;
+            out[(j, i)] = s;
+        }
+    }
+    Some(out)
+}
+
 /// splitmix64: a tiny deterministic generator for the random starts.
 fn splitmix(state: &mut u64) -> f64 {
     *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -333,6 +412,9 @@ pub struct StiffnessSolver {
     g: Vec<f64>,
     h: Vec<f64>,
     hred: Vec<f64>,
+    /// Second-order part of the Hessian (n x n).
+    h2: Vec<f64>,
+    rv: Vec<Vector6<f64>>,
     lfac: Vec<f64>,
     gred: Vec<f64>,
     d: Vec<f64>,
@@ -347,6 +429,10 @@ pub struct StiffnessSolver {
     xfix: Vec<bool>,
     boxls: BoxLsWorkspace,
     evaluations: usize,
+    /// Whether `finish` computes the error vector.
+    want_errors: bool,
+    /// Whether local solves try the full Newton step.
+    use_newton: bool,
     /// Desired K_T and K_R blocks (m = 6).
     target_blocks: Option<(Matrix3<f64>, Matrix3<f64>)>,
     /// Reference stiffness: the largest entry of diag(J^T K_CD J) (at least the largest k_min).
@@ -393,6 +479,8 @@ impl StiffnessSolver {
             g: Vec::new(),
             h: Vec::new(),
             hred: Vec::new(),
+            h2: Vec::new(),
+            rv: Vec::new(),
             lfac: Vec::new(),
             gred: Vec::new(),
             d: Vec::new(),
@@ -408,6 +496,8 @@ impl StiffnessSolver {
             evaluations: 0,
             kref: 1.0,
             target_blocks: None,
+            want_errors: true,
+            use_newton: true,
         }
     }
 
@@ -446,6 +536,8 @@ impl StiffnessSolver {
         self.jr = vec![0.0; p * n];
         self.h = vec![0.0; n * n];
         self.hred = vec![0.0; n * n];
+        self.h2 = vec![0.0; n * n];
+        self.rv = vec![Vector6::zeros(); n];
         self.lfac = vec![0.0; n * n];
         self.free = vec![false; n];
         self.xfix = vec![false; n];
@@ -546,9 +638,9 @@ impl StiffnessSolver {
                 cmat[(b, a)] = cmat[(a, b)];
             }
         }
-        match cmat.cholesky() {
-            Some(ch) => {
-                self.kmat = ch.inverse();
+        match spd_inverse6(&cmat) {
+            Some(k) => {
+                self.kmat = k;
                 true
             }
             None => false,
@@ -570,24 +662,50 @@ impl StiffnessSolver {
     /// `g = Jr^T r` and Gauss-Newton matrix `H = Jr^T Jr`.
     fn derivatives(&mut self) {
         let (n, p) = (self.n, self.pairs.len());
+        // Residual Jacobian stored per joint (column-major, `jr[i * p + q]`), so that the Gauss-Newton
+        // products below are contiguous dot products.
         for i in 0..n {
-            self.v[i] = self.kmat * self.cols[i];
+            let v = self.kmat * self.cols[i];
+            self.v[i] = v;
             let ci = self.c[i];
-            for (q, &(a, b)) in self.pairs.iter().enumerate() {
-                self.jr[q * n + i] = self.sw[q] * ci * self.v[i][a] * self.v[i][b];
+            let col = &mut self.jr[i * p..(i + 1) * p];
+            for ((out, &(a, b)), &sw) in col.iter_mut().zip(&self.pairs).zip(&self.sw) {
+                *out = sw * ci * v[a] * v[b];
+            }
+        }
+        // Second-order part of the Hessian, M_ij = <R, d2K/du_i du_j> with R the weighted residual matrix:
+        // d2K/du_i du_j = -delta_ij c_i v_i v_i^T + c_i c_j s_ij (v_i v_j^T + v_j v_i^T), s_ij = J_i^T K J_j,
+        // so M_ij = 2 c_i c_j s_ij (v_i^T R v_j) - delta_ij c_i (v_i^T R v_i).
+        let mut rm = Matrix6::<f64>::zeros();
+        for (q, &(a, b)) in self.pairs.iter().enumerate() {
+            let x = self.sw[q] * self.r[q];
+            if a == b {
+                rm[(a, a)] = x;
+            } else {
+                rm[(a, b)] = 0.5 * x;
+                rm[(b, a)] = 0.5 * x;
             }
         }
         for i in 0..n {
-            let mut s = 0.0;
-            for q in 0..p {
-                s += self.jr[q * n + i] * self.r[q];
-            }
-            self.g[i] = s;
-            for k in 0..=i {
-                let mut s = 0.0;
-                for q in 0..p {
-                    s += self.jr[q * n + i] * self.jr[q * n + k];
+            self.rv[i] = rm * self.v[i];
+        }
+        for i in 0..n {
+            for j in 0..=i {
+                let sij = self.cols[i].dot(&self.v[j]);
+                let pij = self.v[i].dot(&self.rv[j]);
+                let mut mij = 2.0 * self.c[i] * self.c[j] * sij * pij;
+                if i == j {
+                    mij -= self.c[i] * pij;
                 }
+                self.h2[i * n + j] = mij;
+                self.h2[j * n + i] = mij;
+            }
+        }
+        for i in 0..n {
+            let ji = &self.jr[i * p..(i + 1) * p];
+            self.g[i] = dot(ji, &self.r[..p]);
+            for k in 0..=i {
+                let s = dot(ji, &self.jr[k * p..(k + 1) * p]);
                 self.h[i * n + k] = s;
                 self.h[k * n + i] = s;
             }
@@ -680,26 +798,35 @@ impl StiffnessSolver {
                 stop = StopReason::Converged;
                 break;
             }
-            for a in 0..k {
-                let i = self.idx[a];
-                self.gred[a] = -self.g[i];
-                for b in 0..k {
-                    let j = self.idx[b];
-                    let mut hij = self.h[i * n + j];
-                    if a == b {
-                        hij += lambda * (hij + 1e-12 * self.tnorm2.max(f64::MIN_POSITIVE));
-                    }
-                    self.hred[a * k + b] = hij;
+            // Newton step with the full Hessian when it is positive definite on the free set (near a minimum:
+            // quadratic convergence even with a non-zero residual), otherwise the Gauss-Newton step.
+            let mut ok = false;
+            for newton in [self.use_newton, false] {
+                if ok || (newton && !self.use_newton) {
+                    continue;
                 }
+                for a in 0..k {
+                    let i = self.idx[a];
+                    self.gred[a] = -self.g[i];
+                    for b in 0..k {
+                        let j = self.idx[b];
+                        let gn = self.h[i * n + j];
+                        let mut hij = if newton { gn + self.h2[i * n + j] } else { gn };
+                        if a == b {
+                            hij += lambda * (gn + 1e-12 * self.tnorm2.max(f64::MIN_POSITIVE));
+                        }
+                        self.hred[a * k + b] = hij;
+                    }
+                }
+                ok = boxls::cholesky_solve(
+                    &self.hred,
+                    k,
+                    k,
+                    &self.gred,
+                    &mut self.lfac[..k * k],
+                    &mut self.d,
+                );
             }
-            let ok = boxls::cholesky_solve(
-                &self.hred,
-                k,
-                k,
-                &self.gred,
-                &mut self.lfac[..k * k],
-                &mut self.d,
-            );
             if !ok {
                 lambda *= 10.0;
                 if lambda > 1e12 {
@@ -771,9 +898,14 @@ impl StiffnessSolver {
         }
     }
 
-    /// Bounded linear fit; `compliance = true` fits `C = sum c_i J_i J_i^T` to `K_CD^-1` in compliance space
-    /// (bounds `1/k_max <= c <= 1/k_min`), otherwise (n = m) fits `K = sum k_i w_i w_i^T` exactly. The result
-    /// goes into `self.u` as log-stiffness. Returns the active-set iterations.
+    /// Bounded linear fit, the result into `self.u` as log-stiffness; returns the active-set iterations.
+    ///
+    /// - `compliance = true`: the compliance-space fit. `C(c) = sum c_i J_i J_i^T` is linear in `c`; to first
+    ///   order `K(c) - K_CD = -K_CD (C(c) - C_CD) K_CD`, so we fit
+    ///   `K_CD C(c) K_CD = sum c_i (K_CD J_i)(K_CD J_i)^T` to `K_CD` in the same weighted norm
+    ///   (bounds `1/k_max <= c <= 1/k_min`). `basis` must be `K_CD J`. (A plain fit of `C(c)` to `K_CD^-1`
+    ///   weights the compliant directions far too much.)
+    /// - `compliance = false` (n = m): `K = sum k_i w_i w_i^T` exactly, `basis` = `J^-T`.
     fn linear_fit(
         &mut self,
         compliance: bool,
@@ -781,11 +913,7 @@ impl StiffnessSolver {
         basis: &DMatrix<f64>,
     ) -> usize {
         let (n, p) = (self.n, self.pairs.len());
-        let tgt = if compliance {
-            target.compliance()
-        } else {
-            target.matrix().clone()
-        };
+        let tgt = target.matrix();
         for (q, &(a, b)) in self.pairs.iter().enumerate() {
             self.rhs[q] = self.sw[q] * tgt[(a, b)];
             for i in 0..n {
@@ -897,10 +1025,20 @@ impl StiffnessSolver {
         let u = std::mem::take(&mut self.u);
         out.kkt_residual = self.kkt(&u);
         self.u = u;
-        out.errors = self.target_blocks.map(|(d_t, d_r)| {
-            let blk = |r: usize, c: usize| Matrix3::from_fn(|i, j| self.kmat[(r + i, c + j)]);
-            crate::measures::from_blocks(&d_t, &d_r, &blk(0, 0), &blk(3, 3), &blk(0, 3), &blk(3, 0))
-        });
+        out.errors = self
+            .target_blocks
+            .filter(|_| self.want_errors)
+            .map(|(d_t, d_r)| {
+                let blk = |r: usize, c: usize| Matrix3::from_fn(|i, j| self.kmat[(r + i, c + j)]);
+                crate::measures::from_blocks(
+                    &d_t,
+                    &d_r,
+                    &blk(0, 0),
+                    &blk(3, 3),
+                    &blk(0, 3),
+                    &blk(3, 0),
+                )
+            });
         Ok(())
     }
 
@@ -930,6 +1068,8 @@ impl StiffnessSolver {
         out: &mut StiffnessSolution,
     ) -> Result<()> {
         self.prepare(j, target, weights, bounds)?;
+        self.want_errors = options.error_vector;
+        self.use_newton = options.newton;
         self.evaluations = 0;
         let (m, n) = (self.m, self.n);
         let method = match options.method {
@@ -955,11 +1095,11 @@ impl StiffnessSolver {
                 self.finish(MethodUsed::ExactLinear, its, 1, StopReason::Exact, out)
             }
             SolveMethod::ComplianceFit => {
-                let its = self.linear_fit(true, target, j);
+                let its = self.linear_fit(true, target, &(target.matrix() * j));
                 self.finish(MethodUsed::ComplianceFit, its, 1, StopReason::Exact, out)
             }
             SolveMethod::Local => {
-                let its0 = self.linear_fit(true, target, j);
+                let its0 = self.linear_fit(true, target, &(target.matrix() * j));
                 let mut u = std::mem::take(&mut self.u);
                 let ok = self.scale_start(&mut u);
                 self.u = u;
@@ -1025,13 +1165,14 @@ impl StiffnessSolver {
                 );
             }
         }
+        let mut probes: Vec<(f64, bool, Vec<f64>)> = Vec::with_capacity(starts);
         let mut next_candidate = 0;
         let mut subsets_used = 0;
         for s in 0..starts {
             used += 1;
             let mut started = false;
             if s == 0 {
-                let its = self.linear_fit(true, target, j);
+                let its = self.linear_fit(true, target, &(target.matrix() * j));
                 total_its += its;
                 started = true;
             }
@@ -1084,10 +1225,27 @@ impl StiffnessSolver {
             if !ok {
                 continue;
             }
-            let run = self.local(options.start_iterations, options.kkt_tolerance)?;
+            // Phase 1: a few iterations from every start.
+            let run = self.local(options.probe_iterations, options.kkt_tolerance)?;
             total_its += run.iterations;
-            if run.f < best_f {
-                best_f = run.f;
+            probes.push((run.f, run.stop == StopReason::Converged, self.u.clone()));
+        }
+        // Phase 2 (successive halving): continue the most promising half (at least 2) to the iteration cap
+        // of a start; the best of those is polished to full convergence.
+        probes.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let keep = probes.len().div_ceil(2).max(2).min(probes.len());
+        for (f0, converged, u0) in probes.iter().take(keep) {
+            let f = if *converged {
+                self.u.copy_from_slice(u0);
+                *f0
+            } else {
+                self.u.copy_from_slice(u0);
+                let run = self.local(options.start_iterations, options.kkt_tolerance)?;
+                total_its += run.iterations;
+                run.f
+            };
+            if f < best_f {
+                best_f = f;
                 self.best.copy_from_slice(&self.u);
             }
         }
@@ -1122,6 +1280,8 @@ impl StiffnessSolver {
             });
         }
         self.evaluations = 0;
+        self.want_errors = options.error_vector;
+        self.use_newton = options.newton;
         for (i, &k) in k0.iter().enumerate() {
             if self.rigid[i] {
                 self.u[i] = f64::INFINITY;

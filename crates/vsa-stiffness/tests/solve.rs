@@ -106,7 +106,7 @@ proptest! {
         let sol = StiffnessSolver::new().solve(&j, &target, &g, &bounds, &SolveOptions::default()).unwrap();
         prop_assert_eq!(sol.method, MethodUsed::Global);
         let rel = sol.objective / g.norm(target.matrix()).unwrap();
-        prop_assert!(rel < 1e-7, "relative objective {rel:e}, k = {:?}, k* = {:?}", sol.k, &k_star[..n]);
+        prop_assert!(rel < 1e-7, "relative objective {rel:e}, stop {:?} after {} iterations, kkt {:e}, k = {:?}, k* = {:?}", sol.stop, sol.iterations, sol.kkt_residual, sol.k, &k_star[..n]);
     }
 
     #[test]

@@ -89,7 +89,10 @@ fn stiffness(c: &mut Criterion) {
                 })
             },
         );
-        let global = SolveOptions::default();
+        let global = SolveOptions {
+            error_vector: false,
+            ..SolveOptions::default()
+        };
         c.bench_function(&format!("stiffness/{name}_global"), |b| {
             b.iter(|| {
                 solver

@@ -210,27 +210,30 @@ pub fn unconstrained_linear(
 
 fn inverse_transpose(j: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let m = j.nrows();
-    let sv = j.clone().svd(false, false).singular_values;
-    let smax = sv.max();
-    if sv.min() <= (m as f64) * f64::EPSILON * smax * 16.0 {
-        let mut s: Vec<f64> = sv.iter().copied().collect();
-        s.sort_by(|a, b| b.total_cmp(a));
-        return Err(StiffnessError::RankDeficient {
-            rank: sv
-                .iter()
-                .filter(|&&x| x > (m as f64) * f64::EPSILON * smax * 16.0)
-                .count(),
-            m,
-            singular_values: s,
-        });
+    // Full-pivoting LU is rank revealing: a tiny last pivot relative to the first flags a singular J. The SVD
+    // is computed only to report the singular values in the error.
+    let lu = j.clone().full_piv_lu();
+    let u = lu.u();
+    let (mut pmax, mut pmin) = (0.0f64, f64::INFINITY);
+    for i in 0..m {
+        pmax = pmax.max(u[(i, i)].abs());
+        pmin = pmin.min(u[(i, i)].abs());
     }
-    match j.clone().try_inverse() {
+    let singular = pmin.is_nan() || pmin <= 1e-12 * pmax;
+    let inv = if singular { None } else { lu.try_inverse() };
+    match inv {
         Some(inv) => Ok(inv.transpose()),
-        None => Err(StiffnessError::RankDeficient {
-            rank: m - 1,
-            m,
-            singular_values: sv.iter().copied().collect(),
-        }),
+        None => {
+            let sv = j.clone().svd(false, false).singular_values;
+            let smax = sv.max();
+            let mut s: Vec<f64> = sv.iter().copied().collect();
+            s.sort_by(|a, b| b.total_cmp(a));
+            Err(StiffnessError::RankDeficient {
+                rank: sv.iter().filter(|&&x| x > 1e-12 * smax).count(),
+                m,
+                singular_values: s,
+            })
+        }
     }
 }
 
@@ -290,6 +293,33 @@ fn check_inputs(
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn spd_inverse6_matches_nalgebra() {
+        let mut state = 3u64;
+        for _ in 0..100 {
+            let a = Matrix6::from_fn(|_, _| splitmix(&mut state) - 0.5);
+            let spd = a * a.transpose() + Matrix6::identity() * 1e-3;
+            let mine = spd_inverse6(&spd).unwrap();
+            let theirs = spd.try_inverse().unwrap();
+            assert!(
+                (mine - theirs).amax() <= 1e-9 * theirs.amax(),
+                "{}",
+                (mine - theirs).amax()
+            );
+            assert!((mine * spd - Matrix6::identity()).amax() < 1e-8);
+        }
+        let mut bad = Matrix6::identity();
+        bad[(3, 3)] = -1.0;
+        assert!(spd_inverse6(&bad).is_none());
+        bad[(3, 3)] = f64::NAN;
+        assert!(spd_inverse6(&bad).is_none());
+    }
 }
 
 #[inline]
@@ -591,8 +621,14 @@ impl StiffnessSolver {
         self.target_blocks = target.blocks().map(|b| (b.k_t, b.k_r));
         self.kref = self.kmin.iter().cloned().fold(0.0, f64::max);
         for i in 0..n {
-            let col = j.column(i);
-            self.kref = self.kref.max((t * col).dot(&col));
+            // J_i^T K_CD J_i without a temporary.
+            let mut d = 0.0;
+            for a in 0..m {
+                for b in 0..m {
+                    d += j[(a, i)] * t[(a, b)] * j[(b, i)];
+                }
+            }
+            self.kref = self.kref.max(d);
         }
         let compliant = self.rigid.iter().filter(|r| !**r).count();
         if compliant < m {
@@ -690,6 +726,9 @@ impl StiffnessSolver {
             self.rv[i] = rm * self.v[i];
         }
         for i in 0..n {
+            if !self.use_newton {
+                break;
+            }
             for j in 0..=i {
                 let sij = self.cols[i].dot(&self.v[j]);
                 let pij = self.v[i].dot(&self.rv[j]);
@@ -709,6 +748,25 @@ impl StiffnessSolver {
                 self.h[i * n + k] = s;
                 self.h[k * n + i] = s;
             }
+        }
+    }
+
+    /// Only the gradient `g_i = c_i v_i^T R v_i` (R the weighted residual matrix), for reporting.
+    fn gradient_only(&mut self) {
+        let mut rm = Matrix6::<f64>::zeros();
+        for (q, &(a, b)) in self.pairs.iter().enumerate() {
+            let x = self.sw[q] * self.r[q];
+            if a == b {
+                rm[(a, a)] = x;
+            } else {
+                rm[(a, b)] = 0.5 * x;
+                rm[(b, a)] = 0.5 * x;
+            }
+        }
+        for i in 0..self.n {
+            let v = self.kmat * self.cols[i];
+            self.v[i] = v;
+            self.g[i] = self.c[i] * v.dot(&(rm * v));
         }
     }
 
@@ -861,11 +919,8 @@ impl StiffnessSolver {
                     break;
                 }
             } else {
-                // Restore K for the accepted point.
-                if !self.eval_k(&u) {
-                    break;
-                }
-                let _ = self.residuals();
+                // Rejected: g and H still belong to the accepted point; K, c and r are refreshed by the next
+                // accepted evaluation (and by `finish`), so nothing needs restoring.
                 lambda *= 4.0;
                 if lambda > 1e12 {
                     stop = StopReason::Stalled;
@@ -980,7 +1035,7 @@ impl StiffnessSolver {
             return Err(self.rank_error());
         }
         let f = self.residuals();
-        self.derivatives();
+        self.gradient_only();
         let (m, n) = (self.m, self.n);
         out.k.clear();
         out.bounds.clear();

@@ -1,0 +1,92 @@
+//! The warm re-solve (what the nullspace search calls thousands of times) allocates nothing after warm-up.
+#![allow(unsafe_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian};
+use vsa_stiffness::{
+    CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolver, WeightMatrix,
+};
+
+struct Counting;
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator and only counts calls.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn warm_resolve_does_not_allocate() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/robots/lwr4.urdf"
+    );
+    let chain = Chain::from_urdf_file(path, None, "lwr_flange").unwrap();
+    let mut data = chain.new_data();
+    let mut q = vec![0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2];
+    let target = CartesianStiffness::diagonal(&[1500.0, 1000.0, 800.0, 60.0, 40.0, 30.0]).unwrap();
+    let g = WeightMatrix::paper_eq17();
+    let bounds = JointStiffnessBounds::uniform(7, 10.0, 1e4).unwrap();
+    let mut solver = StiffnessSolver::new();
+    let mut jt = nalgebra::DMatrix::zeros(6, 7);
+    TaskSpace::SPATIAL.select_jacobian(
+        compute_jacobian(&chain, &mut data, &q, JacobianFrame::Tool).unwrap(),
+        &mut jt,
+    );
+    let mut sol = solver
+        .solve(&jt, &target, &g, &bounds, &SolveOptions::default())
+        .unwrap();
+    let opts = SolveOptions::default();
+    let mut k = sol.k.clone();
+    // Warm-up of the warm path itself.
+    solver
+        .solve_warm_into(&jt, &target, &g, &bounds, &k, &opts, &mut sol)
+        .unwrap();
+
+    let c0 = ALLOCATIONS.load(Ordering::SeqCst);
+    let probe = std::hint::black_box(vec![0u8; 8]);
+    assert!(
+        ALLOCATIONS.load(Ordering::SeqCst) > c0 && probe.len() == 8,
+        "the counter works"
+    );
+
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    for step in 0..50 {
+        q[2] += 0.01;
+        q[0] -= 0.005 * (step % 3) as f64;
+        TaskSpace::SPATIAL.select_jacobian(
+            compute_jacobian(&chain, &mut data, &q, JacobianFrame::Tool).unwrap(),
+            &mut jt,
+        );
+        solver
+            .solve_warm_into(&jt, &target, &g, &bounds, &k, &opts, &mut sol)
+            .unwrap();
+        k.copy_from_slice(&sol.k);
+    }
+    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    assert!(sol.objective.is_finite() && sol.errors.is_some());
+    assert_eq!(
+        after - before,
+        0,
+        "{} allocations in 50 warm re-solves",
+        after - before
+    );
+}

@@ -47,21 +47,26 @@ fn stiffness(c: &mut Criterion) {
     // n = 6: exact bounded linear solve.
     let ur5 = jacobian(&robot("ur5", "ur_tool"), &[0.3, -1.2, 1.4, -0.8, 1.2, 0.4]);
     let b6 = JointStiffnessBounds::uniform(6, 10.0, 1e4).unwrap();
-    c.bench_function("stiffness/n6_exact_bounded", |b| {
-        b.iter(|| {
-            solver
-                .solve_into(
-                    black_box(&ur5),
-                    &tgt,
-                    &g,
-                    &b6,
-                    &SolveOptions::default(),
-                    &mut out,
-                )
-                .unwrap();
-            out.objective
-        })
-    });
+    let lean = SolveOptions {
+        error_vector: false,
+        ..SolveOptions::default()
+    };
+    for (label, opts) in [
+        ("n6_exact_bounded", lean),
+        (
+            "n6_exact_bounded_with_error_vector",
+            SolveOptions::default(),
+        ),
+    ] {
+        c.bench_function(&format!("stiffness/{label}"), |b| {
+            b.iter(|| {
+                solver
+                    .solve_into(black_box(&ur5), &tgt, &g, &b6, &opts, &mut out)
+                    .unwrap();
+                out.objective
+            })
+        });
+    }
 
     let q7 = [0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2];
     let q10 = [0.2, -0.1, 0.4, 0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2];

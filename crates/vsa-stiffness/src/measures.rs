@@ -80,8 +80,10 @@ fn rotation_angle(r: &Matrix3<f64>) -> f64 {
 
 /// The principal-axis error between two symmetric 3 x 3 blocks (conventions in the module docs).
 pub fn axis_error(desired: &Matrix3<f64>, obtained: &Matrix3<f64>) -> AxisError {
-    let d = principal_axes(desired);
-    let o = principal_axes(obtained);
+    axis_error_of(&principal_axes(desired), &principal_axes(obtained))
+}
+
+fn axis_error_of(d: &crate::types::PrincipalAxes, o: &crate::types::PrincipalAxes) -> AxisError {
     let (d01, d12) = separated(&d.values);
     let (o01, o12) = separated(&o.values);
     let (s01, s12) = (d01 && o01, d12 && o12);
@@ -130,8 +132,13 @@ pub fn axis_error(desired: &Matrix3<f64>, obtained: &Matrix3<f64>) -> AxisError 
 
 /// Mean relative eigenvalue error `1/3 sum |l_i - l~_i| / ((l_i + l~_i) / 2)` with sorted pairing.
 pub fn relative_eigenvalue_error(desired: &Matrix3<f64>, obtained: &Matrix3<f64>) -> f64 {
-    let d = principal_axes(desired).values;
-    let o = principal_axes(obtained).values;
+    relative_of(
+        &principal_axes(desired).values,
+        &principal_axes(obtained).values,
+    )
+}
+
+fn relative_of(d: &[f64; 3], o: &[f64; 3]) -> f64 {
     (0..3)
         .map(|i| {
             let mean = 0.5 * (d[i] + o[i]);
@@ -182,11 +189,18 @@ pub(crate) fn from_blocks(
     o_rt: &Matrix3<f64>,
     o_tr: &Matrix3<f64>,
 ) -> ErrorVector {
+    // One eigen-decomposition per block.
+    let (pdt, pdr, pot, por) = (
+        principal_axes(d_t),
+        principal_axes(d_r),
+        principal_axes(o_t),
+        principal_axes(o_r),
+    );
     ErrorVector {
-        axis_t: axis_error(d_t, o_t),
-        axis_r: axis_error(d_r, o_r),
-        rel_t: relative_eigenvalue_error(d_t, o_t),
-        rel_r: relative_eigenvalue_error(d_r, o_r),
+        axis_t: axis_error_of(&pdt, &pot),
+        axis_r: axis_error_of(&pdr, &por),
+        rel_t: relative_of(&pdt.values, &pot.values),
+        rel_r: relative_of(&pdr.values, &por.values),
         coupling: o_rt.amax().max(o_tr.amax()),
     }
 }

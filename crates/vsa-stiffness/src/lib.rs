@@ -30,13 +30,17 @@
 //! ```
 
 mod boxls;
+mod dof;
 mod error;
+mod finger;
 mod maps;
 mod measures;
 mod solve;
 mod types;
 
+pub use dof::{LocalRank, StiffnessDofCount, local_stiffness_rank, stiffness_dof_count};
 pub use error::{Result, StiffnessError};
+pub use finger::{FingerStiffness, finger_jacobian, finger_stiffness, planar_principal};
 pub use maps::{
     PseudoinverseMetric, cartesian_compliance, cartesian_stiffness,
     cartesian_stiffness_pseudoinverse, jacobian_transpose_derivative_times, joint_stiffness,

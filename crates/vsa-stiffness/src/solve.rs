@@ -97,7 +97,7 @@ pub struct SolveOptions {
     /// Iteration cap of each continued global start before the best is polished (default 30).
     pub start_iterations: usize,
     /// Stop when the projected gradient in log-stiffness, relative to `||K_CD||_G^2`, is below this
-    /// (default 1e-12).
+    /// (default 1e-10).
     pub kkt_tolerance: f64,
     /// Compute the error vector of eq. (11) for the solution (default true; two 3 x 3 eigen-decompositions,
     /// about 3 us; hot loops that only need the objective turn it off).
@@ -116,7 +116,7 @@ impl Default for SolveOptions {
             max_iterations: 200,
             probe_iterations: 15,
             start_iterations: 30,
-            kkt_tolerance: 1e-12,
+            kkt_tolerance: 1e-10,
             error_vector: true,
             newton: true,
         }

@@ -5,7 +5,9 @@
 
 use nalgebra::DMatrix;
 use serde::Deserialize;
-use vsa_stiffness::{CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolver, WeightMatrix};
+use vsa_stiffness::{
+    CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolver, WeightMatrix,
+};
 
 #[derive(Deserialize)]
 struct Case {
@@ -30,8 +32,12 @@ fn matrix(rows: &[Vec<f64>]) -> DMatrix<f64> {
 
 #[test]
 fn optimum_matches_scipy() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/reference/stiffness_scipy.json");
-    let reference: Reference = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/reference/stiffness_scipy.json"
+    );
+    let reference: Reference =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
     let g = WeightMatrix::new(matrix(&reference.weights)).unwrap();
     let mut solver = StiffnessSolver::new();
     for (i, case) in reference.cases.iter().enumerate() {
@@ -39,16 +45,33 @@ fn optimum_matches_scipy() {
         let n = j.ncols();
         let target = CartesianStiffness::new(matrix(&case.target)).unwrap();
         let bounds = JointStiffnessBounds::uniform(n, reference.k_min, reference.k_max).unwrap();
-        let sol = solver.solve(&j, &target, &g, &bounds, &SolveOptions::default()).unwrap();
+        let sol = solver
+            .solve(&j, &target, &g, &bounds, &SolveOptions::default())
+            .unwrap();
         // Never worse than the independent optimum, and (unique optimum) the same stiffness.
         let rel = (sol.objective - case.objective) / case.objective;
-        assert!(rel < 1e-9, "case {i} ({}): ours {} vs scipy {}", case.robot, sol.objective, case.objective);
+        assert!(
+            rel < 1e-9,
+            "case {i} ({}): ours {} vs scipy {}",
+            case.robot,
+            sol.objective,
+            case.objective
+        );
         if rel > -1e-6 {
             for (a, b) in sol.k.iter().zip(&case.k) {
-                assert!((a - b).abs() <= 1e-5 * b, "case {i} ({}): k = {:?} vs scipy {:?}", case.robot, sol.k, case.k);
+                assert!(
+                    (a - b).abs() <= 1e-5 * b,
+                    "case {i} ({}): k = {:?} vs scipy {:?}",
+                    case.robot,
+                    sol.k,
+                    case.k
+                );
             }
         } else {
-            println!("case {i} ({}): ours {} better than scipy {}", case.robot, sol.objective, case.objective);
+            println!(
+                "case {i} ({}): ours {} better than scipy {}",
+                case.robot, sol.objective, case.objective
+            );
         }
     }
 }

@@ -295,6 +295,9 @@ fn check_inputs(
     Ok(())
 }
 
+/// Distance in log-stiffness (relative stiffness 1e-10) below which a step lands exactly on a bound.
+const SNAP: f64 = 1e-10;
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -898,7 +901,15 @@ impl StiffnessSolver {
             for a in 0..k {
                 let i = self.idx[a];
                 let step = self.d[a].clamp(-3.0, 3.0);
-                ut[i] = (u[i] + step).clamp(self.lo[i], self.hi[i]);
+                let mut v = (u[i] + step).clamp(self.lo[i], self.hi[i]);
+                // Snap onto a bound the step (nearly) reaches: many optima sit exactly on a bound, and a joint
+                // left a hair above it would count as free with a non-zero gradient.
+                if v - self.lo[i] < SNAP {
+                    v = self.lo[i];
+                } else if self.hi[i] - v < SNAP {
+                    v = self.hi[i];
+                }
+                ut[i] = v;
                 moved = moved.max((ut[i] - u[i]).abs());
             }
             if moved < 1e-15 {

@@ -116,6 +116,11 @@ proptest! {
         let chain = robot(chain, tip);
         let n = chain.dof();
         let j = tool_jacobian(&chain, &u[..n]);
+        // The central-difference reference loses about cond(J)^2 * eps / h of f: near a singularity
+        // (sigma_min / sigma_max < 1e-3) it is noise, so those postures are checked by
+        // `near_singular_posture_methods_agree` instead.
+        let sv = j.clone().svd(false, false).singular_values;
+        prop_assume!(sv.min() > 1e-3 * sv.max());
         // A target that is generally not realisable: diagonal, random scales.
         let vals: Vec<f64> = diag.iter().enumerate().map(|(i, x)| if i < 3 { 10f64.powf(*x) } else { 10f64.powf(*x - 2.0) }).collect();
         let target = CartesianStiffness::diagonal(&vals).unwrap();
@@ -215,4 +220,52 @@ fn method_choice_is_reported() {
         )
         .is_err()
     );
+}
+
+/// A near-singular UR5 posture (elbow stretched, sigma_min / sigma_max = 1.2e-4, found by the KKT property test):
+/// the exact bounded solve, the local and the global stiffness-space solves must agree.
+#[test]
+fn near_singular_posture_methods_agree() {
+    let chain = robot("ur5", "ur_tool");
+    let u = [
+        0.0,
+        0.8224482517197013,
+        0.5005041001893498,
+        0.43051423959363766,
+        0.0,
+        0.0,
+    ];
+    let j = tool_jacobian(&chain, &u);
+    let target = CartesianStiffness::diagonal(&[10.0, 10.0, 10.0, 0.1, 0.1, 0.1]).unwrap();
+    let g = WeightMatrix::paper_eq17();
+    let b = JointStiffnessBounds::uniform(6, 10.0, 2e4).unwrap();
+    let mut solver = StiffnessSolver::new();
+    let objectives: Vec<f64> = [
+        SolveMethod::ExactLinear,
+        SolveMethod::Local,
+        SolveMethod::Global,
+    ]
+    .iter()
+    .map(|&method| {
+        solver
+            .solve(
+                &j,
+                &target,
+                &g,
+                &b,
+                &SolveOptions {
+                    method,
+                    ..Default::default()
+                },
+            )
+            .unwrap()
+            .objective
+    })
+    .collect();
+    for o in &objectives {
+        assert!(
+            (o - objectives[0]).abs() <= 1e-9 * objectives[0],
+            "{objectives:?}"
+        );
+    }
 }

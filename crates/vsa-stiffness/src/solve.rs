@@ -295,6 +295,13 @@ fn check_inputs(
     Ok(())
 }
 
+/// Initial Levenberg-Marquardt damping (relative to the Gauss-Newton diagonal) of a solve from a start far from
+/// the optimum: more damping means fewer rejected steps (measured: n = 7 local solve 24 -> 19 us from 1e-3).
+const LAMBDA_COLD: f64 = 1e-1;
+/// Initial damping of a warm re-solve near the previous optimum, and of the global mode's starts (with 1e-1
+/// there the default global solve matched the best of 24 starts on 148/150 instead of 150/150 7-DoF tasks).
+const LAMBDA_WARM: f64 = 1e-3;
+
 /// Distance in log-stiffness (relative stiffness 1e-10) below which a step lands exactly on a bound.
 const SNAP: f64 = 1e-10;
 
@@ -820,7 +827,7 @@ impl StiffnessSolver {
     }
 
     /// Projected Levenberg-Marquardt in `u = ln k` with an active set, from the start in `self.u`.
-    fn local(&mut self, max_iterations: usize, kkt_tol: f64) -> Result<LocalRun> {
+    fn local(&mut self, max_iterations: usize, kkt_tol: f64, lambda0: f64) -> Result<LocalRun> {
         let n = self.n;
         let mut u = std::mem::take(&mut self.u);
         let mut ut = std::mem::take(&mut self.ut);
@@ -834,7 +841,7 @@ impl StiffnessSolver {
         }
         let mut f = self.residuals();
         self.derivatives();
-        let mut lambda = 1e-3;
+        let mut lambda = lambda0;
         let mut iterations = 0;
         let mut stop = StopReason::MaxIterations;
         while iterations < max_iterations {
@@ -1172,7 +1179,7 @@ impl StiffnessSolver {
                 if !ok {
                     return Err(self.rank_error());
                 }
-                let run = self.local(options.max_iterations, tol)?;
+                let run = self.local(options.max_iterations, tol, LAMBDA_COLD)?;
                 self.finish(MethodUsed::Local, its0 + run.iterations, 1, run.stop, out)
             }
             SolveMethod::Global | SolveMethod::Auto => self.global(j, target, options, out),
@@ -1292,7 +1299,7 @@ impl StiffnessSolver {
                 continue;
             }
             // Phase 1: a few iterations from every start.
-            let run = self.local(options.probe_iterations, options.kkt_tolerance)?;
+            let run = self.local(options.probe_iterations, options.kkt_tolerance, LAMBDA_WARM)?;
             total_its += run.iterations;
             probes.push((run.f, run.stop == StopReason::Converged, self.u.clone()));
         }
@@ -1306,7 +1313,8 @@ impl StiffnessSolver {
                 *f0
             } else {
                 self.u.copy_from_slice(u0);
-                let run = self.local(options.start_iterations, options.kkt_tolerance)?;
+                let run =
+                    self.local(options.start_iterations, options.kkt_tolerance, LAMBDA_WARM)?;
                 total_its += run.iterations;
                 run.f
             };
@@ -1319,7 +1327,7 @@ impl StiffnessSolver {
             return Err(self.rank_error());
         }
         self.u.copy_from_slice(&self.best);
-        let run = self.local(options.max_iterations, options.kkt_tolerance)?;
+        let run = self.local(options.max_iterations, options.kkt_tolerance, LAMBDA_WARM)?;
         total_its += run.iterations;
         self.finish(MethodUsed::Global, total_its, used, run.stop, out)
     }
@@ -1358,7 +1366,7 @@ impl StiffnessSolver {
             }
             self.u[i] = k.ln().clamp(self.lo[i], self.hi[i]);
         }
-        let run = self.local(options.max_iterations, options.kkt_tolerance)?;
+        let run = self.local(options.max_iterations, options.kkt_tolerance, LAMBDA_WARM)?;
         self.finish(MethodUsed::Warm, run.iterations, 1, run.stop, out)
     }
 }

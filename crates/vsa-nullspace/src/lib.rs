@@ -1,7 +1,31 @@
-//! # vsa-nullspace (planned)
+//! # vsa-nullspace
 //!
-//! The full problem of section IV of the paper: the posture on the self-motion manifold `f(q) = x_d` and the
-//! joint stiffness that minimise `B(q) = ||K_C^best(q) - K_CD||_G`. This crate will own self-motion sampling
-//! and walks, cluster representatives, the paper's finite-difference local search and an analytic one,
-//! parallel over representatives with rayon, and a warm-started tracking mode. See issue 4; nothing is
-//! implemented yet.
+//! The full problem of section IV of the paper (Albu-Schäffer et al., IROS 2004): for a desired tool pose
+//! `x_d` and a desired stiffness `K_CD`, find the posture `q` on the self-motion manifold `f(q) = x_d` (within
+//! the joint limits) and the joint stiffness that minimise `B(q) = ||K_C^best(q) - K_CD||_G`.
+//!
+//! Implemented so far (issue 4 is open):
+//! - [`StiffnessTask`] and [`Evaluator`]: `B(q)` with the best bounded joint stiffness of `vsa-stiffness`
+//!   (global solve on the first call, warm re-solves from the previous stiffness afterwards);
+//! - self-motion tools: [`nullspace_step`] (a step along the orthonormal nullspace basis, projected back onto
+//!   `f(q) = x_d` within the limits), a seeded [`random_walk`] and the equally spaced [`self_motion_sweep`]
+//!   of a 7-DoF arm (1-D self-motion, arc length in joint space);
+//! - [`sample_manifold`] (random seeds projected by IK) and [`farthest_point_representatives`];
+//! - the paper's local search [`local_search_paper`] (finite-difference gradient along the nullspace basis of
+//!   section IV.C, projected steps with backtracking).
+//!
+//! Planned: the analytic (envelope-theorem) gradient search, rayon over representatives, the tracking mode and
+//! the experiment API of the reproduction suite.
+
+mod error;
+mod manifold;
+mod search;
+mod task;
+
+pub use error::{NullspaceError, Result};
+pub use manifold::{
+    SelfMotionOptions, farthest_point_representatives, nullspace_step, random_walk,
+    sample_manifold, self_motion_sweep,
+};
+pub use search::{LocalSearchOptions, LocalSearchResult, SearchStop, local_search_paper};
+pub use task::{Evaluator, StiffnessFrame, StiffnessTask};

@@ -1,0 +1,180 @@
+//! Local posture search on the self-motion manifold.
+
+use vsa_kinematics::{IkOptions, SvdWorkspace, forward_kinematics, pose_error, project_to_pose};
+
+use crate::error::{NullspaceError, Result};
+use crate::manifold::nullspace_basis;
+use crate::task::Evaluator;
+
+/// Options of [`local_search_paper`], with documented defaults.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalSearchOptions {
+    /// Finite-difference step along each nullspace basis vector (rad, default 1e-4).
+    pub delta: f64,
+    /// First step length along the negative gradient (rad, default 0.1).
+    pub initial_step: f64,
+    /// Stop when the step length falls below this (rad, default 1e-4).
+    pub min_step: f64,
+    /// Iteration cap (default 100).
+    pub max_iterations: usize,
+    /// Projection back onto the pose (default [`IkOptions::projection`]).
+    pub projection: IkOptions,
+}
+
+impl Default for LocalSearchOptions {
+    fn default() -> Self {
+        LocalSearchOptions {
+            delta: 1e-4,
+            initial_step: 0.1,
+            min_step: 1e-4,
+            max_iterations: 100,
+            projection: IkOptions::projection(),
+        }
+    }
+}
+
+/// Why a local search stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SearchStop {
+    /// The step length fell below `min_step` without further decrease.
+    StepTooSmall,
+    /// The iteration cap was reached.
+    MaxIterations,
+    /// The robot has no self-motion (n <= 6).
+    NoNullspace,
+}
+
+/// The result of a local search.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LocalSearchResult {
+    /// The posture found (on the pose, within the limits).
+    pub q: Vec<f64>,
+    /// The best joint stiffness there.
+    pub k: Vec<f64>,
+    /// `B(q)` at the start.
+    pub start_objective: f64,
+    /// `B(q)` at the end (never above the start).
+    pub objective: f64,
+    /// Position error of the pose (m).
+    pub position_error: f64,
+    /// Rotation error of the pose (rad).
+    pub rotation_error: f64,
+    /// Iterations.
+    pub iterations: usize,
+    /// `B` evaluations.
+    pub evaluations: usize,
+    /// Why it stopped.
+    pub stop: SearchStop,
+}
+
+/// The paper's search (section IV.C): the gradient of `B` along the orthonormal nullspace basis `N` by forward
+/// differences, `g_i = (B(P(q + delta N_i)) - B(q)) / delta` with `P` the projection onto the pose, then a step
+/// `q <- P(q - alpha N g / |g|)`, accepted only if `B` decreases (then `alpha` grows by 1.5), otherwise halved.
+/// `q0` must lie on the pose (it is projected first) and within the limits.
+pub fn local_search_paper<'a>(
+    eval: &mut Evaluator<'a>,
+    q0: &[f64],
+    options: &LocalSearchOptions,
+) -> Result<LocalSearchResult> {
+    if !(options.delta > 0.0 && options.initial_step > 0.0 && options.min_step > 0.0) {
+        return Err(NullspaceError::InvalidOption {
+            name: "LocalSearchOptions step sizes",
+            value: options
+                .delta
+                .min(options.initial_step)
+                .min(options.min_step),
+            reason: "delta, initial_step and min_step must be positive",
+        });
+    }
+    let chain = eval.chain();
+    let target = eval.task().pose;
+    let n = chain.dof();
+    let mut data = chain.new_data();
+    let mut svd = SvdWorkspace::new(6, n);
+    let mut q = q0.to_vec();
+    if !chain.within_limits(&q)? {
+        let i = (0..n)
+            .find(|&i| q[i] < chain.lower_limits()[i] || q[i] > chain.upper_limits()[i])
+            .unwrap_or(0);
+        return Err(NullspaceError::OutsideLimits {
+            joint: chain.joint_names()[i].to_string(),
+            value: q[i],
+            lower: chain.lower_limits()[i],
+            upper: chain.upper_limits()[i],
+        });
+    }
+    project_to_pose(chain, &mut data, &target, &mut q, &options.projection)?;
+    let start_evals = eval.evaluations();
+    eval.reset_warm_start();
+    let mut b = eval.objective(&q)?;
+    let start_objective = b;
+    let mut k = eval.last_stiffness().to_vec();
+    let mut alpha = options.initial_step;
+    let mut iterations = 0;
+    let mut stop = if n <= 6 {
+        SearchStop::NoNullspace
+    } else {
+        SearchStop::MaxIterations
+    };
+    while n > 6 && iterations < options.max_iterations {
+        iterations += 1;
+        let basis = nullspace_basis(chain, &mut data, &mut svd, &q)?;
+        let r = basis.ncols();
+        let mut g = vec![0.0; r];
+        for c in 0..r {
+            let mut qp: Vec<f64> = (0..n)
+                .map(|i| q[i] + options.delta * basis[(i, c)])
+                .collect();
+            chain.clamp_to_limits(&mut qp)?;
+            if project_to_pose(chain, &mut data, &target, &mut qp, &options.projection).is_err() {
+                continue;
+            }
+            let bp = eval.objective(&qp)?;
+            g[c] = (bp - b) / options.delta;
+        }
+        let gn = g.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if gn.is_nan() || gn <= 0.0 {
+            stop = SearchStop::StepTooSmall;
+            break;
+        }
+        // Step with backtracking.
+        let mut accepted = false;
+        while alpha >= options.min_step {
+            let mut qn: Vec<f64> = (0..n)
+                .map(|i| q[i] - alpha * (0..r).map(|c| basis[(i, c)] * g[c]).sum::<f64>() / gn)
+                .collect();
+            chain.clamp_to_limits(&mut qn)?;
+            if project_to_pose(chain, &mut data, &target, &mut qn, &options.projection).is_ok() {
+                let bn = eval.objective(&qn)?;
+                if bn < b {
+                    q = qn;
+                    b = bn;
+                    k = eval.last_stiffness().to_vec();
+                    alpha *= 1.5;
+                    accepted = true;
+                    break;
+                }
+            }
+            alpha *= 0.5;
+        }
+        // Re-anchor the warm start at the current point.
+        let _ = eval.objective(&q)?;
+        if !accepted {
+            stop = SearchStop::StepTooSmall;
+            break;
+        }
+    }
+    let tool = *forward_kinematics(chain, &mut data, &q)?;
+    let e = pose_error(&target, &tool);
+    Ok(LocalSearchResult {
+        q,
+        k,
+        start_objective,
+        objective: b,
+        position_error: e.fixed_rows::<3>(0).norm(),
+        rotation_error: e.fixed_rows::<3>(3).norm(),
+        iterations,
+        evaluations: eval.evaluations() - start_evals,
+        stop,
+    })
+}

@@ -1,0 +1,154 @@
+//! Self-motion tools and the paper's local search.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use vsa_kinematics::{
+    Chain, JacobianFrame, TaskSpace, compute_jacobian, forward_kinematics, pose_error,
+};
+use vsa_nullspace::{
+    Evaluator, LocalSearchOptions, NullspaceError, SelfMotionOptions, StiffnessFrame,
+    StiffnessTask, farthest_point_representatives, local_search_paper, random_walk,
+    sample_manifold, self_motion_sweep,
+};
+use vsa_stiffness::{CartesianStiffness, JointStiffnessBounds, WeightMatrix, cartesian_stiffness};
+
+fn lwr4() -> Chain {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/robots/lwr4.urdf"
+    );
+    Chain::from_urdf_file(path, None, "lwr_flange").unwrap()
+}
+
+const Q_STAR: [f64; 7] = [0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2];
+
+fn on_pose(chain: &Chain, target: &vsa_kinematics::Pose, q: &[f64]) -> (f64, f64) {
+    let mut data = chain.new_data();
+    let t = *forward_kinematics(chain, &mut data, q).unwrap();
+    let e = pose_error(target, &t);
+    (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm())
+}
+
+#[test]
+fn samples_walks_and_sweeps_stay_on_the_pose_and_in_the_limits() {
+    let chain = lwr4();
+    let mut data = chain.new_data();
+    let target = *forward_kinematics(&chain, &mut data, &Q_STAR).unwrap();
+    let samples = sample_manifold(&chain, &target, 20, 1).unwrap();
+    assert!(samples.len() >= 10, "only {} samples", samples.len());
+    let walk = random_walk(&chain, &target, &Q_STAR, 40, &SelfMotionOptions::default()).unwrap();
+    assert!(walk.len() > 30);
+    let (sweep, i0) =
+        self_motion_sweep(&chain, &target, &Q_STAR, 200, &SelfMotionOptions::default()).unwrap();
+    assert!(sweep.len() > 20 && sweep[i0] == Q_STAR.to_vec());
+    for q in samples.iter().chain(&walk).chain(&sweep) {
+        let (p, r) = on_pose(&chain, &target, q);
+        assert!(p <= 1e-9 && r <= 1e-9, "pose error {p:e} m, {r:e} rad");
+        assert!(chain.within_limits(q).unwrap());
+    }
+    // Equal spacing of the sweep: consecutive samples about one step apart (the projection is second order).
+    for w in sweep.windows(2) {
+        let d: f64 = w[0]
+            .iter()
+            .zip(&w[1])
+            .map(|(a, b)| (a - b).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!((d - 0.05).abs() < 0.01, "spacing {d}");
+    }
+    // Deterministic.
+    let walk2 = random_walk(&chain, &target, &Q_STAR, 40, &SelfMotionOptions::default()).unwrap();
+    assert_eq!(walk, walk2);
+    let reps = farthest_point_representatives(&samples, 5).unwrap();
+    assert_eq!(reps.len(), 5);
+    assert_eq!(reps, farthest_point_representatives(&samples, 5).unwrap());
+    let mut sorted = reps.clone();
+    sorted.sort();
+    sorted.dedup();
+    assert_eq!(sorted.len(), 5);
+}
+
+fn task_from(chain: &Chain, q: &[f64], k: &[f64]) -> StiffnessTask {
+    let mut data = chain.new_data();
+    let pose = *forward_kinematics(chain, &mut data, q).unwrap();
+    let j = TaskSpace::SPATIAL
+        .jacobian(compute_jacobian(chain, &mut data, q, JacobianFrame::Tool).unwrap());
+    StiffnessTask {
+        pose,
+        stiffness: cartesian_stiffness(&j, k).unwrap(),
+        frame: StiffnessFrame::Tool,
+        weights: WeightMatrix::paper_eq17(),
+        bounds: JointStiffnessBounds::uniform(chain.dof(), 10.0, 1e4).unwrap(),
+    }
+}
+
+#[test]
+fn paper_search_descends_and_recovers_a_realisable_task() {
+    let chain = lwr4();
+    let k_star = [800.0, 600.0, 400.0, 300.0, 150.0, 100.0, 50.0];
+    let task = task_from(&chain, &Q_STAR, &k_star);
+    let scale = task.weights.norm(task.stiffness.matrix()).unwrap();
+    // Start on the same branch, 0.3 rad along the self-motion.
+    let (sweep, i0) = self_motion_sweep(
+        &chain,
+        &task.pose,
+        &Q_STAR,
+        6,
+        &SelfMotionOptions::default(),
+    )
+    .unwrap();
+    let start = sweep[(i0 + 6).min(sweep.len() - 1)].clone();
+    let mut eval = Evaluator::new(&chain, &task).unwrap();
+    let res = local_search_paper(
+        &mut eval,
+        &start,
+        &LocalSearchOptions {
+            max_iterations: 300,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    println!(
+        "B: {} -> {} ({:?} after {} iterations, {} evaluations)",
+        res.start_objective / scale,
+        res.objective / scale,
+        res.stop,
+        res.iterations,
+        res.evaluations
+    );
+    assert!(res.objective <= res.start_objective);
+    assert!(res.position_error <= 1e-9 && res.rotation_error <= 1e-9);
+    assert!(chain.within_limits(&res.q).unwrap());
+    assert!(
+        res.objective / scale < 1e-3,
+        "relative B {:e}",
+        res.objective / scale
+    );
+}
+
+#[test]
+fn bad_input() {
+    let chain = lwr4();
+    let mut data = chain.new_data();
+    let mut far = *forward_kinematics(&chain, &mut data, &Q_STAR).unwrap();
+    far.translation.vector *= 4.0;
+    assert!(matches!(
+        sample_manifold(&chain, &far, 3, 0),
+        Err(NullspaceError::Unreachable { .. })
+    ));
+    assert!(sample_manifold(&chain, &far, 0, 0).is_err());
+    assert!(farthest_point_representatives(&[vec![0.0; 7]], 0).is_err());
+    let task = task_from(&chain, &Q_STAR, &[100.0; 7]);
+    let mut eval = Evaluator::new(&chain, &task).unwrap();
+    let mut outside = Q_STAR;
+    outside[1] = 3.0; // beyond +-120 deg
+    assert!(matches!(
+        local_search_paper(&mut eval, &outside, &LocalSearchOptions::default()),
+        Err(NullspaceError::OutsideLimits { .. })
+    ));
+    let bad_bounds = StiffnessTask {
+        bounds: JointStiffnessBounds::uniform(6, 1.0, 10.0).unwrap(),
+        ..task.clone()
+    };
+    assert!(Evaluator::new(&chain, &bad_bounds).is_err());
+    let _ = CartesianStiffness::diagonal(&[1.0; 6]).unwrap();
+}

@@ -86,10 +86,11 @@ impl Chain {
     ///     DhRow::revolute("j1", 1.0, 0.0, 0.0, JointLimits::symmetric(3.0)),
     ///     DhRow::revolute("j2", 1.0, 0.0, 0.0, JointLimits::symmetric(3.0)),
     /// ];
-    /// let finger = Chain::from_dh("finger", &rows, DhConvention::Standard).unwrap();
+    /// let finger = Chain::from_dh("finger", &rows, DhConvention::Standard)?;
     /// let mut data = finger.new_data();
-    /// let tool = vsa_kinematics::forward_kinematics(&finger, &mut data, &[0.0, std::f64::consts::FRAC_PI_2]).unwrap();
+    /// let tool = vsa_kinematics::forward_kinematics(&finger, &mut data, &[0.0, std::f64::consts::FRAC_PI_2])?;
     /// assert!((tool.translation.vector - nalgebra::Vector3::new(1.0, 1.0, 0.0)).norm() < 1e-15);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn from_dh(name: &str, rows: &[DhRow], convention: DhConvention) -> Result<Chain> {
         let mut b = ChainBuilder::new(name);

@@ -376,8 +376,9 @@ enum Pending {
 ///     .revolute("j2", pose_from_xyz_rpy([1.0, 0.0, 0.0], [0.0; 3]), Vector3::z(), JointLimits::symmetric(3.0))
 ///     .fixed(pose_from_xyz_rpy([1.0, 0.0, 0.0], [0.0; 3]))
 ///     .build()
-///     .unwrap();
+///     ?;
 /// assert_eq!(finger.dof(), 2);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct ChainBuilder {

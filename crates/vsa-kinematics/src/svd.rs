@@ -27,10 +27,11 @@ pub enum RankTolerance {
 /// use vsa_kinematics::{SvdWorkspace, RankTolerance};
 /// let j = nalgebra::DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 0.0, 0.0, 2.0, 0.0]);
 /// let mut ws = SvdWorkspace::new(2, 3);
-/// ws.decompose(&j).unwrap();
+/// ws.decompose(&j)?;
 /// assert_eq!(ws.rank(RankTolerance::Default), 2);
 /// let n = ws.nullspace(RankTolerance::Default);
 /// assert!((n[(2, 0)].abs() - 1.0).abs() < 1e-15);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub struct SvdWorkspace {
     m: usize,

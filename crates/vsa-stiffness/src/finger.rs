@@ -51,11 +51,12 @@ pub fn planar_principal(k: &Matrix2<f64>) -> ([f64; 2], f64) {
 ///
 /// ```
 /// use vsa_stiffness::finger_stiffness;
-/// let s = finger_stiffness(1.0, 1.0, 0.3, 1.2, 10.0, 10.0).unwrap();
+/// let s = finger_stiffness(1.0, 1.0, 0.3, 1.2, 10.0, 10.0)?;
 /// assert!(s.eigenvalues[0] <= s.eigenvalues[1] && s.ratio >= 1.0);
 /// // alpha scales the eigenvalues and leaves the axes alone.
-/// let t = finger_stiffness(1.0, 1.0, 0.3, 1.2, 30.0, 30.0).unwrap();
+/// let t = finger_stiffness(1.0, 1.0, 0.3, 1.2, 30.0, 30.0)?;
 /// assert!((t.eigenvalues[1] - 3.0 * s.eigenvalues[1]).abs() < 1e-9 && (t.theta_deg - s.theta_deg).abs() < 1e-9);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn finger_stiffness(
     l1: f64,

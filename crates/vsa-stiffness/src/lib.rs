@@ -23,10 +23,11 @@
 //! use vsa_stiffness::{cartesian_stiffness, joint_stiffness};
 //! // A planar 2-link finger (unit links) at q = (0, pi/2): J for the x-y task.
 //! let j = DMatrix::from_row_slice(2, 2, &[-1.0, -1.0, 1.0, 0.0]);
-//! let k_c = cartesian_stiffness(&j, &[100.0, 50.0]).unwrap();
+//! let k_c = cartesian_stiffness(&j, &[100.0, 50.0])?;
 //! // For n = m, eq. (2) inverts eq. (4).
-//! let k_j = joint_stiffness(&j, &k_c).unwrap();
+//! let k_j = joint_stiffness(&j, &k_c)?;
 //! assert!((k_j[(0, 0)] - 100.0).abs() < 1e-9 && (k_j[(1, 1)] - 50.0).abs() < 1e-9 && k_j[(0, 1)].abs() < 1e-9);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 mod boxls;

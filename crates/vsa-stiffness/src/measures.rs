@@ -156,10 +156,11 @@ fn relative_of(d: &[f64; 3], o: &[f64; 3]) -> f64 {
 ///
 /// ```
 /// use vsa_stiffness::{CartesianStiffness, error_vector};
-/// let d = CartesianStiffness::diagonal(&[1000.0, 500.0, 200.0, 30.0, 20.0, 10.0]).unwrap();
-/// let e = error_vector(&d, &d).unwrap();
+/// let d = CartesianStiffness::diagonal(&[1000.0, 500.0, 200.0, 30.0, 20.0, 10.0])?;
+/// let e = error_vector(&d, &d)?;
 /// assert_eq!(e.axis_t.angle_deg, Some(0.0));
 /// assert_eq!((e.rel_t, e.rel_r, e.coupling), (0.0, 0.0, 0.0));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn error_vector(
     desired: &CartesianStiffness,

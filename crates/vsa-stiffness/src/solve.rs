@@ -417,11 +417,12 @@ fn splitmix(state: &mut u64) -> f64 {
 /// use vsa_stiffness::{CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolver, WeightMatrix, cartesian_stiffness};
 /// // A redundant planar task: 2 x 3 Jacobian; a target realisable by k* = (50, 80, 20).
 /// let j = DMatrix::from_row_slice(2, 3, &[1.0, 0.4, -0.3, 0.2, 1.0, 0.8]);
-/// let target = cartesian_stiffness(&j, &[50.0, 80.0, 20.0]).unwrap();
-/// let bounds = JointStiffnessBounds::uniform(3, 1.0, 1000.0).unwrap();
+/// let target = cartesian_stiffness(&j, &[50.0, 80.0, 20.0])?;
+/// let bounds = JointStiffnessBounds::uniform(3, 1.0, 1000.0)?;
 /// let mut solver = StiffnessSolver::new();
-/// let sol = solver.solve(&j, &target, &WeightMatrix::uniform(2), &bounds, &SolveOptions::default()).unwrap();
+/// let sol = solver.solve(&j, &target, &WeightMatrix::uniform(2), &bounds, &SolveOptions::default())?;
 /// assert!(sol.objective < 1e-6 * target.matrix().norm());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct StiffnessSolver {

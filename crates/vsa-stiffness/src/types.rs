@@ -14,11 +14,12 @@ pub const SYMMETRY_TOLERANCE: f64 = 1e-9;
 ///
 /// ```
 /// use vsa_stiffness::CartesianStiffness;
-/// let k = CartesianStiffness::diagonal(&[1000.0, 1000.0, 500.0, 50.0, 50.0, 20.0]).unwrap();
+/// let k = CartesianStiffness::diagonal(&[1000.0, 1000.0, 500.0, 50.0, 50.0, 20.0])?;
 /// assert_eq!(k.dim(), 6);
-/// let blocks = k.blocks().unwrap();
+/// let blocks = k.blocks().ok_or("not 6 x 6")?;
 /// assert_eq!(blocks.k_r[(2, 2)], 20.0);
 /// assert!(CartesianStiffness::diagonal(&[1.0, -1.0]).is_err());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct CartesianStiffness {

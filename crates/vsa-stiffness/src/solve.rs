@@ -96,7 +96,8 @@ pub struct SolveOptions {
     pub probe_iterations: usize,
     /// Iteration cap of each continued global start before the best is polished (default 30).
     pub start_iterations: usize,
-    /// Stop when the projected gradient in log-stiffness, relative to `||K_CD||_G^2`, is below this
+    /// Stop when the projected gradient in log-stiffness, relative to `max(||K_CD||_G^2, objective^2)`, is
+    /// below this
     /// (default 1e-10).
     pub kkt_tolerance: f64,
     /// Compute the error vector of eq. (11) for the solution (default true; two 3 x 3 eigen-decompositions,
@@ -144,7 +145,7 @@ pub struct StiffnessSolution {
     pub starts: usize,
     /// Why the (final) solve stopped.
     pub stop: StopReason,
-    /// Projected gradient in log-stiffness relative to `||K_CD||_G^2` at the solution.
+    /// Projected gradient in log-stiffness relative to `max(||K_CD||_G^2, objective^2)` at the solution.
     pub kkt_residual: f64,
     /// The error vector of eq. (11) of the obtained against the desired stiffness (m = 6 only).
     pub errors: Option<ErrorVector>,
@@ -211,16 +212,34 @@ pub fn unconstrained_linear(
 fn inverse_transpose(j: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let m = j.nrows();
     // Full-pivoting LU is rank revealing: a tiny last pivot relative to the first flags a singular J. The SVD
-    // is computed only to report the singular values in the error.
-    let lu = j.clone().full_piv_lu();
-    let u = lu.u();
-    let (mut pmax, mut pmin) = (0.0f64, f64::INFINITY);
-    for i in 0..m {
-        pmax = pmax.max(u[(i, i)].abs());
-        pmin = pmin.min(u[(i, i)].abs());
-    }
-    let singular = pmin.is_nan() || pmin <= 1e-12 * pmax;
-    let inv = if singular { None } else { lu.try_inverse() };
+    // is computed only to report the singular values in the error. The 6 x 6 case runs on the stack.
+    let inv = if m == 6 {
+        let a = nalgebra::Matrix6::from_fn(|r, c| j[(r, c)]);
+        let lu = a.full_piv_lu();
+        let u = lu.u();
+        let (mut pmax, mut pmin) = (0.0f64, f64::INFINITY);
+        for i in 0..6 {
+            pmax = pmax.max(u[(i, i)].abs());
+            pmin = pmin.min(u[(i, i)].abs());
+        }
+        let singular = pmin.is_nan() || pmin <= 1e-12 * pmax;
+        if singular {
+            None
+        } else {
+            lu.try_inverse()
+                .map(|x| DMatrix::from_fn(6, 6, |r, c| x[(r, c)]))
+        }
+    } else {
+        let lu = j.clone().full_piv_lu();
+        let u = lu.u();
+        let (mut pmax, mut pmin) = (0.0f64, f64::INFINITY);
+        for i in 0..m {
+            pmax = pmax.max(u[(i, i)].abs());
+            pmin = pmin.min(u[(i, i)].abs());
+        }
+        let singular = pmin.is_nan() || pmin <= 1e-12 * pmax;
+        if singular { None } else { lu.try_inverse() }
+    };
     match inv {
         Some(inv) => Ok(inv.transpose()),
         None => {
@@ -796,12 +815,15 @@ impl StiffnessSolver {
         }
     }
 
-    fn kkt(&self, u: &[f64]) -> f64 {
+    /// The projected gradient in log-stiffness relative to `max(||K_CD||_G^2, f)`: the gradient is a sum of
+    /// terms of the size of the objective, so when `f` exceeds `||K_CD||^2` (targets far from reachable) it is
+    /// the objective that sets its scale and its round-off.
+    fn kkt(&self, u: &[f64], f: f64) -> f64 {
         let mut v: f64 = 0.0;
         for i in 0..self.n {
             v = v.max(self.violation(i, u));
         }
-        v / self.tnorm2.max(f64::MIN_POSITIVE)
+        v / self.tnorm2.max(f).max(f64::MIN_POSITIVE)
     }
 
     /// Multiplies all stiffnesses by the best global scale `s = <K, T>_G / <K, K>_G` (exact, since
@@ -846,7 +868,7 @@ impl StiffnessSolver {
         let mut iterations = 0;
         let mut stop = StopReason::MaxIterations;
         while iterations < max_iterations {
-            if self.kkt(&u) <= kkt_tol {
+            if self.kkt(&u, f) <= kkt_tol {
                 stop = StopReason::Converged;
                 break;
             }
@@ -932,7 +954,8 @@ impl StiffnessSolver {
                 f = ft;
                 self.derivatives();
                 lambda = (lambda * 0.3).max(1e-9);
-                if decrease <= 1e-15 * f.max(self.tnorm2 * 1e-30) && self.kkt(&u) <= kkt_tol.sqrt()
+                if decrease <= 1e-15 * f.max(self.tnorm2 * 1e-30)
+                    && self.kkt(&u, f) <= kkt_tol.sqrt()
                 {
                     stop = StopReason::Stalled;
                     break;
@@ -1097,7 +1120,7 @@ impl StiffnessSolver {
         out.starts = starts;
         out.stop = stop;
         let u = std::mem::take(&mut self.u);
-        out.kkt_residual = self.kkt(&u);
+        out.kkt_residual = self.kkt(&u, f);
         self.u = u;
         out.errors = self
             .target_blocks

@@ -39,7 +39,28 @@ fn objective(j: &DMatrix<f64>, k: &[f64], target: &CartesianStiffness, g: &Weigh
     g.norm(&(kc.matrix() - target.matrix())).unwrap()
 }
 
-/// Checks the KKT conditions by central differences in log-stiffness.
+/// `df/d ln k_i` of `f = ||K_C(k) - K_CD||_G^2` from the closed form `dK/d ln k_i = c_i v_i v_i^T`,
+/// `v_i = K_C J_i` (an implementation independent of the solver's: full matrices, no residual vectors), with
+/// `K_C` from eq. (4).
+fn log_gradient(
+    j: &DMatrix<f64>,
+    k: &[f64],
+    target: &CartesianStiffness,
+    g: &WeightMatrix,
+) -> Vec<f64> {
+    let kc = cartesian_stiffness(j, k).unwrap();
+    let e = (kc.matrix() - target.matrix()).component_mul(g.matrix());
+    (0..k.len())
+        .map(|i| {
+            let v = kc.matrix() * j.column(i);
+            let dk = &v * v.transpose() / k[i];
+            2.0 * (e.component_mul(&dk)).sum()
+        })
+        .collect()
+}
+
+/// Checks the KKT conditions with the closed-form gradient, relative to max(||K_CD||_G^2, f): the gradient is a
+/// sum of terms of the size of the objective, which sets its scale when the target is far from reachable.
 fn check_kkt(
     j: &DMatrix<f64>,
     k: &[f64],
@@ -49,16 +70,10 @@ fn check_kkt(
 ) -> Result<(), TestCaseError> {
     let f0 = objective(j, k, target, g).powi(2);
     let scale = g.norm(target.matrix()).unwrap().powi(2);
-    let h: f64 = 1e-6;
+    let grad = log_gradient(j, k, target, g);
     for i in 0..k.len() {
-        let mut kp = k.to_vec();
-        let mut km = k.to_vec();
-        kp[i] *= h.exp();
-        km[i] *= (-h).exp();
-        let d = (objective(j, &kp, target, g).powi(2) - objective(j, &km, target, g).powi(2))
-            / (2.0 * h)
-            / scale;
-        let tol = 1e-6 + 1e-6 * f0 / scale;
+        let d = grad[i] / scale.max(f0);
+        let tol = 1e-6;
         match bounds[i] {
             BoundState::Free => prop_assert!(d.abs() < tol, "joint {i} free but df/dln k = {d:e}"),
             BoundState::Lower => {
@@ -116,9 +131,8 @@ proptest! {
         let chain = robot(chain, tip);
         let n = chain.dof();
         let j = tool_jacobian(&chain, &u[..n]);
-        // The central-difference reference loses about cond(J)^2 * eps / h of f: near a singularity
-        // (sigma_min / sigma_max < 1e-3) it is noise, so those postures are checked by
-        // `near_singular_posture_methods_agree` instead.
+        // At a near-singularity K_C itself is only accurate to about cond^2 eps; those postures are checked
+        // by `near_singular_posture_methods_agree` instead.
         let sv = j.clone().svd(false, false).singular_values;
         prop_assume!(sv.min() > 1e-3 * sv.max());
         // A target that is generally not realisable: diagonal, random scales.
@@ -267,5 +281,30 @@ fn near_singular_posture_methods_agree() {
             (o - objectives[0]).abs() <= 1e-9 * objectives[0],
             "{objectives:?}"
         );
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+    /// The closed-form gradient used by the KKT check agrees with central differences at well-conditioned
+    /// postures.
+    #[test]
+    fn closed_form_gradient_matches_finite_differences(u in proptest::collection::vec(0.0..1.0f64, 7), k in log_k(7)) {
+        let j = tool_jacobian(&robot("lwr4", "lwr_flange"), &u);
+        let sv = j.clone().svd(false, false).singular_values;
+        prop_assume!(sv.min() > 1e-2 * sv.max());
+        let target = CartesianStiffness::diagonal(&[1000.0, 800.0, 500.0, 20.0, 30.0, 10.0]).unwrap();
+        let g = WeightMatrix::paper_eq17();
+        let grad = log_gradient(&j, &k, &target, &g);
+        let h: f64 = 1e-5;
+        for i in 0..7 {
+            let mut kp = k.clone();
+            let mut km = k.clone();
+            kp[i] *= h.exp();
+            km[i] *= (-h).exp();
+            let fd = (objective(&j, &kp, &target, &g).powi(2) - objective(&j, &km, &target, &g).powi(2)) / (2.0 * h);
+            let f0 = objective(&j, &k, &target, &g).powi(2);
+            prop_assert!((fd - grad[i]).abs() < 1e-5 * f0.max(1.0), "joint {i}: closed form {} vs FD {fd}", grad[i]);
+        }
     }
 }

@@ -20,6 +20,9 @@ pub(crate) struct BoxLsWorkspace {
     /// QR work space (p x n).
     qr: Vec<f64>,
     colscale: Vec<f64>,
+    /// Held values (0 for free variables) and column norms of A.
+    xheld: Vec<f64>,
+    colnorm: Vec<f64>,
     /// Variables held because the free set was rank deficient.
     stuck: Vec<bool>,
     idx: Vec<usize>,
@@ -36,6 +39,8 @@ impl BoxLsWorkspace {
             qr: vec![0.0; 21 * n],
             colscale: vec![0.0; n],
             stuck: vec![false; n],
+            xheld: vec![0.0; n],
+            colnorm: vec![0.0; n],
             idx: vec![0; n],
         }
     }
@@ -212,7 +217,13 @@ pub(crate) fn solve(
     for i in 0..n {
         ws.free[i] = !fixed[i] && x[i] > lo[i] && x[i] < hi[i];
         ws.stuck[i] = false;
+        let mut cn = 0.0;
+        for r in 0..p {
+            cn += a[r * n + i] * a[r * n + i];
+        }
+        ws.colnorm[i] = cn.sqrt().max(f64::MIN_POSITIVE);
     }
+    let tnorm: f64 = t[..p].iter().map(|v| v * v).sum::<f64>().sqrt();
     let mut iterations = 0;
     let max_iter = 6 * n + 10;
     while iterations < max_iter {
@@ -226,15 +237,13 @@ pub(crate) fn solve(
         }
         let mut blocked = false;
         if k > 0 {
-            // rhs = t - A_B x_B.
-            for r in 0..p {
-                let mut s = t[r];
-                for j in 0..n {
-                    if !ws.free[j] {
-                        s -= a[r * n + j] * x[j];
-                    }
-                }
-                ws.rhs[r] = s;
+            // rhs = t - A_B x_B (branch-free: the free variables contribute zero).
+            for j in 0..n {
+                ws.xheld[j] = if ws.free[j] { 0.0 } else { x[j] };
+            }
+            for (r, row) in a.chunks_exact(n).take(p).enumerate() {
+                let s: f64 = row.iter().zip(&ws.xheld).map(|(aij, xj)| aij * xj).sum();
+                ws.rhs[r] = t[r] - s;
             }
             if !qr_lstsq(
                 a,
@@ -288,12 +297,9 @@ pub(crate) fn solve(
             continue;
         }
         // Optimal on the free set: check the held variables' gradients A^T (A x - t) and free the worst.
-        for r in 0..p {
-            let mut s = -t[r];
-            for j in 0..n {
-                s += a[r * n + j] * x[j];
-            }
-            ws.res[r] = s;
+        for (r, row) in a.chunks_exact(n).take(p).enumerate() {
+            let s: f64 = row.iter().zip(x.iter()).map(|(aij, xj)| aij * xj).sum();
+            ws.res[r] = s - t[r];
         }
         let mut worst = 0.0;
         let mut release = None;
@@ -301,12 +307,11 @@ pub(crate) fn solve(
             if ws.free[i] || fixed[i] || ws.stuck[i] {
                 continue;
             }
-            let (mut gr, mut cn) = (0.0, 0.0);
+            let mut gr = 0.0;
             for r in 0..p {
                 gr += a[r * n + i] * ws.res[r];
-                cn += a[r * n + i] * a[r * n + i];
             }
-            let scale = cn.sqrt().max(f64::MIN_POSITIVE);
+            let scale = ws.colnorm[i];
             let viol = if x[i] <= lo[i] {
                 -gr
             } else if x[i] >= hi[i] {
@@ -314,7 +319,6 @@ pub(crate) fn solve(
             } else {
                 gr.abs()
             } / scale;
-            let tnorm: f64 = t[..p].iter().map(|v| v * v).sum::<f64>().sqrt();
             if viol > worst && viol > 1e-13 * tnorm {
                 worst = viol;
                 release = Some(i);

@@ -14,7 +14,10 @@
 //! - the paper's local search [`local_search_paper`] (finite-difference gradient along the nullspace basis of
 //!   section IV.C, projected steps with backtracking).
 //!
-//! Planned: the analytic (envelope-theorem) gradient search, rayon over representatives, the tracking mode and
+//! - [`search_representatives`]: the local search from many representatives in parallel (rayon), with results
+//!   identical for any thread count.
+//!
+//! Planned: the analytic (envelope-theorem) gradient search, the tracking mode and
 //! the experiment API of the reproduction suite.
 
 mod error;
@@ -27,5 +30,7 @@ pub use manifold::{
     SelfMotionOptions, farthest_point_representatives, nullspace_step, random_walk,
     sample_manifold, self_motion_sweep,
 };
-pub use search::{LocalSearchOptions, LocalSearchResult, SearchStop, local_search_paper};
+pub use search::{
+    LocalSearchOptions, LocalSearchResult, SearchStop, local_search_paper, search_representatives,
+};
 pub use task::{Evaluator, StiffnessFrame, StiffnessTask};

@@ -178,3 +178,34 @@ pub fn local_search_paper<'a>(
         stop,
     })
 }
+
+/// Runs [`local_search_paper`] from every start in parallel (rayon, one [`Evaluator`] per worker) and returns
+/// the results in the order of `starts`. Each search is independent and seeded, so the results are identical
+/// for any thread count.
+pub fn search_representatives(
+    chain: &vsa_kinematics::Chain,
+    task: &crate::task::StiffnessTask,
+    starts: &[Vec<f64>],
+    options: &LocalSearchOptions,
+) -> Result<Vec<LocalSearchResult>> {
+    use rayon::prelude::*;
+    if starts.is_empty() {
+        return Err(NullspaceError::InvalidOption {
+            name: "number of representatives",
+            value: 0.0,
+            reason: "need at least one start",
+        });
+    }
+    // Validate once so that workers cannot fail on construction.
+    Evaluator::new(chain, task)?;
+    starts
+        .par_iter()
+        .map_init(
+            || Evaluator::new(chain, task),
+            |eval, q0| match eval {
+                Ok(e) => local_search_paper(e, q0, options),
+                Err(err) => Err(err.clone()),
+            },
+        )
+        .collect()
+}

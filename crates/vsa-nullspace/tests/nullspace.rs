@@ -152,3 +152,38 @@ fn bad_input() {
     assert!(Evaluator::new(&chain, &bad_bounds).is_err());
     let _ = CartesianStiffness::diagonal(&[1.0; 6]).unwrap();
 }
+
+#[test]
+fn parallel_search_is_identical_for_any_thread_count() {
+    let chain = lwr4();
+    let task = task_from(
+        &chain,
+        &Q_STAR,
+        &[800.0, 600.0, 400.0, 300.0, 150.0, 100.0, 50.0],
+    );
+    let samples = sample_manifold(&chain, &task.pose, 12, 3).unwrap();
+    let reps: Vec<Vec<f64>> = farthest_point_representatives(&samples, 4)
+        .unwrap()
+        .iter()
+        .map(|&i| samples[i].clone())
+        .collect();
+    let opts = LocalSearchOptions {
+        max_iterations: 20,
+        ..Default::default()
+    };
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| vsa_nullspace::search_representatives(&chain, &task, &reps, &opts).unwrap())
+    };
+    let one = run(1);
+    let two = run(2);
+    assert_eq!(one, two);
+    for r in &one {
+        assert!(r.objective <= r.start_objective);
+        assert!(r.position_error <= 1e-9 && r.rotation_error <= 1e-9);
+    }
+    assert!(vsa_nullspace::search_representatives(&chain, &task, &[], &opts).is_err());
+}

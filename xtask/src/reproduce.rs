@@ -5,6 +5,8 @@
 //! - `kinematics`: every robot fixture loaded from URDF, checked against the independent Pinocchio values in
 //!   `fixtures/reference/`, with its DoF, task dimension and the Jacobian singular values at a reference
 //!   posture. This is the foundation every figure of the paper stands on.
+//! - `finger`: section III.A, the data of Fig. 1 and 2 (the surface (lambda_1, lambda_2, theta) reachable by the
+//!   2-DoF finger, CSV) and a search for finger postures that reproduce the caption of Fig. 2.
 //! - `dof`: the stiffness-DoF study of section III.B.2, the local rank of the map (self-motion, k) -> K_C for
 //!   n = 6, 7, 10, 14 beside the count 2n - 6, and a degenerate model (arm on the yaw axis).
 
@@ -25,7 +27,7 @@ pub struct Options {
     /// Output folder.
     #[arg(long, default_value = "target/reproduce")]
     out: PathBuf,
-    /// Comma-separated experiments to run (default: all). Known: kinematics, dof.
+    /// Comma-separated experiments to run (default: all). Known: kinematics, finger, dof.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
     /// Fewer samples, same code paths.
@@ -56,7 +58,7 @@ struct Expected {
     max: Option<f64>,
 }
 
-const EXPERIMENTS: &[&str] = &["kinematics", "dof"];
+const EXPERIMENTS: &[&str] = &["kinematics", "finger", "dof"];
 
 pub fn run(root: &Path, opts: &Options) -> Result<()> {
     for name in &opts.only {
@@ -86,6 +88,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<()> {
         let (section, values) = match name {
             "kinematics" => kinematics(root, &opts.out, opts.quick)?,
             "dof" => dof(root, &opts.out)?,
+            "finger" => finger(&opts.out, opts.quick)?,
             _ => unreachable!("checked above"),
         };
         let secs = start.elapsed().as_secs_f64();
@@ -443,6 +446,142 @@ fn dof(root: &Path, out: &Path) -> Result<(String, Vec<Value>)> {
          degenerate model (arm joint 1 on the base's yaw axis) loses 2 as NOTES.md predicts: the two equal \
          columns share one compliance and their opposite rotation is a self-motion that changes nothing. \
          Data: `dof.csv`.\n\n"
+    );
+    Ok((section, values))
+}
+
+/// Section III.A: the finger's reachable stiffness surface and the caption case of Fig. 2.
+fn finger(out: &Path, quick: bool) -> Result<(String, Vec<Value>)> {
+    use vsa_stiffness::finger_stiffness;
+    // The paper gives neither link lengths nor posture. Caption of Fig. 2: beta = k2/k1 = 1 gives
+    // theta = 27.6713 deg and lambda_2/lambda_1 = 2.6283. With beta = 1, K = k (J J^T)^-1, so the ratio is the
+    // squared condition number of J (set by l2/l1 and q2) and theta turns with q1 one to one.
+    let (theta_c, ratio_c) = (27.6713f64, 2.6283f64);
+    let ratio_at = |l2: f64, q2: f64| finger_stiffness(1.0, l2, 0.0, q2, 1.0, 1.0).map(|f| f.ratio);
+    let mut rows = Vec::new();
+    for &l2 in &[0.5, 0.8, 1.0, 1.25, 2.0] {
+        // The ratio falls monotonically from infinity (stretched) to its minimum at q2 = pi/2 for unit-ish links;
+        // bisect on (0.01, q2_min] where q2_min minimises the ratio.
+        let grid: Vec<f64> = (1..=400)
+            .map(|i| i as f64 * std::f64::consts::PI / 401.0)
+            .collect();
+        let mut qmin = grid[0];
+        let mut rmin = f64::INFINITY;
+        for &q in &grid {
+            let r = ratio_at(l2, q)?;
+            if r < rmin {
+                rmin = r;
+                qmin = q;
+            }
+        }
+        if rmin > ratio_c {
+            rows.push((l2, None));
+            continue;
+        }
+        let (mut a, mut b) = (1e-3, qmin);
+        for _ in 0..200 {
+            let mid = 0.5 * (a + b);
+            if ratio_at(l2, mid)? > ratio_c {
+                a = mid
+            } else {
+                b = mid
+            }
+        }
+        let q2 = 0.5 * (a + b);
+        let theta0 = finger_stiffness(1.0, l2, 0.0, q2, 1.0, 1.0)?.theta_deg;
+        let mut q1 = (theta_c - theta0).to_radians();
+        q1 = (q1 + std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+            - std::f64::consts::PI;
+        let f = finger_stiffness(1.0, l2, q1, q2, 1.0, 1.0)?;
+        rows.push((l2, Some((q1, q2, f.theta_deg, f.ratio))));
+    }
+    let mut table = String::from(
+        "| l1 | l2 | q1 (deg) | q2 (deg) | theta (deg) | lambda_2/lambda_1 |\n|---|---|---|---|---|---|\n",
+    );
+    let mut values = Vec::new();
+    for (l2, r) in &rows {
+        match r {
+            Some((q1, q2, th, ra)) => {
+                let _ = writeln!(
+                    table,
+                    "| 1 | {l2} | {:.4} | {:.4} | {th:.4} | {ra:.4} |",
+                    q1.to_degrees(),
+                    q2.to_degrees()
+                );
+                if (*l2 - 1.0).abs() < 1e-12 {
+                    values.push(Value {
+                        name: "unit_links.q2_deg".into(),
+                        value: q2.to_degrees(),
+                        unit: "deg".into(),
+                    });
+                    values.push(Value {
+                        name: "unit_links.theta_deg".into(),
+                        value: *th,
+                        unit: "deg".into(),
+                    });
+                    values.push(Value {
+                        name: "unit_links.ratio".into(),
+                        value: *ra,
+                        unit: "".into(),
+                    });
+                }
+            }
+            None => {
+                let _ = writeln!(
+                    table,
+                    "| 1 | {l2} | - | - | - | (ratio 2.6283 not reachable) |"
+                );
+            }
+        }
+    }
+    // The surface of Fig. 1 / 2: lambda_1, lambda_2, theta over k1, k2 in (0, k_max] at the unit-link caption
+    // posture, and a check that every theta-slice is a ray (theta depends on beta only).
+    let (q1u, q2u) = rows
+        .iter()
+        .find(|(l2, _)| (*l2 - 1.0).abs() < 1e-12)
+        .and_then(|(_, r)| r.map(|(a, b, _, _)| (a, b)))
+        .unwrap_or((0.3, 1.2));
+    let steps = if quick { 40 } else { 200 };
+    let kmax = 10.0;
+    let mut csv = String::from("k1,k2,beta,lambda_1,lambda_2,theta_deg\n");
+    let mut worst_ray: f64 = 0.0;
+    for a in 1..=steps {
+        let k1 = kmax * a as f64 / steps as f64;
+        for b in 1..=steps {
+            let k2 = kmax * b as f64 / steps as f64;
+            let f = finger_stiffness(1.0, 1.0, q1u, q2u, k1, k2)?;
+            let _ = writeln!(
+                csv,
+                "{k1},{k2},{},{},{},{}",
+                k2 / k1,
+                f.eigenvalues[0],
+                f.eigenvalues[1],
+                f.theta_deg
+            );
+            // Same beta at unit k1: same theta, eigenvalues scaled by k1.
+            let g = finger_stiffness(1.0, 1.0, q1u, q2u, 1.0, k2 / k1)?;
+            worst_ray = worst_ray
+                .max((f.theta_deg - g.theta_deg).abs())
+                .max((f.eigenvalues[1] / k1 - g.eigenvalues[1]).abs() / g.eigenvalues[1]);
+        }
+    }
+    std::fs::write(out.join("finger_surface.csv"), csv)?;
+    values.push(Value {
+        name: "theta_slice_ray_deviation".into(),
+        value: worst_ray,
+        unit: "".into(),
+    });
+    let section = format!(
+        "## The 2-DoF finger (section III.A, data of Fig. 1 and 2)\n\n\
+         The paper gives neither link lengths nor posture. With beta = k2/k1 = 1 the stiffness is k (J J^T)^-1: \
+         the eigenvalue ratio is the squared condition number of J (set by l2/l1 and q2 alone) and the principal \
+         angle turns one to one with q1. So the caption of Fig. 2 (beta = 1, theta = {theta_c} deg, \
+         lambda_2/lambda_1 = {ratio_c}) fixes q2 for a given l2/l1 and then q1; it is reproduced by a \
+         one-parameter family of fingers (and the mirror posture -q2), not by a unique one:\n\n{table}\n\
+         `finger_surface.csv` holds (lambda_1, lambda_2, theta) over k1, k2 in (0, {kmax}] at the unit-link \
+         caption posture (the data of Fig. 1 and 2; the figures follow with the plotting step of the \
+         reproduction issue). Every theta-slice is a ray from the origin: theta depends on beta only and alpha = k1 \
+         scales both eigenvalues (largest deviation over the grid: {worst_ray:.1e}).\n\n"
     );
     Ok((section, values))
 }

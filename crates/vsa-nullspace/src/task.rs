@@ -1,7 +1,9 @@
 //! The task (pose + desired stiffness) and the evaluator of `B(q)`.
 
 use nalgebra::DMatrix;
-use vsa_kinematics::{Chain, JacobianFrame, KinematicsData, Pose, TaskSpace, compute_jacobian};
+use vsa_kinematics::{
+    Chain, JacobianFrame, KinematicsData, Pose, TaskSpace, compute_jacobian, compute_jacobian_derivative,
+};
 use vsa_stiffness::{
     CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolution, StiffnessSolver,
     WeightMatrix,
@@ -169,6 +171,45 @@ impl<'a> Evaluator<'a> {
             &t.bounds,
             &SolveOptions::default(),
         )?)
+    }
+
+    /// `B(q)` and its gradient with respect to all joints, by the envelope theorem: at the inner optimum
+    /// `k*(q)` (KKT: free joints have zero gradient, joints on a bound keep their value under small posture
+    /// changes), `dB/dq_l = (1 / 2B) d f / dq_l` at fixed `k*`, with `f = ||K_C - K_CD||_G^2`,
+    /// `dK_C/dq_l = -K_C (sum_i c_i (dJ_i/dq_l J_i^T + J_i dJ_i/dq_l^T)) K_C` from the closed-form dJ/dq.
+    /// The inner solve follows [`Evaluator::objective`] (global first, then warm).
+    pub fn objective_and_gradient(&mut self, q: &[f64]) -> Result<(f64, Vec<f64>)> {
+        let b = self.objective(q)?;
+        let frame = match self.task.frame {
+            StiffnessFrame::Tool => JacobianFrame::Tool,
+            StiffnessFrame::World => JacobianFrame::WorldAligned,
+        };
+        compute_jacobian_derivative(self.chain, &mut self.data, q, frame)?;
+        let n = self.chain.dof();
+        let kc = &self.solution.cartesian;
+        let e = (kc - self.task.stiffness.matrix()).component_mul(self.task.weights.matrix());
+        let c: Vec<f64> = self.solution.k.iter().map(|k| if k.is_finite() { 1.0 / k } else { 0.0 }).collect();
+        let tensor = self.data.dj_dq_tensor();
+        let mut grad = vec![0.0; n];
+        // <E, -K dC K> = -<K E K, dC> (K symmetric); with M = K E K: <M, dC> = 2 sum_i c_i dJ_i^T M J_i.
+        let m = kc * &e * kc;
+        let mm = 0.5 * (&m + m.transpose());
+        for (l, gl) in grad.iter_mut().enumerate() {
+            let mut s = 0.0;
+            for i in 0..n {
+                if c[i] == 0.0 {
+                    continue;
+                }
+                let dji = nalgebra::Vector6::from_fn(|r, _| tensor[(r, l * n + i)]);
+                let ji = self.jt.column(i);
+                let mj = &mm * ji;
+                s += 2.0 * c[i] * dji.dot(&mj);
+            }
+            // df/dq_l = 2 <E, dK/dq_l> = -2 <M, dC/dq_l>.
+            let df = -2.0 * s;
+            *gl = if b > 0.0 { df / (2.0 * b) } else { 0.0 };
+        }
+        Ok((b, grad))
     }
 
     /// The last optimal joint stiffness.

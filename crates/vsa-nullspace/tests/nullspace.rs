@@ -187,3 +187,47 @@ fn parallel_search_is_identical_for_any_thread_count() {
     }
     assert!(vsa_nullspace::search_representatives(&chain, &task, &[], &opts).is_err());
 }
+
+#[test]
+fn analytic_gradient_matches_finite_differences() {
+    use vsa_kinematics::{IkOptions, RankTolerance, SvdWorkspace, project_to_pose};
+    for (chain, q0) in [
+        (lwr4(), Q_STAR.to_vec()),
+        (
+            Chain::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/robots/lwr4_on_base.urdf"), None, "lwr_flange").unwrap(),
+            vec![0.2, -0.1, 0.4, 0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2],
+        ),
+    ] {
+        let n = chain.dof();
+        let mut data = chain.new_data();
+        let pose = *forward_kinematics(&chain, &mut data, &q0).unwrap();
+        let task = StiffnessTask {
+            pose,
+            stiffness: CartesianStiffness::diagonal(&[1500.0, 900.0, 700.0, 40.0, 60.0, 30.0]).unwrap(),
+            frame: StiffnessFrame::Tool,
+            weights: WeightMatrix::paper_eq17(),
+            bounds: JointStiffnessBounds::uniform(n, 10.0, 1e4).unwrap(),
+        };
+        let mut eval = Evaluator::new(&chain, &task).unwrap();
+        let (b0, grad) = eval.objective_and_gradient(&q0).unwrap();
+        // Directional derivative along each nullspace basis vector, by central differences of B on the
+        // manifold (projected), warm-started from the optimum at q0.
+        let j = TaskSpace::SPATIAL.jacobian(compute_jacobian(&chain, &mut data, &q0, JacobianFrame::WorldAligned).unwrap());
+        let mut svd = SvdWorkspace::new(6, n);
+        svd.decompose(&j).unwrap();
+        let nb = svd.nullspace(RankTolerance::Default);
+        let h = 1e-5;
+        for c in 0..nb.ncols() {
+            let mut vals = [0.0; 2];
+            for (s, sign) in [1.0, -1.0].iter().enumerate() {
+                let mut q: Vec<f64> = (0..n).map(|i| q0[i] + sign * h * nb[(i, c)]).collect();
+                project_to_pose(&chain, &mut data, &task.pose, &mut q, &IkOptions::projection()).unwrap();
+                eval.objective(&q0).unwrap();
+                vals[s] = eval.objective(&q).unwrap();
+            }
+            let fd = (vals[0] - vals[1]) / (2.0 * h);
+            let an: f64 = (0..n).map(|i| grad[i] * nb[(i, c)]).sum();
+            assert!((fd - an).abs() < 1e-5 * b0.max(1.0), "{}: direction {c}: analytic {an} vs FD {fd}", chain.name());
+        }
+    }
+}

@@ -17,7 +17,10 @@
 //! - [`search_representatives`]: the local search from many representatives in parallel (rayon), with results
 //!   identical for any thread count.
 //!
-//! Planned: the analytic (envelope-theorem) gradient search, the tracking mode and
+//! - [`local_search_analytic`]: the exact gradient of `B` by the envelope theorem
+//!   ([`Evaluator::objective_and_gradient`]), steepest descent with Barzilai-Borwein steps.
+//!
+//! Planned: the tracking mode and
 //! the experiment API of the reproduction suite.
 
 mod error;
@@ -31,6 +34,7 @@ pub use manifold::{
     sample_manifold, self_motion_sweep,
 };
 pub use search::{
-    LocalSearchOptions, LocalSearchResult, SearchStop, local_search_paper, search_representatives,
+    LocalSearchOptions, LocalSearchResult, SearchStop, local_search_analytic, local_search_paper,
+    search_representatives,
 };
 pub use task::{Evaluator, StiffnessFrame, StiffnessTask};

@@ -209,3 +209,117 @@ pub fn search_representatives(
         )
         .collect()
 }
+
+/// The analytic search: the exact gradient of `B` (envelope theorem, [`Evaluator::objective_and_gradient`])
+/// projected on the nullspace, steepest descent with Barzilai-Borwein step lengths and Armijo backtracking,
+/// every trial projected back onto the pose within the limits. Stops when the projected gradient is below
+/// `1e-9 B` or the step falls below `min_step`. Same options and result as [`local_search_paper`] (`delta` is
+/// unused).
+pub fn local_search_analytic<'a>(
+    eval: &mut Evaluator<'a>,
+    q0: &[f64],
+    options: &LocalSearchOptions,
+) -> Result<LocalSearchResult> {
+    if !(options.initial_step > 0.0 && options.min_step > 0.0) {
+        return Err(NullspaceError::InvalidOption {
+            name: "LocalSearchOptions step sizes",
+            value: options.initial_step.min(options.min_step),
+            reason: "initial_step and min_step must be positive",
+        });
+    }
+    let chain = eval.chain();
+    let target = eval.task().pose;
+    let n = chain.dof();
+    let mut data = chain.new_data();
+    let mut svd = SvdWorkspace::new(6, n);
+    let mut q = q0.to_vec();
+    if !chain.within_limits(&q)? {
+        let i = (0..n)
+            .find(|&i| q[i] < chain.lower_limits()[i] || q[i] > chain.upper_limits()[i])
+            .unwrap_or(0);
+        return Err(NullspaceError::OutsideLimits {
+            joint: chain.joint_names()[i].to_string(),
+            value: q[i],
+            lower: chain.lower_limits()[i],
+            upper: chain.upper_limits()[i],
+        });
+    }
+    project_to_pose(chain, &mut data, &target, &mut q, &options.projection)?;
+    let start_evals = eval.evaluations();
+    eval.reset_warm_start();
+    let (mut b, mut grad) = eval.objective_and_gradient(&q)?;
+    let start_objective = b;
+    let mut k = eval.last_stiffness().to_vec();
+    let mut alpha = options.initial_step;
+    let mut iterations = 0;
+    let mut stop = if n <= 6 {
+        SearchStop::NoNullspace
+    } else {
+        SearchStop::MaxIterations
+    };
+    let mut prev: Option<(Vec<f64>, Vec<f64>)> = None;
+    while n > 6 && iterations < options.max_iterations {
+        iterations += 1;
+        let basis = nullspace_basis(chain, &mut data, &mut svd, &q)?;
+        // Projected gradient p = N N^T grad.
+        let coords: Vec<f64> = (0..basis.ncols())
+            .map(|c| (0..n).map(|i| basis[(i, c)] * grad[i]).sum())
+            .collect();
+        let p: Vec<f64> = (0..n)
+            .map(|i| (0..basis.ncols()).map(|c| basis[(i, c)] * coords[c]).sum())
+            .collect();
+        let pn = p.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if pn <= 1e-9 * b.max(f64::MIN_POSITIVE) {
+            stop = SearchStop::StepTooSmall;
+            break;
+        }
+        // Barzilai-Borwein step from the last accepted pair, bounded to [min_step, 4 * initial_step] in rad.
+        if let Some((dq, dg)) = &prev {
+            let sy: f64 = dq.iter().zip(dg).map(|(a, b)| a * b).sum();
+            let ss: f64 = dq.iter().map(|a| a * a).sum();
+            if sy > 0.0 {
+                alpha = ((ss / sy) * pn).clamp(options.min_step, 4.0 * options.initial_step);
+            }
+        }
+        let mut accepted = false;
+        while alpha >= options.min_step {
+            let mut qn: Vec<f64> = (0..n).map(|i| q[i] - alpha * p[i] / pn).collect();
+            chain.clamp_to_limits(&mut qn)?;
+            if project_to_pose(chain, &mut data, &target, &mut qn, &options.projection).is_ok() {
+                let (bn, gn) = eval.objective_and_gradient(&qn)?;
+                // Armijo: sufficient decrease along the projected gradient.
+                if bn <= b - 1e-4 * alpha * pn {
+                    let dq: Vec<f64> = qn.iter().zip(&q).map(|(a, b)| a - b).collect();
+                    let dg: Vec<f64> = gn.iter().zip(&grad).map(|(a, b)| a - b).collect();
+                    prev = Some((dq, dg));
+                    q = qn;
+                    b = bn;
+                    grad = gn;
+                    k = eval.last_stiffness().to_vec();
+                    accepted = true;
+                    break;
+                }
+                // Re-anchor the warm start at the accepted point.
+                eval.objective(&q)?;
+            }
+            alpha *= 0.5;
+        }
+        if !accepted {
+            stop = SearchStop::StepTooSmall;
+            break;
+        }
+    }
+    let tool = *forward_kinematics(chain, &mut data, &q)?;
+    let e = pose_error(&target, &tool);
+    Ok(LocalSearchResult {
+        q,
+        k,
+        start_objective,
+        objective: b,
+        position_error: e.fixed_rows::<3>(0).norm(),
+        rotation_error: e.fixed_rows::<3>(3).norm(),
+        iterations,
+        evaluations: eval.evaluations() - start_evals,
+        stop,
+    })
+}

@@ -2,7 +2,8 @@
 
 use nalgebra::DMatrix;
 use vsa_kinematics::{
-    Chain, JacobianFrame, KinematicsData, Pose, TaskSpace, compute_jacobian, compute_jacobian_derivative,
+    Chain, JacobianFrame, KinematicsData, Pose, TaskSpace, compute_jacobian,
+    compute_jacobian_derivative,
 };
 use vsa_stiffness::{
     CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolution, StiffnessSolver,
@@ -188,7 +189,12 @@ impl<'a> Evaluator<'a> {
         let n = self.chain.dof();
         let kc = &self.solution.cartesian;
         let e = (kc - self.task.stiffness.matrix()).component_mul(self.task.weights.matrix());
-        let c: Vec<f64> = self.solution.k.iter().map(|k| if k.is_finite() { 1.0 / k } else { 0.0 }).collect();
+        let c: Vec<f64> = self
+            .solution
+            .k
+            .iter()
+            .map(|k| if k.is_finite() { 1.0 / k } else { 0.0 })
+            .collect();
         let tensor = self.data.dj_dq_tensor();
         let mut grad = vec![0.0; n];
         // <E, -K dC K> = -<K E K, dC> (K symmetric); with M = K E K: <M, dC> = 2 sum_i c_i dJ_i^T M J_i.

@@ -194,7 +194,15 @@ fn analytic_gradient_matches_finite_differences() {
     for (chain, q0) in [
         (lwr4(), Q_STAR.to_vec()),
         (
-            Chain::from_urdf_file(concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/robots/lwr4_on_base.urdf"), None, "lwr_flange").unwrap(),
+            Chain::from_urdf_file(
+                concat!(
+                    env!("CARGO_MANIFEST_DIR"),
+                    "/../../fixtures/robots/lwr4_on_base.urdf"
+                ),
+                None,
+                "lwr_flange",
+            )
+            .unwrap(),
             vec![0.2, -0.1, 0.4, 0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2],
         ),
     ] {
@@ -203,7 +211,8 @@ fn analytic_gradient_matches_finite_differences() {
         let pose = *forward_kinematics(&chain, &mut data, &q0).unwrap();
         let task = StiffnessTask {
             pose,
-            stiffness: CartesianStiffness::diagonal(&[1500.0, 900.0, 700.0, 40.0, 60.0, 30.0]).unwrap(),
+            stiffness: CartesianStiffness::diagonal(&[1500.0, 900.0, 700.0, 40.0, 60.0, 30.0])
+                .unwrap(),
             frame: StiffnessFrame::Tool,
             weights: WeightMatrix::paper_eq17(),
             bounds: JointStiffnessBounds::uniform(n, 10.0, 1e4).unwrap(),
@@ -212,7 +221,9 @@ fn analytic_gradient_matches_finite_differences() {
         let (b0, grad) = eval.objective_and_gradient(&q0).unwrap();
         // Directional derivative along each nullspace basis vector, by central differences of B on the
         // manifold (projected), warm-started from the optimum at q0.
-        let j = TaskSpace::SPATIAL.jacobian(compute_jacobian(&chain, &mut data, &q0, JacobianFrame::WorldAligned).unwrap());
+        let j = TaskSpace::SPATIAL.jacobian(
+            compute_jacobian(&chain, &mut data, &q0, JacobianFrame::WorldAligned).unwrap(),
+        );
         let mut svd = SvdWorkspace::new(6, n);
         svd.decompose(&j).unwrap();
         let nb = svd.nullspace(RankTolerance::Default);
@@ -221,13 +232,64 @@ fn analytic_gradient_matches_finite_differences() {
             let mut vals = [0.0; 2];
             for (s, sign) in [1.0, -1.0].iter().enumerate() {
                 let mut q: Vec<f64> = (0..n).map(|i| q0[i] + sign * h * nb[(i, c)]).collect();
-                project_to_pose(&chain, &mut data, &task.pose, &mut q, &IkOptions::projection()).unwrap();
+                project_to_pose(
+                    &chain,
+                    &mut data,
+                    &task.pose,
+                    &mut q,
+                    &IkOptions::projection(),
+                )
+                .unwrap();
                 eval.objective(&q0).unwrap();
                 vals[s] = eval.objective(&q).unwrap();
             }
             let fd = (vals[0] - vals[1]) / (2.0 * h);
             let an: f64 = (0..n).map(|i| grad[i] * nb[(i, c)]).sum();
-            assert!((fd - an).abs() < 1e-5 * b0.max(1.0), "{}: direction {c}: analytic {an} vs FD {fd}", chain.name());
+            assert!(
+                (fd - an).abs() < 1e-5 * b0.max(1.0),
+                "{}: direction {c}: analytic {an} vs FD {fd}",
+                chain.name()
+            );
         }
     }
+}
+
+#[test]
+fn analytic_search_reaches_the_paper_search_quality() {
+    use vsa_nullspace::local_search_analytic;
+    let chain = lwr4();
+    let k_star = [800.0, 600.0, 400.0, 300.0, 150.0, 100.0, 50.0];
+    let task = task_from(&chain, &Q_STAR, &k_star);
+    let scale = task.weights.norm(task.stiffness.matrix()).unwrap();
+    let (sweep, i0) = self_motion_sweep(
+        &chain,
+        &task.pose,
+        &Q_STAR,
+        6,
+        &SelfMotionOptions::default(),
+    )
+    .unwrap();
+    let start = sweep[(i0 + 6).min(sweep.len() - 1)].clone();
+    let opts = LocalSearchOptions {
+        max_iterations: 300,
+        ..Default::default()
+    };
+    let mut eval = Evaluator::new(&chain, &task).unwrap();
+    let paper = local_search_paper(&mut eval, &start, &opts).unwrap();
+    let analytic = local_search_analytic(&mut eval, &start, &opts).unwrap();
+    println!(
+        "paper: B {:e} in {} evaluations; analytic: B {:e} in {} evaluations",
+        paper.objective / scale,
+        paper.evaluations,
+        analytic.objective / scale,
+        analytic.evaluations
+    );
+    assert!(analytic.objective <= analytic.start_objective);
+    assert!(analytic.position_error <= 1e-9 && analytic.rotation_error <= 1e-9);
+    assert!(chain.within_limits(&analytic.q).unwrap());
+    assert!(
+        analytic.objective / scale < 1e-3,
+        "relative B {:e}",
+        analytic.objective / scale
+    );
 }

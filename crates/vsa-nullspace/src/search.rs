@@ -33,6 +33,43 @@ impl Default for LocalSearchOptions {
     }
 }
 
+/// Checks that `q0` is within the limits and projects it onto the pose.
+fn start_on_pose(
+    chain: &vsa_kinematics::Chain,
+    data: &mut vsa_kinematics::KinematicsData,
+    target: &vsa_kinematics::Pose,
+    q0: &[f64],
+    options: &LocalSearchOptions,
+) -> Result<Vec<f64>> {
+    let n = chain.dof();
+    let mut q = q0.to_vec();
+    if !chain.within_limits(&q)? {
+        let i = (0..n)
+            .find(|&i| q[i] < chain.lower_limits()[i] || q[i] > chain.upper_limits()[i])
+            .unwrap_or(0);
+        return Err(NullspaceError::OutsideLimits {
+            joint: chain.joint_names()[i].to_string(),
+            value: q[i],
+            lower: chain.lower_limits()[i],
+            upper: chain.upper_limits()[i],
+        });
+    }
+    project_to_pose(chain, data, target, &mut q, &options.projection)?;
+    Ok(q)
+}
+
+/// Position and rotation error of `q` against the pose.
+fn residual(
+    chain: &vsa_kinematics::Chain,
+    data: &mut vsa_kinematics::KinematicsData,
+    target: &vsa_kinematics::Pose,
+    q: &[f64],
+) -> Result<(f64, f64)> {
+    let tool = *forward_kinematics(chain, data, q)?;
+    let e = pose_error(target, &tool);
+    Ok((e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm()))
+}
+
 /// Why a local search stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SearchStop {
@@ -91,19 +128,7 @@ pub fn local_search_paper<'a>(
     let n = chain.dof();
     let mut data = chain.new_data();
     let mut svd = SvdWorkspace::new(6, n);
-    let mut q = q0.to_vec();
-    if !chain.within_limits(&q)? {
-        let i = (0..n)
-            .find(|&i| q[i] < chain.lower_limits()[i] || q[i] > chain.upper_limits()[i])
-            .unwrap_or(0);
-        return Err(NullspaceError::OutsideLimits {
-            joint: chain.joint_names()[i].to_string(),
-            value: q[i],
-            lower: chain.lower_limits()[i],
-            upper: chain.upper_limits()[i],
-        });
-    }
-    project_to_pose(chain, &mut data, &target, &mut q, &options.projection)?;
+    let mut q = start_on_pose(chain, &mut data, &target, q0, options)?;
     let start_evals = eval.evaluations();
     eval.reset_warm_start();
     let mut b = eval.objective(&q)?;
@@ -164,15 +189,14 @@ pub fn local_search_paper<'a>(
             break;
         }
     }
-    let tool = *forward_kinematics(chain, &mut data, &q)?;
-    let e = pose_error(&target, &tool);
+    let (position_error, rotation_error) = residual(chain, &mut data, &target, &q)?;
     Ok(LocalSearchResult {
         q,
         k,
         start_objective,
         objective: b,
-        position_error: e.fixed_rows::<3>(0).norm(),
-        rotation_error: e.fixed_rows::<3>(3).norm(),
+        position_error,
+        rotation_error,
         iterations,
         evaluations: eval.evaluations() - start_evals,
         stop,
@@ -232,19 +256,7 @@ pub fn local_search_analytic<'a>(
     let n = chain.dof();
     let mut data = chain.new_data();
     let mut svd = SvdWorkspace::new(6, n);
-    let mut q = q0.to_vec();
-    if !chain.within_limits(&q)? {
-        let i = (0..n)
-            .find(|&i| q[i] < chain.lower_limits()[i] || q[i] > chain.upper_limits()[i])
-            .unwrap_or(0);
-        return Err(NullspaceError::OutsideLimits {
-            joint: chain.joint_names()[i].to_string(),
-            value: q[i],
-            lower: chain.lower_limits()[i],
-            upper: chain.upper_limits()[i],
-        });
-    }
-    project_to_pose(chain, &mut data, &target, &mut q, &options.projection)?;
+    let mut q = start_on_pose(chain, &mut data, &target, q0, options)?;
     let start_evals = eval.evaluations();
     eval.reset_warm_start();
     let (mut b, mut grad) = eval.objective_and_gradient(&q)?;
@@ -309,15 +321,14 @@ pub fn local_search_analytic<'a>(
             break;
         }
     }
-    let tool = *forward_kinematics(chain, &mut data, &q)?;
-    let e = pose_error(&target, &tool);
+    let (position_error, rotation_error) = residual(chain, &mut data, &target, &q)?;
     Ok(LocalSearchResult {
         q,
         k,
         start_objective,
         objective: b,
-        position_error: e.fixed_rows::<3>(0).norm(),
-        rotation_error: e.fixed_rows::<3>(3).norm(),
+        position_error,
+        rotation_error,
         iterations,
         evaluations: eval.evaluations() - start_evals,
         stop,

@@ -742,16 +742,7 @@ impl StiffnessSolver {
         // Second-order part of the Hessian, M_ij = <R, d2K/du_i du_j> with R the weighted residual matrix:
         // d2K/du_i du_j = -delta_ij c_i v_i v_i^T + c_i c_j s_ij (v_i v_j^T + v_j v_i^T), s_ij = J_i^T K J_j,
         // so M_ij = 2 c_i c_j s_ij (v_i^T R v_j) - delta_ij c_i (v_i^T R v_i).
-        let mut rm = Matrix6::<f64>::zeros();
-        for (q, &(a, b)) in self.pairs.iter().enumerate() {
-            let x = self.sw[q] * self.r[q];
-            if a == b {
-                rm[(a, a)] = x;
-            } else {
-                rm[(a, b)] = 0.5 * x;
-                rm[(b, a)] = 0.5 * x;
-            }
-        }
+        let rm = self.residual_matrix();
         for i in 0..n {
             self.rv[i] = rm * self.v[i];
         }
@@ -781,8 +772,9 @@ impl StiffnessSolver {
         }
     }
 
-    /// Only the gradient `g_i = c_i v_i^T R v_i` (R the weighted residual matrix), for reporting.
-    fn gradient_only(&mut self) {
+    /// The weighted residual as a symmetric matrix `R` with `sum_ab R_ab X_ab = sum_p sw_p r_p X_p` for
+    /// symmetric `X` (`R_aa = sw r`, `R_ab = R_ba = sw r / 2`).
+    fn residual_matrix(&self) -> Matrix6<f64> {
         let mut rm = Matrix6::<f64>::zeros();
         for (q, &(a, b)) in self.pairs.iter().enumerate() {
             let x = self.sw[q] * self.r[q];
@@ -793,6 +785,12 @@ impl StiffnessSolver {
                 rm[(b, a)] = 0.5 * x;
             }
         }
+        rm
+    }
+
+    /// Only the gradient `g_i = c_i v_i^T R v_i` (R the weighted residual matrix), for reporting.
+    fn gradient_only(&mut self) {
+        let rm = self.residual_matrix();
         for i in 0..self.n {
             let v = self.kmat * self.cols[i];
             self.v[i] = v;

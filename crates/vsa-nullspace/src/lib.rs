@@ -18,10 +18,10 @@
 //!   identical for any thread count.
 //!
 //! - [`local_search_analytic`]: the exact gradient of `B` by the envelope theorem
-//!   ([`Evaluator::objective_and_gradient`]), steepest descent with Barzilai-Borwein steps.
+//!   ([`Evaluator::objective_and_gradient`]), steepest descent with Barzilai-Borwein steps;
+//! - [`track`]: warm re-optimisation from the previous solution when the pose or target moves a little.
 //!
-//! Planned: the tracking mode and
-//! the experiment API of the reproduction suite.
+//! Planned: the experiment API of the reproduction suite.
 
 mod error;
 mod manifold;
@@ -35,6 +35,6 @@ pub use manifold::{
 };
 pub use search::{
     LocalSearchOptions, LocalSearchResult, SearchStop, local_search_analytic, local_search_paper,
-    search_representatives,
+    search_representatives, track,
 };
 pub use task::{Evaluator, StiffnessFrame, StiffnessTask};

@@ -19,6 +19,9 @@ pub struct LocalSearchOptions {
     pub max_iterations: usize,
     /// Projection back onto the pose (default [`IkOptions::projection`]).
     pub projection: IkOptions,
+    /// Keep the evaluator's warm-started stiffness instead of a fresh global inner solve at the start
+    /// (default false; [`track`] sets it).
+    pub warm: bool,
 }
 
 impl Default for LocalSearchOptions {
@@ -29,6 +32,7 @@ impl Default for LocalSearchOptions {
             min_step: 1e-4,
             max_iterations: 100,
             projection: IkOptions::projection(),
+            warm: false,
         }
     }
 }
@@ -130,7 +134,9 @@ pub fn local_search_paper<'a>(
     let mut svd = SvdWorkspace::new(6, n);
     let mut q = start_on_pose(chain, &mut data, &target, q0, options)?;
     let start_evals = eval.evaluations();
-    eval.reset_warm_start();
+    if !options.warm {
+        eval.reset_warm_start();
+    }
     let mut b = eval.objective(&q)?;
     let start_objective = b;
     let mut k = eval.last_stiffness().to_vec();
@@ -258,7 +264,9 @@ pub fn local_search_analytic<'a>(
     let mut svd = SvdWorkspace::new(6, n);
     let mut q = start_on_pose(chain, &mut data, &target, q0, options)?;
     let start_evals = eval.evaluations();
-    eval.reset_warm_start();
+    if !options.warm {
+        eval.reset_warm_start();
+    }
     let (mut b, mut grad) = eval.objective_and_gradient(&q)?;
     let start_objective = b;
     let mut k = eval.last_stiffness().to_vec();
@@ -333,4 +341,21 @@ pub fn local_search_analytic<'a>(
         evaluations: eval.evaluations() - start_evals,
         stop,
     })
+}
+
+/// Tracking mode: re-optimise from the previous solution `q_prev` after the evaluator's task moved a little
+/// ([`Evaluator::set_task`]): `q_prev` is projected onto the new pose with minimal joint motion and the analytic
+/// search continues from there with warm-started stiffness and at most `max_iterations` steps (no global
+/// search). For use at control rate.
+pub fn track<'a>(
+    eval: &mut Evaluator<'a>,
+    q_prev: &[f64],
+    max_iterations: usize,
+) -> Result<LocalSearchResult> {
+    let options = LocalSearchOptions {
+        max_iterations,
+        warm: true,
+        ..LocalSearchOptions::default()
+    };
+    local_search_analytic(eval, q_prev, &options)
 }

@@ -111,6 +111,22 @@ impl<'a> Evaluator<'a> {
         self.evaluations
     }
 
+    /// Switches to another task on the same chain (a moved pose or desired stiffness), keeping the warm
+    /// start of the inner stiffness solve. Errors if the bounds do not fit the chain.
+    pub fn set_task(&mut self, task: &'a StiffnessTask) -> Result<()> {
+        if task.bounds.len() != self.chain.dof() {
+            return Err(NullspaceError::Stiffness(
+                vsa_stiffness::StiffnessError::DimensionMismatch {
+                    what: "joint stiffness bounds (one per joint)",
+                    expected: self.chain.dof().to_string(),
+                    got: task.bounds.len().to_string(),
+                },
+            ));
+        }
+        self.task = task;
+        Ok(())
+    }
+
     /// Forgets the warm start: the next evaluation runs the global stiffness solve.
     pub fn reset_warm_start(&mut self) {
         self.warm = false;

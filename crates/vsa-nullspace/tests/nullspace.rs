@@ -293,3 +293,33 @@ fn analytic_search_reaches_the_paper_search_quality() {
         analytic.objective / scale
     );
 }
+
+#[test]
+fn tracking_follows_a_moving_pose() {
+    use vsa_nullspace::track;
+    let chain = lwr4();
+    let base = task_from(
+        &chain,
+        &Q_STAR,
+        &[800.0, 600.0, 400.0, 300.0, 150.0, 100.0, 50.0],
+    );
+    // A sequence of poses moving 2 mm per step along x.
+    let tasks: Vec<StiffnessTask> = (0..10)
+        .map(|i| {
+            let mut t = base.clone();
+            t.pose.translation.vector.x += 0.002 * i as f64;
+            t
+        })
+        .collect();
+    let mut eval = Evaluator::new(&chain, &tasks[0]).unwrap();
+    let mut q = Q_STAR.to_vec();
+    for t in &tasks {
+        eval.set_task(t).unwrap();
+        let r = track(&mut eval, &q, 5).unwrap();
+        let (p, rot) = on_pose(&chain, &t.pose, &r.q);
+        assert!(p <= 1e-9 && rot <= 1e-9, "pose error {p:e} {rot:e}");
+        assert!(r.objective <= r.start_objective);
+        assert!(chain.within_limits(&r.q).unwrap());
+        q = r.q;
+    }
+}

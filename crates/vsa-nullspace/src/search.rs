@@ -188,9 +188,10 @@ pub fn local_search_paper<'a>(
             }
             alpha *= 0.5;
         }
-        // Re-anchor the warm start at the current point.
-        let _ = eval.objective(&q)?;
         if !accepted {
+            // Leave the evaluator's warm start at the returned point, not at the last rejected trial. (After an
+            // accepted step the last evaluation already was at q.)
+            eval.objective(&q)?;
             stop = SearchStop::StepTooSmall;
             break;
         }

@@ -332,39 +332,14 @@ fn kinematics(root: &Path, out: &Path, _quick: bool) -> Result<(String, Vec<Valu
 
 /// The 2n - 6 study of section III.B.2.
 fn dof(root: &Path, out: &Path) -> Result<(String, Vec<Value>)> {
-    use vsa_kinematics::{
-        ChainBuilder, JointLimits, RankTolerance, compute_jacobian_derivative, pose_from_xyz_rpy,
-    };
+    use vsa_kinematics::{RankTolerance, compute_jacobian_derivative};
     use vsa_stiffness::{local_stiffness_rank, stiffness_dof_count};
     let load = |name: &str, tip: &str| {
         Chain::from_urdf_file(root.join(format!("fixtures/robots/{name}.urdf")), None, tip)
     };
     // The arm on the yaw axis of its base (joint 1 collinear with the yaw joint): NOTES.md's degenerate case.
     let lwr = load("lwr4", "lwr_flange")?;
-    let mut b = ChainBuilder::new("lwr4_on_yaw_axis (degenerate)")
-        .prismatic(
-            "x",
-            pose_from_xyz_rpy([0.0; 3], [0.0; 3]),
-            nalgebra::Vector3::x(),
-            JointLimits::symmetric(5.0),
-        )
-        .prismatic(
-            "y",
-            pose_from_xyz_rpy([0.0; 3], [0.0; 3]),
-            nalgebra::Vector3::y(),
-            JointLimits::symmetric(5.0),
-        )
-        .revolute(
-            "yaw",
-            pose_from_xyz_rpy([0.0; 3], [0.0; 3]),
-            nalgebra::Vector3::z(),
-            JointLimits::symmetric(3.1),
-        )
-        .fixed(pose_from_xyz_rpy([0.0, 0.0, 0.4], [0.0; 3]));
-    for jt in lwr.joints() {
-        b = b.revolute(jt.name.clone(), jt.origin, jt.axis.into_inner(), jt.limits);
-    }
-    let degenerate = b.fixed(*lwr.tip_offset()).build()?;
+    let degenerate = load("lwr4_on_yaw_axis", "lwr_flange")?;
     let q7 = [0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2];
     let q10 = [0.2, -0.1, 0.4, 0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2];
     let q14 = [

@@ -3,8 +3,8 @@
 
 use proptest::prelude::*;
 use vsa_kinematics::{
-    Chain, ChainBuilder, JacobianFrame, JointLimits, RankTolerance, SvdWorkspace, TaskSpace,
-    compute_jacobian, compute_jacobian_derivative, pose_from_xyz_rpy,
+    Chain, JacobianFrame, RankTolerance, SvdWorkspace, TaskSpace, compute_jacobian,
+    compute_jacobian_derivative,
 };
 use vsa_stiffness::{
     cartesian_stiffness, finger_stiffness, local_stiffness_rank, stiffness_dof_count,
@@ -163,31 +163,7 @@ proptest! {
 /// rank study finds 2 fewer than 2n - 6 (12 instead of 14 for 10 DoF).
 #[test]
 fn arm_on_the_yaw_axis_is_degenerate() {
-    let lwr = robot("lwr4", "lwr_flange");
-    let mut b = ChainBuilder::new("degenerate")
-        .prismatic(
-            "x",
-            pose_from_xyz_rpy([0.0; 3], [0.0; 3]),
-            nalgebra::Vector3::x(),
-            JointLimits::symmetric(5.0),
-        )
-        .prismatic(
-            "y",
-            pose_from_xyz_rpy([0.0; 3], [0.0; 3]),
-            nalgebra::Vector3::y(),
-            JointLimits::symmetric(5.0),
-        )
-        .revolute(
-            "yaw",
-            pose_from_xyz_rpy([0.0; 3], [0.0; 3]),
-            nalgebra::Vector3::z(),
-            JointLimits::symmetric(3.1),
-        )
-        .fixed(pose_from_xyz_rpy([0.0, 0.0, 0.4], [0.0; 3]));
-    for jt in lwr.joints() {
-        b = b.revolute(jt.name.clone(), jt.origin, jt.axis.into_inner(), jt.limits);
-    }
-    let chain = b.fixed(*lwr.tip_offset()).build().unwrap();
+    let chain = robot("lwr4_on_yaw_axis", "lwr_flange");
     let (rank, expected) = rank_at(
         &chain,
         &[0.2, -0.1, 0.4, 0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2],

@@ -1,14 +1,12 @@
-//! The paper's posture search on the LWR4 fixture: sample the self-motion manifold of a tool pose, pick
-//! representatives by farthest-point sampling, run the finite-difference search from each, keep the best.
+//! The full posture + stiffness optimisation on the LWR4 fixture: sample the self-motion manifold of a tool
+//! pose, pick representatives by farthest-point sampling, run a local search from each (both methods), keep
+//! the best.
 //!
 //! Run with `cargo run --release -p vsa-nullspace --example posture_search`.
 
 use nalgebra::{Rotation3, Unit, Vector3};
 use vsa_kinematics::{Chain, forward_kinematics};
-use vsa_nullspace::{
-    Evaluator, LocalSearchOptions, StiffnessFrame, StiffnessTask, farthest_point_representatives,
-    local_search_paper, sample_manifold,
-};
+use vsa_nullspace::{OptimizeOptions, SearchMethod, StiffnessFrame, StiffnessTask, optimize};
 use vsa_stiffness::{CartesianStiffness, JointStiffnessBounds, WeightMatrix};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -31,29 +29,39 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         weights: WeightMatrix::paper_eq17(),
         bounds: JointStiffnessBounds::uniform(7, 10.0, 1e4)?,
     };
-    let samples = sample_manifold(&arm, &task.pose, 60, 7)?;
-    let reps = farthest_point_representatives(&samples, 10)?;
-    let mut eval = Evaluator::new(&arm, &task)?;
-    let mut best: Option<vsa_nullspace::LocalSearchResult> = None;
-    for &i in &reps {
-        let r = local_search_paper(&mut eval, &samples[i], &LocalSearchOptions::default())?;
-        println!(
-            "representative {i:>2}: B {:>10.2} -> {:>10.2} ({} iterations)",
-            r.start_objective, r.objective, r.iterations
-        );
-        if best.as_ref().is_none_or(|b| r.objective < b.objective) {
-            best = Some(r);
+    for method in [SearchMethod::Paper, SearchMethod::Analytic] {
+        for n in [10, 100] {
+            let t = std::time::Instant::now();
+            let r = optimize(
+                &arm,
+                &task,
+                &match method {
+                    SearchMethod::Paper => OptimizeOptions::paper(n),
+                    SearchMethod::Analytic => OptimizeOptions {
+                        representatives: n,
+                        ..OptimizeOptions::default()
+                    },
+                },
+            )?;
+            let evals: usize = r.searches.iter().map(|s| s.evaluations).sum();
+            println!(
+                "{:>8}, N = {n:>3}: best B = {:>9.3} (representative {}), {} evaluations, {:.1} ms",
+                method.name(),
+                r.best.objective,
+                r.best_index,
+                evals,
+                t.elapsed().as_secs_f64() * 1e3
+            );
         }
     }
-    if let Some(b) = best {
-        println!(
-            "best B = {:.2} at q = {:.3?}, k = {:.1?}",
-            b.objective, b.q, b.k
-        );
-        println!(
-            "pose error {:.1e} m / {:.1e} rad",
-            b.position_error, b.rotation_error
-        );
+    let r = optimize(&arm, &task, &OptimizeOptions::default())?;
+    println!("q = {:.3?}\nk = {:.1?}", r.best.q, r.best.k);
+    println!(
+        "pose error {:.1e} m / {:.1e} rad, stopped: {:?}",
+        r.best.position_error, r.best.rotation_error, r.best.stop
+    );
+    if let Some(e) = r.solution.errors {
+        println!("error vector: {e:?}");
     }
     Ok(())
 }

@@ -6,8 +6,8 @@ use vsa_kinematics::{
     compute_jacobian_derivative,
 };
 use vsa_stiffness::{
-    CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolution, StiffnessSolver,
-    WeightMatrix,
+    CartesianStiffness, JointStiffnessBounds, SolveMethod, SolveOptions, StiffnessSolution,
+    StiffnessSolver, WeightMatrix,
 };
 
 use crate::error::{NullspaceError, Result};
@@ -127,7 +127,15 @@ impl<'a> Evaluator<'a> {
         Ok(())
     }
 
-    /// Forgets the warm start: the next evaluation runs the global stiffness solve.
+    /// The algorithm of the inner stiffness solve on a cold start (the first evaluation and the first after
+    /// [`Evaluator::reset_warm_start`]); default [`SolveMethod::Global`] (the multi-start global mode of
+    /// `vsa-stiffness`). [`SolveMethod::Local`] (one solve from the compliance fit, about 8x cheaper) is what the
+    /// screening phase of [`crate::optimize`] uses.
+    pub fn set_cold_solve_method(&mut self, method: SolveMethod) {
+        self.options.method = method;
+    }
+
+    /// Forgets the warm start: the next evaluation runs the cold (by default global) stiffness solve.
     pub fn reset_warm_start(&mut self) {
         self.warm = false;
     }
@@ -234,8 +242,76 @@ impl<'a> Evaluator<'a> {
         Ok((b, grad))
     }
 
+    /// Makes `k` the warm start of the next evaluation (e.g. the stiffness of the last accepted posture after a
+    /// rejected trial), without an evaluation. Ignored if `k` has the wrong length.
+    pub fn set_warm_stiffness(&mut self, k: &[f64]) {
+        if k.len() == self.chain.dof() {
+            self.solution.k.clear();
+            self.solution.k.extend_from_slice(k);
+            self.warm = true;
+        }
+    }
+
     /// The last optimal joint stiffness.
     pub fn last_stiffness(&self) -> &[f64] {
         &self.solution.k
+    }
+}
+
+impl StiffnessTask {
+    /// A seeded random task on `chain`, the benchmark set of the tests, benches and the method comparison: the
+    /// pose of a uniform random configuration inside the limits (capped at +-pi, joints 2 and 4 of the chain
+    /// kept 0.3 rad away from zero so that the pose is not at a stretched-arm singularity), desired principal
+    /// axes uniformly random (a random unit quaternion), translational eigenvalues log-uniform in
+    /// [300, 3000] N/m and rotational ones in [20, 200] Nm/rad, tool frame, the weights of eq. (17) and bounds
+    /// [10, 1e4] for every joint.
+    pub fn random(chain: &Chain, seed: u64) -> Result<Self> {
+        use nalgebra::{Quaternion, Rotation3, UnitQuaternion};
+        let mut rng = seed ^ 0x7A5C_0000_0000_0017;
+        let mut u = || crate::manifold::uniform(&mut rng);
+        let q: Vec<f64> = chain
+            .lower_limits()
+            .iter()
+            .zip(chain.upper_limits())
+            .enumerate()
+            .map(|(i, (l, h))| {
+                let (l, h) = (l.max(-std::f64::consts::PI), h.min(std::f64::consts::PI));
+                let x = l + (h - l) * u();
+                if (i == 1 || i == 3) && x.abs() < 0.3 {
+                    if x < 0.0 {
+                        (x - 0.3).max(l)
+                    } else {
+                        (x + 0.3).min(h)
+                    }
+                } else {
+                    x
+                }
+            })
+            .collect();
+        let mut data = chain.new_data();
+        let pose = *vsa_kinematics::forward_kinematics(chain, &mut data, &q)?;
+        let g: Vec<f64> = (0..4)
+            .map(|_| {
+                let (a, b) = (u().max(1e-300), u());
+                (-2.0 * a.ln()).sqrt() * (2.0 * std::f64::consts::PI * b).cos()
+            })
+            .collect();
+        let axes: Rotation3<f64> =
+            UnitQuaternion::from_quaternion(Quaternion::new(g[0], g[1], g[2], g[3]))
+                .to_rotation_matrix();
+        let mut logu = |lo: f64, hi: f64| (lo.ln() + (hi.ln() - lo.ln()) * u()).exp();
+        let lt = [
+            logu(300.0, 3000.0),
+            logu(300.0, 3000.0),
+            logu(300.0, 3000.0),
+        ];
+        let lr = [logu(20.0, 200.0), logu(20.0, 200.0), logu(20.0, 200.0)];
+        Ok(StiffnessTask {
+            pose,
+            stiffness: CartesianStiffness::from_principal_axes(&axes, lt, lr)?,
+            frame: StiffnessFrame::Tool,
+            weights: WeightMatrix::paper_eq17(),
+            bounds: JointStiffnessBounds::uniform(chain.dof(), 10.0, 1e4)?,
+        })
     }
 }

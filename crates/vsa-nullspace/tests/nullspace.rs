@@ -323,3 +323,239 @@ fn tracking_follows_a_moving_pose() {
         q = r.q;
     }
 }
+
+fn lwr4_on_base() -> Chain {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/robots/lwr4_on_base.urdf"
+    );
+    Chain::from_urdf_file(path, None, "lwr_flange").unwrap()
+}
+
+#[test]
+fn optimize_bad_input_gives_clear_errors() {
+    use vsa_nullspace::{OptimizeOptions, optimize};
+    let chain = lwr4();
+    let task = task_from(&chain, &Q_STAR, &[100.0; 7]);
+    // N = 0.
+    let e = optimize(
+        &chain,
+        &task,
+        &OptimizeOptions {
+            representatives: 0,
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("representatives"), "{e}");
+    // Unreachable pose: the error carries the IK residual.
+    let mut far = task.clone();
+    far.pose.translation.vector *= 4.0;
+    match optimize(&chain, &far, &OptimizeOptions::default()) {
+        Err(NullspaceError::Unreachable { position_error, .. }) => {
+            assert!(position_error > 0.1 && position_error.is_finite())
+        }
+        other => panic!("expected Unreachable, got {other:?}"),
+    }
+    // A start outside the joint limits.
+    let mut outside = Q_STAR.to_vec();
+    outside[3] = -2.5;
+    let e = optimize(
+        &chain,
+        &task,
+        &OptimizeOptions {
+            q0: Some(outside),
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, NullspaceError::OutsideLimits { ref joint, .. } if joint == chain.joint_names()[3])
+    );
+    // A start of the wrong length.
+    assert!(
+        optimize(
+            &chain,
+            &task,
+            &OptimizeOptions {
+                q0: Some(vec![0.0; 6]),
+                ..Default::default()
+            },
+        )
+        .is_err()
+    );
+    // Non-SPD and non-symmetric targets are rejected when the task is built.
+    let mut m = nalgebra::DMatrix::<f64>::identity(6, 6) * 100.0;
+    m[(2, 2)] = -1.0;
+    assert!(CartesianStiffness::new(m.clone()).is_err());
+    m[(2, 2)] = 100.0;
+    m[(0, 1)] = 5.0;
+    assert!(CartesianStiffness::new(m).is_err());
+}
+
+#[test]
+fn optimize_returns_feasible_descending_deterministic_results() {
+    use vsa_nullspace::{OptimizeOptions, SearchMethod, optimize};
+    for chain in [lwr4(), lwr4_on_base()] {
+        let task = StiffnessTask::random(&chain, 3).unwrap();
+        for method in [SearchMethod::Paper, SearchMethod::Analytic] {
+            let opts = OptimizeOptions {
+                representatives: 8,
+                method,
+                seed: 5,
+                ..Default::default()
+            };
+            let run = |threads| {
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .unwrap()
+                    .install(|| optimize(&chain, &task, &opts).unwrap())
+            };
+            let r1 = run(1);
+            let r2 = run(2);
+            assert_eq!(r1.best.q, r2.best.q);
+            assert_eq!(r1.best.objective, r2.best.objective);
+            assert_eq!(r1.representatives, r2.representatives);
+            assert_eq!(r1.representatives.len(), 8);
+            for s in &r1.searches {
+                let (p, rot) = on_pose(&chain, &task.pose, &s.q);
+                assert!(p <= 1e-9 && rot <= 1e-9, "pose error {p:e} m {rot:e} rad");
+                assert!(s.position_error <= 1e-9 && s.rotation_error <= 1e-9);
+                assert!(chain.within_limits(&s.q).unwrap());
+                assert!(
+                    s.objective <= s.start_objective,
+                    "{} > {}",
+                    s.objective,
+                    s.start_objective
+                );
+            }
+            let min = r1
+                .searches
+                .iter()
+                .map(|s| s.objective)
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(r1.best.objective, min);
+            assert!(
+                (r1.solution.objective - r1.best.objective).abs() <= 1e-9 * min.max(1.0)
+                    || r1.solution.objective >= r1.best.objective
+            );
+            assert!(r1.solution.errors.is_some());
+            // The reported stiffness reproduces the reported objective.
+            let mut eval = Evaluator::new(&chain, &task).unwrap();
+            let full = eval.solve_full(&r1.best.q).unwrap();
+            assert!(full.objective <= r1.best.objective * (1.0 + 1e-9) + 1e-9);
+        }
+    }
+}
+
+/// The quality criterion on random tasks: the analytic search reaches at least the paper's search
+/// quality (median of B_analytic / B_paper <= 1) from the same representatives, for the 7-DoF and 10-DoF
+/// fixtures. The screened default is reported too (printed), it trades a little quality for speed.
+#[test]
+fn analytic_method_is_at_least_as_good_as_the_paper_method_on_random_tasks() {
+    use vsa_nullspace::{OptimizeOptions, SearchMethod, optimize};
+    for chain in [lwr4(), lwr4_on_base()] {
+        let mut ratios = Vec::new();
+        let mut screened = Vec::new();
+        for seed in 0..8 {
+            let task = StiffnessTask::random(&chain, seed).unwrap();
+            let paper = optimize(&chain, &task, &OptimizeOptions::paper(10)).unwrap();
+            let analytic = optimize(
+                &chain,
+                &task,
+                &OptimizeOptions {
+                    representatives: 10,
+                    method: SearchMethod::Analytic,
+                    screen_iterations: 0,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            let fast = optimize(
+                &chain,
+                &task,
+                &OptimizeOptions {
+                    representatives: 10,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            ratios.push(analytic.best.objective / paper.best.objective);
+            screened.push(fast.best.objective / paper.best.objective);
+        }
+        ratios.sort_by(f64::total_cmp);
+        screened.sort_by(f64::total_cmp);
+        let median = 0.5 * (ratios[3] + ratios[4]);
+        println!(
+            "{} DoF: B_analytic / B_paper median {median:.4} (min {:.4}, max {:.4}); screened default median {:.4}",
+            chain.dof(),
+            ratios[0],
+            ratios[7],
+            0.5 * (screened[3] + screened[4])
+        );
+        // "No worse" up to the accuracy both searches stop at: where they find the same minimum the two values
+        // differ in the ninth digit (inner KKT tolerance and the outer stopping rules), so 1e-6 relative.
+        assert!(
+            median <= 1.0 + 1e-6,
+            "{} DoF: median ratio {median}",
+            chain.dof()
+        );
+    }
+}
+
+#[test]
+fn experiment_api_profiles_and_representative_study() {
+    use vsa_nullspace::{SearchMethod, best_versus_representatives, local_minima, objective_along};
+    let chain = lwr4();
+    let task = StiffnessTask::random(&chain, 1).unwrap();
+    let samples = vsa_nullspace::sample_manifold_parallel(&chain, &task.pose, 1, 0).unwrap();
+    let (sweep, _) = self_motion_sweep(
+        &chain,
+        &task.pose,
+        &samples[0],
+        20,
+        &SelfMotionOptions::default(),
+    )
+    .unwrap();
+    let profile = objective_along(&chain, &task, &sweep).unwrap();
+    assert_eq!(profile.len(), sweep.len());
+    let mut eval = Evaluator::new(&chain, &task).unwrap();
+    for (q, b) in sweep.iter().zip(&profile) {
+        eval.reset_warm_start();
+        assert_eq!(eval.objective(q).unwrap(), *b);
+    }
+    assert_eq!(local_minima(&[3.0, 1.0, 2.0, 0.5, 0.7]), vec![1, 3]);
+    assert_eq!(local_minima(&[1.0, 2.0, 3.0]), vec![0]);
+    assert!(local_minima(&[1.0]).is_empty());
+    let ns = [1, 2, 4, 8];
+    let study = best_versus_representatives(
+        &chain,
+        &task,
+        &ns,
+        16,
+        SearchMethod::Analytic,
+        0,
+        &LocalSearchOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(study.iter().map(|x| x.0).collect::<Vec<_>>(), ns);
+    for w in study.windows(2) {
+        assert!(
+            w[1].1 <= w[0].1,
+            "best B must not increase with N: {study:?}"
+        );
+    }
+    assert!(
+        best_versus_representatives(
+            &chain,
+            &task,
+            &[0, 3],
+            16,
+            SearchMethod::Analytic,
+            0,
+            &LocalSearchOptions::default()
+        )
+        .is_err()
+    );
+}

@@ -559,3 +559,47 @@ fn experiment_api_profiles_and_representative_study() {
         .is_err()
     );
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, ..Default::default() })]
+    /// The envelope-theorem gradient of B equals central differences of B in every joint direction, over
+    /// random postures (inside the limits, away from the stretched-arm singularity) and random targets.
+    #[test]
+    fn analytic_gradient_matches_finite_differences_proptest(
+        seed in 0u64..10_000,
+        raw in proptest::collection::vec(-1.0f64..1.0, 10),
+        ten in proptest::bool::ANY,
+    ) {
+        let chain = if ten { lwr4_on_base() } else { lwr4() };
+        let n = chain.dof();
+        let task = StiffnessTask::random(&chain, seed).unwrap();
+        let q: Vec<f64> = (0..n)
+            .map(|i| {
+                let (l, u) = (chain.lower_limits()[i].max(-3.0), chain.upper_limits()[i].min(3.0));
+                let x = 0.5 * (l + u) + 0.45 * (u - l) * raw[i];
+                if x.abs() < 0.3 { x + 0.3f64.copysign(x) } else { x }
+            })
+            .collect();
+        let mut eval = Evaluator::new(&chain, &task).unwrap();
+        let (b0, grad) = eval.objective_and_gradient(&q).unwrap();
+        let k0 = eval.last_stiffness().to_vec();
+        let gnorm = grad.iter().map(|g| g * g).sum::<f64>().sqrt();
+        let h = 1e-6;
+        for l in 0..n {
+            let mut vals = [0.0; 2];
+            for (s, sign) in [1.0, -1.0].iter().enumerate() {
+                let mut qs = q.clone();
+                qs[l] += sign * h;
+                eval.set_warm_stiffness(&k0);
+                vals[s] = eval.objective(&qs).unwrap();
+            }
+            let fd = (vals[0] - vals[1]) / (2.0 * h);
+            proptest::prop_assert!(
+                (fd - grad[l]).abs() <= 1e-4 * gnorm + 1e-7 * b0,
+                "{} DoF, joint {l}: analytic {} vs FD {fd} (|g| {gnorm}, B {b0})",
+                n,
+                grad[l]
+            );
+        }
+    }
+}

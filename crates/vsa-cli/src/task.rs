@@ -10,9 +10,7 @@ use serde::Deserialize;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct TaskFile {
-    /// Desired tool pose (read by the planned `optimize` subcommand; parsed and validated already so that
-    /// task files stay valid).
-    #[allow(dead_code)]
+    /// Desired tool pose (needed by `optimize`, ignored by `stiffness`).
     pub pose: Option<PoseSpec>,
     /// Desired stiffness.
     pub stiffness: StiffnessSpec,
@@ -25,7 +23,6 @@ pub struct TaskFile {
 }
 
 /// `[pose]`.
-#[allow(dead_code)]
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PoseSpec {
@@ -163,6 +160,62 @@ impl TaskFile {
                 e.to_string().trim().replace('\n', " ")
             ))
         })
+    }
+
+    /// The desired tool pose of `[pose]`: `position` (m) and `rotation_rpy_deg` (URDF roll-pitch-yaw,
+    /// `R = Rz(yaw) Ry(pitch) Rx(roll)`) or `quaternion_wxyz` (normalised; a norm off 1 by more than 1e-6 is an
+    /// error). Errors if `[pose]` is missing.
+    pub fn pose(&self) -> Result<vsa_kinematics::Pose, TaskError> {
+        let p = self
+            .pose
+            .as_ref()
+            .ok_or_else(|| bad("[pose] is missing (optimize needs the desired tool pose)"))?;
+        if p.position.iter().any(|x| !x.is_finite()) {
+            return Err(bad(format!(
+                "[pose] position {:?} is not finite",
+                p.position
+            )));
+        }
+        let rot = match (p.rotation_rpy_deg, p.quaternion_wxyz) {
+            (Some(_), Some(_)) => {
+                return Err(bad(
+                    "[pose]: give either rotation_rpy_deg or quaternion_wxyz, not both",
+                ));
+            }
+            (None, None) => {
+                return Err(bad(
+                    "[pose]: rotation_rpy_deg or quaternion_wxyz is required",
+                ));
+            }
+            (Some(rpy), None) => {
+                if rpy.iter().any(|x| !x.is_finite()) {
+                    return Err(bad(format!(
+                        "[pose] rotation_rpy_deg {rpy:?} is not finite"
+                    )));
+                }
+                Rotation3::from_euler_angles(
+                    rpy[0].to_radians(),
+                    rpy[1].to_radians(),
+                    rpy[2].to_radians(),
+                )
+            }
+            (None, Some(w)) => {
+                let norm = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if !norm.is_finite() || (norm - 1.0).abs() > 1e-6 {
+                    return Err(bad(format!(
+                        "[pose] quaternion_wxyz {w:?} has norm {norm}, not 1"
+                    )));
+                }
+                nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                    w[0], w[1], w[2], w[3],
+                ))
+                .to_rotation_matrix()
+            }
+        };
+        Ok(vsa_kinematics::Pose::from_parts(
+            nalgebra::Translation3::new(p.position[0], p.position[1], p.position[2]),
+            rot,
+        ))
     }
 
     /// The desired stiffness in the task's frame.

@@ -113,6 +113,12 @@ pub enum KinematicsError {
         /// Why the solver stopped.
         reason: &'static str,
     },
+    /// The joint-space mass matrix is not positive definite (a joint that moves no mass).
+    #[error("mass matrix not positive definite at joint '{joint}' (does it move any mass?)")]
+    MassMatrixNotPositiveDefinite {
+        /// The joint whose pivot failed.
+        joint: String,
+    },
     /// The singular value decomposition did not converge.
     #[error("singular value decomposition did not converge")]
     SvdFailed,

@@ -2,6 +2,7 @@
 #![warn(missing_docs)]
 
 mod dh;
+mod dynamics;
 mod error;
 mod ik;
 mod kinematics;
@@ -12,6 +13,10 @@ mod task;
 mod urdf;
 
 pub use dh::{DhConvention, DhRow};
+pub use dynamics::{
+    DynamicsData, coriolis_matrix, crba, forward_dynamics, gravity_torques, kinetic_energy,
+    nonlinear_effects, potential_energy, rnea,
+};
 pub use error::{KinematicsError, Result};
 pub use ik::{IkOptions, IkReport, LimitHandling, project_to_pose, solve_ik};
 pub use kinematics::{

@@ -87,7 +87,10 @@ impl SpatialInertia {
         let r = pose.rotation.matrix();
         SpatialInertia {
             mass: self.mass,
-            com: pose * self.com,
+            // A point: rotated and translated (`pose * vector` would only rotate).
+            com: pose
+                .transform_point(&nalgebra::Point3::from(self.com))
+                .coords,
             inertia: r * self.inertia * r.transpose(),
         }
     }

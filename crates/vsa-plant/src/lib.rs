@@ -172,7 +172,7 @@ impl ActuatorParams {
                 "must be positive",
             );
         }
-        if !(self.stiffness_rate_limit > 0.0) {
+        if self.stiffness_rate_limit.is_nan() || self.stiffness_rate_limit <= 0.0 {
             return bad(
                 "stiffness_rate_limit",
                 self.stiffness_rate_limit,

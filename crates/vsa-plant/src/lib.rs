@@ -15,7 +15,9 @@
 //!   `k cosh(a delta)` with the deflection;
 //! - link side: `M(q) qdd + C(q, qd) qd + g(q) = tau_s - d qd + J^T(q) F_ext + tau_extra`, with link damping
 //!   `d`, the tool wrench `F_ext` (base axes at the tool point, force first) and the command's extra torque
-//!   (an ideal torque in parallel to the spring);
+//!   `tau_extra = torque + K_s (theta_cmd - q)` (an ideal torque in parallel to the spring: a constant part
+//!   and an optional n x n software stiffness `K_s` evaluated at the joint rate, i.e. every integration
+//!   stage, as a low-level joint controller would);
 //! - motor: `theta` follows the command through a critically damped (by default) second-order servo
 //!   `theta_dd = w^2 (theta_cmd - theta) - 2 zeta w theta_d`, `w = 2 pi bandwidth` (the spring's reaction
 //!   does not load the servo: a stiff position-controlled motor);
@@ -215,6 +217,9 @@ pub struct ActuatorCommand {
     pub stiffness: Vec<f64>,
     /// Extra joint torques (Nm or N).
     pub torque: Vec<f64>,
+    /// Optional software stiffness `K_s` (n x n, row-major; empty for none): adds `K_s (theta_cmd - q)` to
+    /// the joint torques at the joint rate.
+    pub coupling: Vec<f64>,
 }
 
 impl ActuatorCommand {
@@ -224,6 +229,7 @@ impl ActuatorCommand {
             equilibrium: q.to_vec(),
             stiffness: k.to_vec(),
             torque: vec![0.0; q.len()],
+            coupling: Vec::new(),
         }
     }
 }
@@ -391,6 +397,9 @@ impl<'a> Plant<'a> {
         check("command.equilibrium", &cmd.equilibrium, n)?;
         check("command.stiffness", &cmd.stiffness, n)?;
         check("command.torque", &cmd.torque, n)?;
+        if !cmd.coupling.is_empty() {
+            check("command.coupling (n x n)", &cmd.coupling, n * n)?;
+        }
         let mut sat = 0;
         for (t, &k) in self.k_target.iter_mut().zip(&cmd.stiffness) {
             let c = k.clamp(self.params.k_min, self.params.k_max);
@@ -402,6 +411,8 @@ impl<'a> Plant<'a> {
         self.command.equilibrium.copy_from_slice(&cmd.equilibrium);
         self.command.stiffness.copy_from_slice(&cmd.stiffness);
         self.command.torque.copy_from_slice(&cmd.torque);
+        self.command.coupling.clear();
+        self.command.coupling.extend_from_slice(&cmd.coupling);
         Ok(StepReport {
             stiffness_saturated: sat,
         })

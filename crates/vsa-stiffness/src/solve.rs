@@ -152,7 +152,8 @@ pub struct StiffnessSolution {
 }
 
 impl StiffnessSolution {
-    fn empty() -> Self {
+    /// A placeholder (no joints, infinite objective) to be filled by [`StiffnessSolver::solve_into`].
+    pub fn empty() -> Self {
         StiffnessSolution {
             k: Vec::new(),
             objective: f64::INFINITY,

@@ -11,12 +11,11 @@
 //!
 //! Nothing allocates after [`DynamicsData::new`].
 
-use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
+use nalgebra::{DMatrix, Matrix3, Vector3, Vector6};
 
 use crate::error::{KinematicsError, Result, check_vector};
 use crate::kinematics::{KinematicsData, forward_kinematics};
 use crate::model::Chain;
-use crate::se3::skew;
 
 /// Reusable buffers of the dynamics algorithms for one chain.
 #[derive(Debug, Clone)]
@@ -25,8 +24,8 @@ pub struct DynamicsData {
     /// Gravitational acceleration in base coordinates (m/s^2, default `(0, 0, -9.81)`).
     pub gravity: Vector3<f64>,
     s: Vec<Vector6<f64>>,
-    inertia: Vec<Matrix6<f64>>,
-    comp: Vec<Matrix6<f64>>,
+    inertia: Vec<Body>,
+    comp: Vec<Body>,
     v: Vec<Vector6<f64>>,
     a: Vec<Vector6<f64>>,
     f: Vec<Vector6<f64>>,
@@ -38,20 +37,58 @@ pub struct DynamicsData {
     jdot: Vec<Vector6<f64>>,
 }
 
-/// Motion cross product matrix of a twist `(v, w)`, translation first: `crm(V) X = V x X`.
-fn crm(t: &Vector6<f64>) -> Matrix6<f64> {
-    let v = skew(&Vector3::new(t[0], t[1], t[2]));
-    let w = skew(&Vector3::new(t[3], t[4], t[5]));
-    let mut m = Matrix6::zeros();
-    m.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
-    m.fixed_view_mut::<3, 3>(0, 3).copy_from(&v);
-    m.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
-    m
+/// A body's spatial inertia about the base origin in base coordinates, in the parametrisation that makes
+/// products and sums cheap: mass `m`, first moment `m c`, rotational inertia about the base origin
+/// `I_O = I_c - m [c]x [c]x`. As a 6 x 6 matrix (translation first): `[[m 1, -[mc]x], [[mc]x, I_O]]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Body {
+    m: f64,
+    mc: Vector3<f64>,
+    io: Matrix3<f64>,
 }
 
-/// Force cross product matrix `crf(V) = -crm(V)^T`, acting on wrenches `(f, n)`.
-fn crf(t: &Vector6<f64>) -> Matrix6<f64> {
-    -crm(t).transpose()
+impl Body {
+    const ZERO: Body = Body {
+        m: 0.0,
+        mc: Vector3::new(0.0, 0.0, 0.0),
+        io: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    /// `I X` for a twist `X = (v, w)`: the momentum `(m v - mc x w, mc x v + I_O w)`.
+    #[inline]
+    fn mul(&self, x: &Vector6<f64>) -> Vector6<f64> {
+        let v = x.fixed_rows::<3>(0).into_owned();
+        let w = x.fixed_rows::<3>(3).into_owned();
+        let l = v * self.m - self.mc.cross(&w);
+        let a = self.mc.cross(&v) + self.io * w;
+        Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z)
+    }
+
+    fn add(&mut self, o: &Body) {
+        self.m += o.m;
+        self.mc += o.mc;
+        self.io += o.io;
+    }
+}
+
+/// Motion cross product `V x X` of twists (translation first): `(w x xv + v x xw, w x xw)`.
+#[inline]
+fn cross_motion(t: &Vector6<f64>, x: &Vector6<f64>) -> Vector6<f64> {
+    let (v, w) = (t.fixed_rows::<3>(0), t.fixed_rows::<3>(3));
+    let (xv, xw) = (x.fixed_rows::<3>(0), x.fixed_rows::<3>(3));
+    let a = w.cross(&xv) + v.cross(&xw);
+    let b = w.cross(&xw);
+    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
+}
+
+/// Force cross product `V x* F` of a twist and a wrench `(f, n)`: `(w x f, v x f + w x n)`.
+#[inline]
+fn cross_force(t: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
+    let (v, w) = (t.fixed_rows::<3>(0), t.fixed_rows::<3>(3));
+    let (ff, n) = (f.fixed_rows::<3>(0), f.fixed_rows::<3>(3));
+    let a = w.cross(&ff);
+    let b = v.cross(&ff) + w.cross(&n);
+    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
 }
 
 impl DynamicsData {
@@ -62,8 +99,8 @@ impl DynamicsData {
             kin: chain.new_data(),
             gravity: Vector3::new(0.0, 0.0, -9.81),
             s: vec![Vector6::zeros(); n],
-            inertia: vec![Matrix6::zeros(); n],
-            comp: vec![Matrix6::zeros(); n],
+            inertia: vec![Body::ZERO; n],
+            comp: vec![Body::ZERO; n],
             v: vec![Vector6::zeros(); n],
             a: vec![Vector6::zeros(); n],
             f: vec![Vector6::zeros(); n],
@@ -128,15 +165,13 @@ impl DynamicsData {
             let b = &joint.inertia;
             let c = p + r * b.com;
             let ic: Matrix3<f64> = r * b.inertia * r.transpose();
-            let cx = skew(&c);
-            let mut m6 = Matrix6::zeros();
-            m6.fixed_view_mut::<3, 3>(0, 0)
-                .copy_from(&(Matrix3::identity() * b.mass));
-            m6.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-b.mass * cx));
-            m6.fixed_view_mut::<3, 3>(3, 0).copy_from(&(b.mass * cx));
-            m6.fixed_view_mut::<3, 3>(3, 3)
-                .copy_from(&(ic - b.mass * cx * cx));
-            self.inertia[i] = m6;
+            // Parallel axis to the base origin: I_O = I_c + m (|c|^2 1 - c c^T).
+            let io = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * b.mass;
+            self.inertia[i] = Body {
+                m: b.mass,
+                mc: c * b.mass,
+                io,
+            };
         }
         Ok(())
     }
@@ -170,14 +205,14 @@ fn rnea_updated<'d>(
     for i in 0..n {
         let s = data.s[i];
         v += s * qd[i];
-        a += crm(&v) * s * qd[i];
+        a += cross_motion(&v, &s) * qd[i];
         if let Some(qdd) = qdd {
             a += s * qdd[i];
         }
         data.v[i] = v;
         data.a[i] = a;
-        let iv = data.inertia[i] * v;
-        data.f[i] = data.inertia[i] * a + crf(&v) * iv;
+        let body = &data.inertia[i];
+        data.f[i] = body.mul(&a) + cross_force(&v, &body.mul(&v));
     }
     let mut acc = Vector6::zeros();
     for i in (0..n).rev() {
@@ -236,13 +271,13 @@ pub fn nonlinear_effects<'d>(
 
 fn crba_updated(data: &mut DynamicsData) {
     let n = data.s.len();
-    let mut acc = Matrix6::zeros();
+    let mut acc = Body::ZERO;
     for i in (0..n).rev() {
-        acc += data.inertia[i];
+        acc.add(&data.inertia[i]);
         data.comp[i] = acc;
     }
     for i in 0..n {
-        let fi = data.comp[i] * data.s[i];
+        let fi = data.comp[i].mul(&data.s[i]);
         for j in 0..=i {
             let mij = data.s[j].dot(&fi);
             data.mass[(i, j)] = mij;
@@ -278,15 +313,15 @@ pub fn coriolis_matrix<'d>(
     for i in 0..n {
         v += data.s[i] * qd[i];
         data.v[i] = v;
-        data.jdot[i] = crm(&v) * data.s[i];
+        data.jdot[i] = cross_motion(&v, &data.s[i]);
     }
     data.coriolis.fill(0.0);
     for i in 0..n {
         let ii = data.inertia[i];
-        let x = crf(&data.v[i]) * ii;
+        let vi = data.v[i];
         for k in 0..=i {
             // Column k of B_i = I_i Jdot_i + crf(v_i) I_i J_i.
-            let bk = ii * data.jdot[k] + x * data.s[k];
+            let bk = ii.mul(&data.jdot[k]) + cross_force(&vi, &ii.mul(&data.s[k]));
             for j in 0..=i {
                 data.coriolis[(j, k)] += data.s[j].dot(&bk);
             }
@@ -365,7 +400,7 @@ pub fn kinetic_energy(
     let mut t = 0.0;
     for i in 0..n {
         v += data.s[i] * qd[i];
-        t += 0.5 * v.dot(&(data.inertia[i] * v));
+        t += 0.5 * v.dot(&data.inertia[i].mul(&v));
     }
     Ok(t)
 }
@@ -375,10 +410,8 @@ pub fn potential_energy(chain: &Chain, data: &mut DynamicsData, q: &[f64]) -> Re
     check_len("q", q, chain.dof())?;
     data.update(chain, q)?;
     let mut u = 0.0;
-    for m6 in &data.inertia {
-        // m c = the (3, 0) block's skew part: m [c]x -> m c.
-        let mc = Vector3::new(m6[(5, 1)], m6[(3, 2)], m6[(4, 0)]);
-        u -= data.gravity.dot(&mc);
+    for b in &data.inertia {
+        u -= data.gravity.dot(&b.mc);
     }
     Ok(u)
 }

@@ -97,9 +97,22 @@ fn controller_and_push(c: &mut Criterion) {
         })
     });
     g.sample_size(10).measurement_time(Duration::from_secs(10));
-    for (name, integ) in [
-        ("push_10s_rk4", Integrator::Rk4),
-        ("push_10s_euler", Integrator::SemiImplicitEuler),
+    for (name, integ, mode) in [
+        (
+            "push_10s_rk4",
+            Integrator::Rk4,
+            JointStiffnessMode::Optimised,
+        ),
+        (
+            "push_10s_euler",
+            Integrator::SemiImplicitEuler,
+            JointStiffnessMode::Optimised,
+        ),
+        (
+            "push_10s_euler_diag",
+            Integrator::SemiImplicitEuler,
+            JointStiffnessMode::DiagonalOfJtKJ,
+        ),
     ] {
         g.bench_function(name, |b| {
             b.iter(|| {
@@ -110,7 +123,7 @@ fn controller_and_push(c: &mut Criterion) {
                     &x_d,
                     &target,
                     bounds.clone(),
-                    JointStiffnessMode::Optimised,
+                    mode,
                     3e-3,
                     false,
                 )

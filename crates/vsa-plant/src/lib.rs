@@ -26,7 +26,7 @@
 //!
 //! Defaults ([`ActuatorParams::default`]) are of the class of the DLR FSJ / VSA joints of the paper's era:
 //! stiffness 10 .. 5000 Nm/rad, the full range in about 0.25 s, a 30 Hz motor position loop, link damping
-//! 0.5 Nms/rad. They are representative, not a datasheet.
+//! 2 Nms/rad. They are representative, not a datasheet.
 //!
 //! ## Energy
 //! [`Plant::energy`] is `T + V_gravity + V_springs` (`V = k delta^2 / 2`, or `(k / a^2)(cosh(a delta) - 1)`);
@@ -130,7 +130,11 @@ pub struct ActuatorParams {
     pub motor_bandwidth_hz: f64,
     /// Damping ratio of the motor servo (default 1, critically damped).
     pub motor_damping_ratio: f64,
-    /// Viscous link-side damping (Nms/rad, default 0.5).
+    /// Viscous link-side damping (Nms/rad, default 2): the `D_J qd` of eq. (13), "inherently available in
+    /// the joint springs by design or added by control". Below about 1 Nms/rad the two-layer controller of
+    /// `vsa-control` (3 ms Cartesian period, 30 Hz motor servo) is unstable on the LWR4 fixture: the spring
+    /// equilibrium chasing the measured posture through the servo lag is a delayed positive position
+    /// feedback.
     pub link_damping: f64,
     /// Spring characteristic (default linear).
     pub spring: SpringModel,
@@ -145,7 +149,7 @@ impl Default for ActuatorParams {
             stiffness_rate_limit: 20000.0,
             motor_bandwidth_hz: 30.0,
             motor_damping_ratio: 1.0,
-            link_damping: 0.5,
+            link_damping: 2.0,
             spring: SpringModel::Linear,
         }
     }

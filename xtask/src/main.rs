@@ -7,6 +7,8 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use clap::{Parser, Subcommand};
 
+mod paper;
+mod plot;
 mod reproduce;
 
 #[derive(Parser)]

@@ -475,3 +475,88 @@ pub fn loop_experiment(
         })
         .collect()
 }
+
+/// One controller's static equilibria of [`staircase_experiment`]: `(|displacement| in m, relative error)` per
+/// force level.
+pub type Staircase = (ControllerKind, Vec<(f64, f64)>);
+
+/// Stiffness error versus deflection from static equilibria: the force along `direction_deg` steps through
+/// `levels` (N; each reached by a 0.5 s ramp and held for `options.hold` s), and at the end of each hold
+/// the displacement is compared with the ideal `K_C^-1 f`. Returns, per controller (eq. 13, then two-layer),
+/// `(|displacement| in m, relative error)` per level.
+#[allow(clippy::too_many_arguments)]
+pub fn staircase_experiment(
+    chain: &Chain,
+    x_d: &Pose,
+    desired: &CartesianStiffness,
+    bounds: &JointStiffnessBounds,
+    q_seed: &[f64],
+    direction_deg: f64,
+    levels: &[f64],
+    options: &PushOptions,
+) -> Result<Vec<Staircase>> {
+    options.validate()?;
+    if levels.is_empty() || levels.iter().any(|f| !f.is_finite()) {
+        return Err(ControlError::InvalidParameter {
+            name: "levels",
+            value: levels.len() as f64,
+            reason: "need at least one finite force level",
+        });
+    }
+    let mut data = chain.new_data();
+    let mut q_d = q_seed.to_vec();
+    solve_ik(
+        chain,
+        &mut data,
+        x_d,
+        &mut q_d,
+        &vsa_kinematics::IkOptions::default(),
+    )?;
+    let (target, k_d) = realisable_target(chain, &q_d, desired, bounds)?;
+    let compliance = target.compliance();
+    let ramp = 0.5;
+    let hold = options.hold.max(0.2);
+    let lv = levels.to_vec();
+    let a = direction_deg.to_radians();
+    let profile = move |t: f64| {
+        let seg = ramp + hold;
+        let i = ((t / seg).floor() as usize).min(lv.len() - 1);
+        let prev = if i == 0 { 0.0 } else { lv[i - 1] };
+        let x = t - i as f64 * seg;
+        let mag = if x < ramp {
+            prev + (lv[i] - prev) * x / ramp
+        } else {
+            lv[i]
+        };
+        Vector6::new(mag * a.cos(), mag * a.sin(), 0.0, 0.0, 0.0, 0.0)
+    };
+    let end = levels.len() as f64 * (ramp + hold);
+    let mut out = Vec::new();
+    for kind in [ControllerKind::JointStiffness, ControllerKind::TwoLayer] {
+        let tr = simulate(
+            chain,
+            x_d,
+            &target,
+            bounds,
+            &q_d,
+            &k_d,
+            kind,
+            &profile,
+            end,
+            &compliance,
+            options,
+        )?;
+        let mut pts = Vec::new();
+        for i in 0..levels.len() {
+            let t_end = (i + 1) as f64 * (ramp + hold) - 0.5 * options.sample_every;
+            let k = tr.time.iter().rposition(|&t| t <= t_end).unwrap_or(0);
+            let d = tr.displacement[k];
+            pts.push((
+                (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt(),
+                rel_err(&d, &tr.ideal[k]),
+            ));
+        }
+        out.push((kind, pts));
+    }
+    Ok(out)
+}

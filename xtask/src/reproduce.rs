@@ -695,6 +695,23 @@ fn finger_with_figures(out: &Path, quick: bool) -> Result<crate::paper::Section>
     let mut files = crate::plot::write(out, "fig1", &c1)?;
     let pts1: Vec<(f64, f64)> = rows.iter().map(|r| (r[5], r[3])).collect();
     let pts2: Vec<(f64, f64)> = rows.iter().map(|r| (r[5], r[4])).collect();
+    // The caption case: beta = k2/k1 = 1 (here k1 = k2 = 10).
+    let caption: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| (r[0] - 10.0).abs() < 1e-9 && (r[1] - 10.0).abs() < 1e-9)
+        .flat_map(|r| [(r[5], r[3]), (r[5], r[4])])
+        .collect();
+    let caption_label = rows
+        .iter()
+        .find(|r| (r[0] - 10.0).abs() < 1e-9 && (r[1] - 10.0).abs() < 1e-9)
+        .map(|r| {
+            format!(
+                "caption case beta = 1: theta = {:.4} deg, lambda_2/lambda_1 = {:.4}",
+                r[5],
+                r[4] / r[3]
+            )
+        })
+        .unwrap_or_default();
     let c2 = Chart {
         title: "Fig. 2: reachable eigenvalues vs principal angle, k in (0, 10]^2".into(),
         x_label: "theta (deg)".into(),
@@ -702,6 +719,7 @@ fn finger_with_figures(out: &Path, quick: bool) -> Result<crate::paper::Section>
         series: vec![
             Series::new("lambda_1", pts1, Kind::Points, 0),
             Series::new("lambda_2", pts2, Kind::Points, 1),
+            Series::new(caption_label, caption, Kind::Markers, 6),
         ],
         ..Chart::default()
     };

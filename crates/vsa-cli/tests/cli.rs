@@ -2,10 +2,12 @@
 //! one line on stderr, nothing on stdout, no panic).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::process::{Command, Output};
+use std::process::Output;
 
+/// Runs the `vsa` binary built for this test (assert_cmd finds it).
 fn vsa(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_vsa"))
+    assert_cmd::Command::cargo_bin("vsa")
+        .unwrap()
         .args(args)
         .output()
         .unwrap()
@@ -559,7 +561,6 @@ fn optimize_bad_input_exits_2() {
 
 #[test]
 fn batch_keeps_order_reports_bad_lines_and_goes_on() {
-    use std::io::Write;
     let urdf = fixture("robots/lwr4.urdf");
     let task = fixture("tasks/lwr4_paper_like.toml");
     let good_opt = serde_json::json!({"id": "opt", "urdf": urdf, "tip": "lwr_flange", "task": task,
@@ -573,20 +574,12 @@ fn batch_keeps_order_reports_bad_lines_and_goes_on() {
     let bad_key = serde_json::json!({"id": "key", "urdf": urdf, "tip": "lwr_flange", "task": task, "colour": 1});
     let input = format!("{good_opt}\n{{not json\n\n{good_fk}\n{bad_tip}\n{good_st}\n{bad_key}\n");
     let run = |input: &str, threads: &str| {
-        let mut child = Command::new(env!("CARGO_BIN_EXE_vsa"))
-            .args(["batch", "--threads", threads])
-            .stdin(std::process::Stdio::piped())
-            .stdout(std::process::Stdio::piped())
-            .stderr(std::process::Stdio::piped())
-            .spawn()
-            .unwrap();
-        child
-            .stdin
-            .take()
+        assert_cmd::Command::cargo_bin("vsa")
             .unwrap()
-            .write_all(input.as_bytes())
-            .unwrap();
-        child.wait_with_output().unwrap()
+            .args(["batch", "--threads", threads])
+            .write_stdin(input.to_string())
+            .output()
+            .unwrap()
     };
     let out = run(&input, "2");
     assert_eq!(

@@ -5,7 +5,7 @@
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use nalgebra::Matrix6xX;
 use vsa_kinematics::{
@@ -14,12 +14,23 @@ use vsa_kinematics::{
 };
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Per thread: the test harness's other threads may allocate at any time.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
 
 // SAFETY: forwards to the system allocator and only counts calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -28,7 +39,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -40,9 +51,9 @@ static GLOBAL: Counting = Counting;
 #[test]
 fn hot_paths_do_not_allocate() {
     // The counter itself works.
-    let c0 = ALLOCATIONS.load(Ordering::SeqCst);
+    let c0 = allocations();
     let probe = std::hint::black_box(vec![1u8; 16]);
-    assert!(ALLOCATIONS.load(Ordering::SeqCst) > c0 && probe.len() == 16);
+    assert!(allocations() > c0 && probe.len() == 16);
 
     let chain = common::robot("lwr4");
     let mut data = chain.new_data();
@@ -61,7 +72,7 @@ fn hot_paths_do_not_allocate() {
     compute_jacobian_derivative(&chain, &mut data, &q, JacobianFrame::Tool).unwrap();
     solve_ik(&chain, &mut data, &target, &mut qik, &opts).unwrap();
 
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     let mut acc = 0.0;
     for i in 0..1000 {
         let mut qi = q;
@@ -86,12 +97,32 @@ fn hot_paths_do_not_allocate() {
         solve_ik(&chain, &mut data, &target, &mut qs, &opts).unwrap();
         acc += qs[0];
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let mid = allocations();
+    assert_eq!(
+        mid - before,
+        0,
+        "{} allocations in kinematics",
+        mid - before
+    );
+    // Dynamics (after creating its data and one warm-up call).
+    let mut dyn_data = vsa_kinematics::DynamicsData::new(&chain);
+    vsa_kinematics::forward_dynamics(&chain, &mut dyn_data, &q, &qd, &qd).unwrap();
+    vsa_kinematics::coriolis_matrix(&chain, &mut dyn_data, &q, &qd).unwrap();
+    let before = allocations();
+    for _ in 0..100 {
+        acc += vsa_kinematics::rnea(&chain, &mut dyn_data, &q, &qd, &qd).unwrap()[0];
+        acc += vsa_kinematics::crba(&chain, &mut dyn_data, &q).unwrap()[(0, 0)];
+        acc += vsa_kinematics::forward_dynamics(&chain, &mut dyn_data, &q, &qd, &qd).unwrap()[0];
+        acc += vsa_kinematics::gravity_torques(&chain, &mut dyn_data, &q).unwrap()[0];
+        acc += vsa_kinematics::coriolis_matrix(&chain, &mut dyn_data, &q, &qd).unwrap()[(0, 1)];
+        acc += vsa_kinematics::kinetic_energy(&chain, &mut dyn_data, &q, &qd).unwrap();
+    }
+    let after = allocations();
     assert!(acc.is_finite());
     assert_eq!(
         after - before,
         0,
-        "{} allocations in the hot loop",
+        "{} allocations in the dynamics loop",
         after - before
     );
 }

@@ -368,6 +368,7 @@ pub fn optimize(
     if solution.objective < best.objective {
         best.objective = solution.objective;
         best.k = solution.k.clone();
+        best.errors = solution.errors;
         searches[best_index] = best.clone();
     }
     Ok(OptimizeResult {

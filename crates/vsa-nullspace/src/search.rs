@@ -109,6 +109,9 @@ pub struct LocalSearchResult {
     pub evaluations: usize,
     /// Why it stopped.
     pub stop: SearchStop,
+    /// The error vector of eq. (11) at the returned posture and stiffness (`None` if it could not be formed,
+    /// e.g. a stiffness that is singular in some direction).
+    pub errors: Option<vsa_stiffness::ErrorVector>,
 }
 
 /// The paper's search (section IV.C): the gradient of `B` along the orthonormal nullspace basis `N` by forward
@@ -199,6 +202,7 @@ pub fn local_search_paper<'a>(
         }
     }
     let (position_error, rotation_error) = residual(chain, &mut data, &target, &q)?;
+    let errors = eval.error_vector_at(&q, &k).ok();
     Ok(LocalSearchResult {
         q,
         k,
@@ -209,6 +213,7 @@ pub fn local_search_paper<'a>(
         iterations,
         evaluations: eval.evaluations() - start_evals,
         stop,
+        errors,
     })
 }
 
@@ -358,6 +363,7 @@ pub fn local_search_analytic<'a>(
         }
     }
     let (position_error, rotation_error) = residual(chain, &mut data, &target, &q)?;
+    let errors = eval.error_vector_at(&q, &k).ok();
     Ok(LocalSearchResult {
         q,
         k,
@@ -368,6 +374,7 @@ pub fn local_search_analytic<'a>(
         iterations,
         evaluations: eval.evaluations() - start_evals,
         stop,
+        errors,
     })
 }
 

@@ -240,6 +240,18 @@ impl<'a> Evaluator<'a> {
         }
     }
 
+    /// The error vector of eq. (11) of the stiffness `k` at posture `q` against the task's desired stiffness.
+    pub fn error_vector_at(&mut self, q: &[f64], k: &[f64]) -> Result<vsa_stiffness::ErrorVector> {
+        let frame = match self.task.frame {
+            StiffnessFrame::Tool => JacobianFrame::Tool,
+            StiffnessFrame::World => JacobianFrame::WorldAligned,
+        };
+        let j = compute_jacobian(self.chain, &mut self.data, q, frame)?;
+        TaskSpace::SPATIAL.select_jacobian(j, &mut self.jt);
+        let kc = vsa_stiffness::cartesian_stiffness(&self.jt, k)?;
+        Ok(vsa_stiffness::error_vector(&self.task.stiffness, &kc)?)
+    }
+
     /// The last optimal joint stiffness.
     pub fn last_stiffness(&self) -> &[f64] {
         &self.solution.k

@@ -2,7 +2,7 @@
 #![allow(unsafe_code, clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian};
 use vsa_stiffness::{
@@ -10,12 +10,23 @@ use vsa_stiffness::{
 };
 
 struct Counting;
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    // Per thread: the test harness's other threads may allocate at any time.
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
 
 // SAFETY: forwards to the system allocator and only counts calls.
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.alloc(layout) }
     }
@@ -24,7 +35,7 @@ unsafe impl GlobalAlloc for Counting {
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        count();
         // SAFETY: same contract as the caller's.
         unsafe { System.realloc(ptr, layout, new_size) }
     }
@@ -61,14 +72,11 @@ fn warm_resolve_does_not_allocate() {
         .solve_warm_into(&jt, &target, &g, &bounds, &k, &opts, &mut sol)
         .unwrap();
 
-    let c0 = ALLOCATIONS.load(Ordering::SeqCst);
+    let c0 = allocations();
     let probe = std::hint::black_box(vec![0u8; 8]);
-    assert!(
-        ALLOCATIONS.load(Ordering::SeqCst) > c0 && probe.len() == 8,
-        "the counter works"
-    );
+    assert!(allocations() > c0 && probe.len() == 8, "the counter works");
 
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    let before = allocations();
     for step in 0..50 {
         q[2] += 0.01;
         q[0] -= 0.005 * (step % 3) as f64;
@@ -81,7 +89,7 @@ fn warm_resolve_does_not_allocate() {
             .unwrap();
         k.copy_from_slice(&sol.k);
     }
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let after = allocations();
     assert!(sol.objective.is_finite() && sol.errors.is_some());
     assert_eq!(
         after - before,

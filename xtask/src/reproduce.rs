@@ -756,7 +756,10 @@ fn conclusions(all: &[(String, Vec<Value>)]) -> crate::paper::Section {
     );
     let _ = writeln!(
         s,
-        "1. **Severe limitations for a usual 6/7-DoF arm with diagonal joint stiffness.** Reproduced. The          stiffness map has at most 2n - 6 = 8 DoF for 7 joints against 21 parameters (section `dof`); the best          relative error for the Table I scenario is {} for 7 DoF, and over the atlas grid the median is {}.          Verdict: **reproduced**.
+        "1. **Severe limitations for a usual 6/7-DoF arm with diagonal joint stiffness.** Reproduced. The \
+         stiffness map has at most 2n - 6 = 8 DoF for 7 joints against 21 parameters (section `dof`); the best \
+         relative error for the Table I scenario is {} for 7 DoF, and over the atlas grid the median is {}. \
+         Verdict: **reproduced**.
 "
         ,
         f(b7, 4),
@@ -764,7 +767,10 @@ fn conclusions(all: &[(String, Vec<Value>)]) -> crate::paper::Section {
     );
     let _ = writeln!(
         s,
-        "2. **A mobile system (arm on a vehicle) performs considerably better.** Reproduced: relative error {}          for 10 DoF vs {} for 7 DoF in the scenario, atlas median {} vs {}; the local rank reaches 2n - 6 = 14          (section `dof`) once the arm is mounted off the yaw axis (on the axis it is 12: a degenerate model).          Verdict: **reproduced**.
+        "2. **A mobile system (arm on a vehicle) performs considerably better.** Reproduced: relative error {} \
+         for 10 DoF vs {} for 7 DoF in the scenario, atlas median {} vs {}; the local rank reaches 2n - 6 = 14 \
+         (section `dof`) once the arm is mounted off the yaw axis (on the axis it is 12: a degenerate model). \
+         Verdict: **reproduced**.
 ",
         f(b10, 4),
         f(b7, 4),
@@ -773,12 +779,20 @@ fn conclusions(all: &[(String, Vec<Value>)]) -> crate::paper::Section {
     );
     let _ = writeln!(
         s,
-        "3. **Fast (linear) optimisation over joint stiffness, slow (nonlinear) nullspace optimisation that          can only run offline.** Differs. The stiffness part is not linear for n > m (eq. 12 is exact only for          n = m; NOTES.md) and is not convex (the global multi-start of `vsa-stiffness`); and the nullspace part          is not offline-only: the full search with N = 100 representatives takes 15 ms (7 DoF) and 42 ms          (10 DoF) on this 2-core machine, and a tracking update after a 1 mm / 1 deg / 5 % change 73 us          (docs/PERFORMANCE.md), which fits a 1 ms Cartesian cycle. Verdict: **differs (faster than the paper          thought possible)**.
+        "3. **Fast (linear) optimisation over joint stiffness, slow (nonlinear) nullspace optimisation that \
+         can only run offline.** Differs. The stiffness part is not linear for n > m (eq. 12 is exact only for \
+         n = m; NOTES.md) and is not convex (the global multi-start of `vsa-stiffness`); and the nullspace part \
+         is not offline-only: the full search with N = 100 representatives takes about 15 ms (7 DoF) and 41 ms \
+         (10 DoF) on this 2-core machine, and a tracking update after a 1 mm / 1 deg / 5 % change 82 us \
+         (docs/PERFORMANCE.md), which fits a 1 ms Cartesian cycle. Verdict: **differs (faster than the paper \
+         thought possible)**.
 "
     );
     let _ = writeln!(
         s,
-        "4. **Joint stiffness inside a Cartesian control scheme keeps the desired stiffness also for large          displacements.** Reproduced in simulation (Fig. 6): worst stiffness error at several centimetres          {} for eq. (13) vs {} for the two-layer controller. Verdict: **reproduced**.
+        "4. **Joint stiffness inside a Cartesian control scheme keeps the desired stiffness also for large \
+         displacements.** Reproduced in simulation (Fig. 6): worst stiffness error at several centimetres \
+         {} for eq. (13) vs {} for the two-layer controller. Verdict: **reproduced**.
 ",
         e13.map(|v| format!("{:.1} %", 100.0 * v)).unwrap_or_else(|| "(not run)".into()),
         e2.map(|v| format!("{:.3} %", 100.0 * v)).unwrap_or_else(|| "(not run)".into())

@@ -239,17 +239,22 @@ pub fn realisable_target(
     Ok((target, sol.k))
 }
 
-/// Runs the pushes for both controllers. `x_d` is reached by IK from `q_seed`; `desired` (base axes at the
-/// tool point) is replaced by the realisable target of [`realisable_target`].
-pub fn push_experiment(
+/// The common start of every experiment: `q_d = IK(x_d)` from `q_seed`, the realisable target there and its
+/// joint stiffness, and the target's compliance (for the ideal displacement).
+struct Setup {
+    q_d: Vec<f64>,
+    target: CartesianStiffness,
+    k_d: Vec<f64>,
+    compliance: nalgebra::DMatrix<f64>,
+}
+
+fn setup(
     chain: &Chain,
     x_d: &Pose,
     desired: &CartesianStiffness,
     bounds: &JointStiffnessBounds,
     q_seed: &[f64],
-    options: &PushOptions,
-) -> Result<PushResult> {
-    options.validate()?;
+) -> Result<Setup> {
     let mut data = chain.new_data();
     let mut q_d = q_seed.to_vec();
     solve_ik(
@@ -261,6 +266,31 @@ pub fn push_experiment(
     )?;
     let (target, k_d) = realisable_target(chain, &q_d, desired, bounds)?;
     let compliance = target.compliance();
+    Ok(Setup {
+        q_d,
+        target,
+        k_d,
+        compliance,
+    })
+}
+
+/// Runs the pushes for both controllers. `x_d` is reached by IK from `q_seed`; `desired` (base axes at the
+/// tool point) is replaced by the realisable target of [`realisable_target`].
+pub fn push_experiment(
+    chain: &Chain,
+    x_d: &Pose,
+    desired: &CartesianStiffness,
+    bounds: &JointStiffnessBounds,
+    q_seed: &[f64],
+    options: &PushOptions,
+) -> Result<PushResult> {
+    options.validate()?;
+    let Setup {
+        q_d,
+        target,
+        k_d,
+        compliance,
+    } = setup(chain, x_d, desired, bounds, q_seed)?;
     let mut traces = Vec::new();
     for kind in [ControllerKind::JointStiffness, ControllerKind::TwoLayer] {
         for d in 0..options.directions {
@@ -428,17 +458,12 @@ pub fn loop_experiment(
     options: &PushOptions,
 ) -> Result<Vec<PushTrace>> {
     options.validate()?;
-    let mut data = chain.new_data();
-    let mut q_d = q_seed.to_vec();
-    solve_ik(
-        chain,
-        &mut data,
-        x_d,
-        &mut q_d,
-        &vsa_kinematics::IkOptions::default(),
-    )?;
-    let (target, k_d) = realisable_target(chain, &q_d, desired, bounds)?;
-    let compliance = target.compliance();
+    let Setup {
+        q_d,
+        target,
+        k_d,
+        compliance,
+    } = setup(chain, x_d, desired, bounds, q_seed)?;
     let (r, h, f) = (options.ramp, options.hold, options.peak_force);
     let (a0, a1) = (from_deg.to_radians(), to_deg.to_radians());
     let profile = move |t: f64| {
@@ -503,17 +528,12 @@ pub fn staircase_experiment(
             reason: "need at least one finite force level",
         });
     }
-    let mut data = chain.new_data();
-    let mut q_d = q_seed.to_vec();
-    solve_ik(
-        chain,
-        &mut data,
-        x_d,
-        &mut q_d,
-        &vsa_kinematics::IkOptions::default(),
-    )?;
-    let (target, k_d) = realisable_target(chain, &q_d, desired, bounds)?;
-    let compliance = target.compliance();
+    let Setup {
+        q_d,
+        target,
+        k_d,
+        compliance,
+    } = setup(chain, x_d, desired, bounds, q_seed)?;
     let ramp = 0.5;
     let hold = options.hold.max(0.2);
     let lv = levels.to_vec();

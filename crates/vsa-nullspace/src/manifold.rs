@@ -4,7 +4,7 @@
 use nalgebra::DMatrix;
 use vsa_kinematics::{
     Chain, IkOptions, JacobianFrame, KinematicsData, Pose, RankTolerance, SvdWorkspace, TaskSpace,
-    compute_jacobian, project_to_pose, solve_ik,
+    compute_jacobian, project_to_pose,
 };
 
 use crate::error::{NullspaceError, Result};
@@ -205,60 +205,15 @@ pub fn self_motion_sweep(
 
 /// `count` samples of the self-motion manifold: seeded uniform random configurations inside the joint limits
 /// (capped at +-pi) projected onto the pose by IK; seeds whose IK fails are skipped (up to `10 * count`
-/// attempts). Errors if none succeeds.
+/// attempts). Errors if none succeeds. The same as [`crate::sample_manifold_parallel`] (which draws the IK
+/// attempts in parallel; the result does not depend on the thread count).
 pub fn sample_manifold(
     chain: &Chain,
     target: &Pose,
     count: usize,
     seed: u64,
 ) -> Result<Vec<Vec<f64>>> {
-    if count == 0 {
-        return Err(NullspaceError::InvalidOption {
-            name: "number of samples",
-            value: 0.0,
-            reason: "must be at least 1",
-        });
-    }
-    let mut rng = seed ^ 0x5A3F_1E55_0000_0042;
-    let mut data = chain.new_data();
-    let mut out = Vec::with_capacity(count);
-    let opts = IkOptions {
-        max_iterations: 300,
-        ..IkOptions::default()
-    };
-    let mut last = (f64::INFINITY, f64::INFINITY);
-    let mut tries = 0;
-    while out.len() < count && tries < 10 * count {
-        tries += 1;
-        let mut q: Vec<f64> = chain
-            .lower_limits()
-            .iter()
-            .zip(chain.upper_limits())
-            .map(|(l, u)| {
-                let (l, u) = (l.max(-std::f64::consts::PI), u.min(std::f64::consts::PI));
-                l + (u - l) * uniform(&mut rng)
-            })
-            .collect();
-        match solve_ik(chain, &mut data, target, &mut q, &opts) {
-            Ok(_) => out.push(q),
-            Err(vsa_kinematics::KinematicsError::IkFailed {
-                position_error,
-                rotation_error,
-                ..
-            }) => {
-                last = (position_error, rotation_error);
-            }
-            Err(e) => return Err(e.into()),
-        }
-    }
-    if out.is_empty() {
-        return Err(NullspaceError::Unreachable {
-            tries,
-            position_error: last.0,
-            rotation_error: last.1,
-        });
-    }
-    Ok(out)
+    crate::optimize::sample_manifold_parallel(chain, target, count, seed)
 }
 
 /// Reduces `samples` to `count` representatives by farthest-point sampling in joint space (deterministic:

@@ -31,8 +31,7 @@ use vsa_kinematics::{
 };
 use vsa_plant::ActuatorCommand;
 use vsa_stiffness::{
-    CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolution, StiffnessSolver,
-    WeightMatrix,
+    CartesianStiffness, JointStiffnessBounds, SolveOptions, TrackingSolver, WeightMatrix,
 };
 
 /// Everything that can go wrong in `vsa-control`.
@@ -135,10 +134,7 @@ struct StiffnessChooser {
     mode: JointStiffnessMode,
     bounds: JointStiffnessBounds,
     weights: WeightMatrix,
-    solver: StiffnessSolver,
-    solution: StiffnessSolution,
-    warm: bool,
-    options: SolveOptions,
+    tracking: TrackingSolver,
 }
 
 impl StiffnessChooser {
@@ -147,13 +143,10 @@ impl StiffnessChooser {
             mode,
             bounds,
             weights: WeightMatrix::paper_eq17(),
-            solver: StiffnessSolver::new(),
-            solution: StiffnessSolution::empty(),
-            warm: false,
-            options: SolveOptions {
+            tracking: TrackingSolver::new(SolveOptions {
                 error_vector: false,
                 ..SolveOptions::default()
-            },
+            }),
         }
     }
 
@@ -168,36 +161,11 @@ impl StiffnessChooser {
         let mut sat = 0;
         match self.mode {
             JointStiffnessMode::Optimised => {
-                if self.warm {
-                    let k0 = std::mem::take(&mut self.solution.k);
-                    let r = self.solver.solve_warm_into(
-                        j,
-                        k_c,
-                        &self.weights,
-                        &self.bounds,
-                        &k0,
-                        &self.options,
-                        &mut self.solution,
-                    );
-                    if r.is_err() {
-                        self.solution.k = k0;
-                    }
-                    r?;
-                } else {
-                    self.solver.solve_into(
-                        j,
-                        k_c,
-                        &self.weights,
-                        &self.bounds,
-                        &self.options,
-                        &mut self.solution,
-                    )?;
-                    self.warm = true;
-                }
+                let sol = self.tracking.solve(j, k_c, &self.weights, &self.bounds)?;
                 // The optimum lies within the bounds by construction (rigid joints: the upper bound).
                 for i in 0..n {
                     let (lo, hi) = (self.bounds.k_min()[i], self.bounds.k_max()[i]);
-                    let v = self.solution.k[i];
+                    let v = sol.k[i];
                     k[i] = if v.is_finite() { v.clamp(lo, hi) } else { hi };
                 }
             }

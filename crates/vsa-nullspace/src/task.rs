@@ -7,7 +7,7 @@ use vsa_kinematics::{
 };
 use vsa_stiffness::{
     CartesianStiffness, JointStiffnessBounds, SolveMethod, SolveOptions, StiffnessSolution,
-    StiffnessSolver, WeightMatrix,
+    TrackingSolver, WeightMatrix,
 };
 
 use crate::error::{NullspaceError, Result};
@@ -45,10 +45,7 @@ pub struct Evaluator<'a> {
     task: &'a StiffnessTask,
     data: KinematicsData,
     jt: DMatrix<f64>,
-    solver: StiffnessSolver,
-    solution: StiffnessSolution,
-    warm: bool,
-    options: SolveOptions,
+    tracking: TrackingSolver,
     evaluations: usize,
 }
 
@@ -73,13 +70,10 @@ impl<'a> Evaluator<'a> {
             task,
             data,
             jt,
-            solver: StiffnessSolver::new(),
-            solution: StiffnessSolution::empty(),
-            warm: false,
-            options: SolveOptions {
+            tracking: TrackingSolver::new(SolveOptions {
                 error_vector: false,
                 ..SolveOptions::default()
-            },
+            }),
             evaluations: 0,
         })
     }
@@ -120,12 +114,12 @@ impl<'a> Evaluator<'a> {
     /// `vsa-stiffness`). [`SolveMethod::Local`] (one solve from the compliance fit, about 8x cheaper) is what the
     /// screening phase of [`crate::optimize`] uses.
     pub fn set_cold_solve_method(&mut self, method: SolveMethod) {
-        self.options.method = method;
+        self.tracking.options.method = method;
     }
 
     /// Forgets the warm start: the next evaluation runs the cold (by default global) stiffness solve.
     pub fn reset_warm_start(&mut self) {
-        self.warm = false;
+        self.tracking.reset();
     }
 
     /// `B(q)`. The first call (and the first after [`Evaluator::reset_warm_start`]) runs the global stiffness
@@ -139,33 +133,10 @@ impl<'a> Evaluator<'a> {
         let j = compute_jacobian(self.chain, &mut self.data, q, frame)?;
         TaskSpace::SPATIAL.select_jacobian(j, &mut self.jt);
         let t = self.task;
-        if self.warm {
-            let k0 = std::mem::take(&mut self.solution.k);
-            let r = self.solver.solve_warm_into(
-                &self.jt,
-                &t.stiffness,
-                &t.weights,
-                &t.bounds,
-                &k0,
-                &self.options,
-                &mut self.solution,
-            );
-            if r.is_err() {
-                self.solution.k = k0;
-            }
-            r?;
-        } else {
-            self.solver.solve_into(
-                &self.jt,
-                &t.stiffness,
-                &t.weights,
-                &t.bounds,
-                &self.options,
-                &mut self.solution,
-            )?;
-            self.warm = true;
-        }
-        Ok(self.solution.objective)
+        let sol = self
+            .tracking
+            .solve(&self.jt, &t.stiffness, &t.weights, &t.bounds)?;
+        Ok(sol.objective)
     }
 
     /// The full stiffness solution at `q` with the global solve and the error vector (for reporting).
@@ -177,7 +148,7 @@ impl<'a> Evaluator<'a> {
         let j = compute_jacobian(self.chain, &mut self.data, q, frame)?;
         TaskSpace::SPATIAL.select_jacobian(j, &mut self.jt);
         let t = self.task;
-        Ok(self.solver.solve(
+        Ok(self.tracking.solve_fresh(
             &self.jt,
             &t.stiffness,
             &t.weights,
@@ -199,10 +170,10 @@ impl<'a> Evaluator<'a> {
         };
         compute_jacobian_derivative(self.chain, &mut self.data, q, frame)?;
         let n = self.chain.dof();
-        let kc = &self.solution.cartesian;
+        let sol = self.tracking.solution();
+        let kc = &sol.cartesian;
         let e = (kc - self.task.stiffness.matrix()).component_mul(self.task.weights.matrix());
-        let c: Vec<f64> = self
-            .solution
+        let c: Vec<f64> = sol
             .k
             .iter()
             .map(|k| if k.is_finite() { 1.0 / k } else { 0.0 })
@@ -234,9 +205,7 @@ impl<'a> Evaluator<'a> {
     /// rejected trial), without an evaluation. Ignored if `k` has the wrong length.
     pub fn set_warm_stiffness(&mut self, k: &[f64]) {
         if k.len() == self.chain.dof() {
-            self.solution.k.clear();
-            self.solution.k.extend_from_slice(k);
-            self.warm = true;
+            self.tracking.set_warm_start(k);
         }
     }
 
@@ -254,7 +223,7 @@ impl<'a> Evaluator<'a> {
 
     /// The last optimal joint stiffness.
     pub fn last_stiffness(&self) -> &[f64] {
-        &self.solution.k
+        &self.tracking.solution().k
     }
 }
 

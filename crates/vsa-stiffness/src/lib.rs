@@ -53,7 +53,7 @@ pub use measures::{
 };
 pub use solve::{
     BoundState, MethodUsed, SolveMethod, SolveOptions, StiffnessSolution, StiffnessSolver,
-    StopReason, diagonal_baseline, unconstrained_linear,
+    StopReason, TrackingSolver, diagonal_baseline, unconstrained_linear,
 };
 pub use types::{
     CartesianStiffness, JointStiffnessBounds, PrincipalAxes, SYMMETRY_TOLERANCE, StiffnessBlocks,

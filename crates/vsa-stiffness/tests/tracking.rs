@@ -1,0 +1,75 @@
+//! `TrackingSolver`: cold first, warm afterwards, and the same optimum as a fresh solve for small changes.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian};
+use vsa_stiffness::{
+    CartesianStiffness, JointStiffnessBounds, MethodUsed, SolveOptions, StiffnessSolver,
+    StopReason, TrackingSolver, WeightMatrix,
+};
+
+#[test]
+fn tracking_solver_follows_a_moving_posture() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/robots/lwr4.urdf"
+    );
+    let chain = Chain::from_urdf_file(path, None, "lwr_flange").unwrap();
+    let mut data = chain.new_data();
+    let target = CartesianStiffness::diagonal(&[1500.0, 1000.0, 800.0, 60.0, 40.0, 30.0]).unwrap();
+    let g = WeightMatrix::paper_eq17();
+    let bounds = JointStiffnessBounds::uniform(7, 10.0, 1e4).unwrap();
+    let opts = SolveOptions::default();
+    let mut tracking = TrackingSolver::new(opts);
+    let mut fresh = StiffnessSolver::new();
+    let mut q = vec![0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2];
+    let jac = |data: &mut vsa_kinematics::KinematicsData, q: &[f64]| {
+        TaskSpace::SPATIAL.jacobian(compute_jacobian(&chain, data, q, JacobianFrame::Tool).unwrap())
+    };
+    let j = jac(&mut data, &q);
+    let first = tracking.solve(&j, &target, &g, &bounds).unwrap().clone();
+    assert_eq!(first.method, MethodUsed::Global);
+    let reference = fresh.solve(&j, &target, &g, &bounds, &opts).unwrap();
+    assert_eq!(
+        first.objective, reference.objective,
+        "the cold solve is the global one"
+    );
+    for step in 0..10 {
+        q[2] += 0.005;
+        q[4] -= 0.003 * step as f64;
+        let j = jac(&mut data, &q);
+        let warm = tracking.solve(&j, &target, &g, &bounds).unwrap().clone();
+        assert_eq!(warm.method, MethodUsed::Warm);
+        let global = fresh.solve(&j, &target, &g, &bounds, &opts).unwrap();
+        // A warm solve converges to a local optimum (KKT) in the basin it follows; the problem is not convex,
+        // so after larger changes that basin can stop being the global one (here by 0.5 % at the last step):
+        // equal to the global optimum for the first small steps, close afterwards.
+        assert!(
+            matches!(warm.stop, StopReason::Converged | StopReason::Stalled),
+            "step {step}: {:?}",
+            warm.stop
+        );
+        let tol = if step < 5 { 1e-8 } else { 1e-2 };
+        assert!(
+            warm.objective <= global.objective * (1.0 + tol),
+            "step {step}: warm {} vs global {}",
+            warm.objective,
+            global.objective
+        );
+        // The reporting solve leaves the tracked state alone.
+        let _ = tracking
+            .solve_fresh(&j, &target, &g, &bounds, &opts)
+            .unwrap();
+        assert_eq!(tracking.solution().objective, warm.objective);
+    }
+    tracking.reset();
+    let j = jac(&mut data, &q);
+    assert_eq!(
+        tracking.solve(&j, &target, &g, &bounds).unwrap().method,
+        MethodUsed::Global
+    );
+    tracking.set_warm_start(&[100.0; 7]);
+    assert_eq!(
+        tracking.solve(&j, &target, &g, &bounds).unwrap().method,
+        MethodUsed::Warm
+    );
+}

@@ -74,6 +74,41 @@ fn residual(
     Ok((e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm()))
 }
 
+/// What a search loop ends with; [`SearchEnd::into_result`] adds the pose residual and the error vector.
+struct SearchEnd {
+    q: Vec<f64>,
+    k: Vec<f64>,
+    start_objective: f64,
+    objective: f64,
+    iterations: usize,
+    evaluations: usize,
+    stop: SearchStop,
+}
+
+impl SearchEnd {
+    fn into_result(
+        self,
+        eval: &mut Evaluator<'_>,
+        data: &mut vsa_kinematics::KinematicsData,
+        target: &vsa_kinematics::Pose,
+    ) -> Result<LocalSearchResult> {
+        let (position_error, rotation_error) = residual(eval.chain(), data, target, &self.q)?;
+        let errors = eval.error_vector_at(&self.q, &self.k).ok();
+        Ok(LocalSearchResult {
+            q: self.q,
+            k: self.k,
+            start_objective: self.start_objective,
+            objective: self.objective,
+            position_error,
+            rotation_error,
+            iterations: self.iterations,
+            evaluations: self.evaluations,
+            stop: self.stop,
+            errors,
+        })
+    }
+}
+
 /// Why a local search stopped.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum SearchStop {
@@ -201,20 +236,16 @@ pub fn local_search_paper<'a>(
             break;
         }
     }
-    let (position_error, rotation_error) = residual(chain, &mut data, &target, &q)?;
-    let errors = eval.error_vector_at(&q, &k).ok();
-    Ok(LocalSearchResult {
+    let end = SearchEnd {
         q,
         k,
         start_objective,
         objective: b,
-        position_error,
-        rotation_error,
         iterations,
         evaluations: eval.evaluations() - start_evals,
         stop,
-        errors,
-    })
+    };
+    end.into_result(eval, &mut data, &target)
 }
 
 /// Runs [`local_search_paper`] from every start in parallel; shorthand for
@@ -362,20 +393,16 @@ pub fn local_search_analytic<'a>(
             break;
         }
     }
-    let (position_error, rotation_error) = residual(chain, &mut data, &target, &q)?;
-    let errors = eval.error_vector_at(&q, &k).ok();
-    Ok(LocalSearchResult {
+    let end = SearchEnd {
         q,
         k,
         start_objective,
         objective: b,
-        position_error,
-        rotation_error,
         iterations,
         evaluations: eval.evaluations() - start_evals,
         stop,
-        errors,
-    })
+    };
+    end.into_result(eval, &mut data, &target)
 }
 
 /// `(I - J^+ J) g` at `q` (world-aligned spatial Jacobian): by a Cholesky factorisation of `J J^T` when its

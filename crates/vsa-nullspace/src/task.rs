@@ -78,6 +78,22 @@ impl<'a> Evaluator<'a> {
         })
     }
 
+    /// The Jacobian frame of the task's stiffness.
+    fn frame(&self) -> JacobianFrame {
+        match self.task.frame {
+            StiffnessFrame::Tool => JacobianFrame::Tool,
+            StiffnessFrame::World => JacobianFrame::WorldAligned,
+        }
+    }
+
+    /// The task Jacobian at `q` (in the task's frame) into `self.jt`.
+    fn load_jacobian(&mut self, q: &[f64]) -> Result<()> {
+        let frame = self.frame();
+        let j = compute_jacobian(self.chain, &mut self.data, q, frame)?;
+        TaskSpace::SPATIAL.select_jacobian(j, &mut self.jt);
+        Ok(())
+    }
+
     /// The chain.
     pub fn chain(&self) -> &'a Chain {
         self.chain
@@ -126,12 +142,7 @@ impl<'a> Evaluator<'a> {
     /// solve, later calls warm-start from the previous optimum.
     pub fn objective(&mut self, q: &[f64]) -> Result<f64> {
         self.evaluations += 1;
-        let frame = match self.task.frame {
-            StiffnessFrame::Tool => JacobianFrame::Tool,
-            StiffnessFrame::World => JacobianFrame::WorldAligned,
-        };
-        let j = compute_jacobian(self.chain, &mut self.data, q, frame)?;
-        TaskSpace::SPATIAL.select_jacobian(j, &mut self.jt);
+        self.load_jacobian(q)?;
         let t = self.task;
         let sol = self
             .tracking
@@ -141,12 +152,7 @@ impl<'a> Evaluator<'a> {
 
     /// The full stiffness solution at `q` with the global solve and the error vector (for reporting).
     pub fn solve_full(&mut self, q: &[f64]) -> Result<StiffnessSolution> {
-        let frame = match self.task.frame {
-            StiffnessFrame::Tool => JacobianFrame::Tool,
-            StiffnessFrame::World => JacobianFrame::WorldAligned,
-        };
-        let j = compute_jacobian(self.chain, &mut self.data, q, frame)?;
-        TaskSpace::SPATIAL.select_jacobian(j, &mut self.jt);
+        self.load_jacobian(q)?;
         let t = self.task;
         Ok(self.tracking.solve_fresh(
             &self.jt,
@@ -164,10 +170,7 @@ impl<'a> Evaluator<'a> {
     /// The inner solve follows [`Evaluator::objective`] (global first, then warm).
     pub fn objective_and_gradient(&mut self, q: &[f64]) -> Result<(f64, Vec<f64>)> {
         let b = self.objective(q)?;
-        let frame = match self.task.frame {
-            StiffnessFrame::Tool => JacobianFrame::Tool,
-            StiffnessFrame::World => JacobianFrame::WorldAligned,
-        };
+        let frame = self.frame();
         compute_jacobian_derivative(self.chain, &mut self.data, q, frame)?;
         let n = self.chain.dof();
         let sol = self.tracking.solution();
@@ -211,12 +214,7 @@ impl<'a> Evaluator<'a> {
 
     /// The error vector of eq. (11) of the stiffness `k` at posture `q` against the task's desired stiffness.
     pub fn error_vector_at(&mut self, q: &[f64], k: &[f64]) -> Result<vsa_stiffness::ErrorVector> {
-        let frame = match self.task.frame {
-            StiffnessFrame::Tool => JacobianFrame::Tool,
-            StiffnessFrame::World => JacobianFrame::WorldAligned,
-        };
-        let j = compute_jacobian(self.chain, &mut self.data, q, frame)?;
-        TaskSpace::SPATIAL.select_jacobian(j, &mut self.jt);
+        self.load_jacobian(q)?;
         let kc = vsa_stiffness::cartesian_stiffness(&self.jt, k)?;
         Ok(vsa_stiffness::error_vector(&self.task.stiffness, &kc)?)
     }

@@ -217,7 +217,21 @@ fn parse_list(what: &str, s: &str) -> CliResult<Vec<f64>> {
 }
 
 fn load_chain(args: &ChainArgs) -> CliResult<Chain> {
-    Chain::from_urdf_file(&args.urdf, args.base.as_deref(), &args.tip).map_err(input)
+    load_urdf(&args.urdf, args.base.as_deref(), &args.tip)
+}
+
+/// Loads the chain; every error names the URDF file (the parser's messages already do, the chain errors
+/// such as an unknown link get it prefixed).
+fn load_urdf(path: &std::path::Path, base: Option<&str>, tip: &str) -> CliResult<Chain> {
+    Chain::from_urdf_file(path, base, tip).map_err(|e| {
+        let msg = e.to_string();
+        let file = path.display().to_string();
+        if msg.contains(&file) {
+            CliError::Input(msg)
+        } else {
+            CliError::Input(format!("{file}: {msg}"))
+        }
+    })
 }
 
 fn check_q(chain: &Chain, q: &[f64]) -> CliResult<()> {
@@ -390,8 +404,7 @@ fn batch_one(text: &str) -> CliResult<(Value, Value)> {
     };
     finite("q", &line.q)?;
     finite("q0", &line.q0)?;
-    let chain =
-        Chain::from_urdf_file(&line.urdf, line.base.as_deref(), &line.tip).map_err(input)?;
+    let chain = load_urdf(&line.urdf, line.base.as_deref(), &line.tip)?;
     let need_q = || {
         line.q
             .clone()

@@ -285,12 +285,7 @@ pub fn push_experiment(
     options: &PushOptions,
 ) -> Result<PushResult> {
     options.validate()?;
-    let Setup {
-        q_d,
-        target,
-        k_d,
-        compliance,
-    } = setup(chain, x_d, desired, bounds, q_seed)?;
+    let setup = setup(chain, x_d, desired, bounds, q_seed)?;
     let mut traces = Vec::new();
     for kind in [ControllerKind::JointStiffness, ControllerKind::TwoLayer] {
         for d in 0..options.directions {
@@ -306,40 +301,41 @@ pub fn push_experiment(
             traces.push(simulate(
                 chain,
                 x_d,
-                &target,
                 bounds,
-                &q_d,
-                &k_d,
+                &setup,
                 kind,
                 &push,
                 push.end(),
-                &compliance,
                 options,
             )?);
         }
     }
     Ok(PushResult {
-        q_d,
-        k_d,
-        target,
+        q_d: setup.q_d,
+        k_d: setup.k_d,
+        target: setup.target,
         traces,
     })
 }
 
+/// One simulation of `kind` under the wrench profile `push` until `end` (s), from the common `setup`.
 #[allow(clippy::too_many_arguments)]
 fn simulate(
     chain: &Chain,
     x_d: &Pose,
-    target: &CartesianStiffness,
     bounds: &JointStiffnessBounds,
-    q_d: &[f64],
-    k_d: &[f64],
+    setup: &Setup,
     kind: ControllerKind,
     push: &dyn vsa_plant::WrenchProfile,
     end: f64,
-    compliance: &nalgebra::DMatrix<f64>,
     o: &PushOptions,
 ) -> Result<PushTrace> {
+    let Setup {
+        q_d,
+        target,
+        k_d,
+        compliance,
+    } = setup;
     let k0: Vec<f64> = k_d
         .iter()
         .map(|k| if k.is_finite() { *k } else { o.params.k_max })
@@ -458,12 +454,7 @@ pub fn loop_experiment(
     options: &PushOptions,
 ) -> Result<Vec<PushTrace>> {
     options.validate()?;
-    let Setup {
-        q_d,
-        target,
-        k_d,
-        compliance,
-    } = setup(chain, x_d, desired, bounds, q_seed)?;
+    let setup = setup(chain, x_d, desired, bounds, q_seed)?;
     let (r, h, f) = (options.ramp, options.hold, options.peak_force);
     let (a0, a1) = (from_deg.to_radians(), to_deg.to_radians());
     let profile = move |t: f64| {
@@ -483,21 +474,7 @@ pub fn loop_experiment(
     let end = 3.0 * r + h + h;
     [ControllerKind::JointStiffness, ControllerKind::TwoLayer]
         .into_iter()
-        .map(|kind| {
-            simulate(
-                chain,
-                x_d,
-                &target,
-                bounds,
-                &q_d,
-                &k_d,
-                kind,
-                &profile,
-                end,
-                &compliance,
-                options,
-            )
-        })
+        .map(|kind| simulate(chain, x_d, bounds, &setup, kind, &profile, end, options))
         .collect()
 }
 
@@ -528,12 +505,7 @@ pub fn staircase_experiment(
             reason: "need at least one finite force level",
         });
     }
-    let Setup {
-        q_d,
-        target,
-        k_d,
-        compliance,
-    } = setup(chain, x_d, desired, bounds, q_seed)?;
+    let setup = setup(chain, x_d, desired, bounds, q_seed)?;
     let ramp = 0.5;
     let hold = options.hold.max(0.2);
     let lv = levels.to_vec();
@@ -553,19 +525,7 @@ pub fn staircase_experiment(
     let end = levels.len() as f64 * (ramp + hold);
     let mut out = Vec::new();
     for kind in [ControllerKind::JointStiffness, ControllerKind::TwoLayer] {
-        let tr = simulate(
-            chain,
-            x_d,
-            &target,
-            bounds,
-            &q_d,
-            &k_d,
-            kind,
-            &profile,
-            end,
-            &compliance,
-            options,
-        )?;
+        let tr = simulate(chain, x_d, bounds, &setup, kind, &profile, end, options)?;
         let mut pts = Vec::new();
         for i in 0..levels.len() {
             let t_end = (i + 1) as f64 * (ramp + hold) - 0.5 * options.sample_every;

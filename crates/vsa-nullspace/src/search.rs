@@ -299,7 +299,8 @@ pub fn local_search_analytic<'a>(
     };
     // Inverse-Hessian approximation in joint space (BFGS), acting on tangent vectors; None = scaled identity.
     let mut h: Option<nalgebra::DMatrix<f64>> = None;
-    let mut p = project_on_nullspace(chain, &mut data, &mut svd, &q, &grad)?;
+    let mut projector = Projector::new(n);
+    let mut p = projector.project(chain, &mut data, &mut svd, &q, &grad)?;
     // B of the last iterations, for the stagnation test (decrease below 1e-5 B over 10 iterations).
     let mut history: std::collections::VecDeque<f64> =
         std::collections::VecDeque::with_capacity(11);
@@ -323,7 +324,7 @@ pub fn local_search_analytic<'a>(
             Some(hm) => {
                 let hp = hm * nalgebra::DVector::from_column_slice(&p);
                 let hp: Vec<f64> = hp.iter().map(|x| -x).collect();
-                project_on_nullspace(chain, &mut data, &mut svd, &q, &hp)?
+                projector.project(chain, &mut data, &mut svd, &q, &hp)?
             }
             None => p.iter().map(|x| -options.initial_step * x / pn).collect(),
         };
@@ -350,7 +351,7 @@ pub fn local_search_analytic<'a>(
                 let (bn, gn) = eval.objective_and_gradient(&qn)?;
                 // Armijo: sufficient decrease along d.
                 if bn <= b + 1e-4 * alpha * slope {
-                    let pn_new = project_on_nullspace(chain, &mut data, &mut svd, &qn, &gn)?;
+                    let pn_new = projector.project(chain, &mut data, &mut svd, &qn, &gn)?;
                     let sv: Vec<f64> = qn.iter().zip(&q).map(|(a, b)| a - b).collect();
                     let yv: Vec<f64> = pn_new.iter().zip(&p).map(|(a, b)| a - b).collect();
                     let sy: f64 = sv.iter().zip(&yv).map(|(a, b)| a * b).sum();
@@ -406,43 +407,68 @@ pub fn local_search_analytic<'a>(
 }
 
 /// `(I - J^+ J) g` at `q` (world-aligned spatial Jacobian): by a Cholesky factorisation of `J J^T` when its
-/// reciprocal condition estimate is above 1e-10, else with the orthonormal SVD nullspace basis.
-fn project_on_nullspace(
-    chain: &vsa_kinematics::Chain,
-    data: &mut vsa_kinematics::KinematicsData,
-    svd: &mut SvdWorkspace,
-    q: &[f64],
-    g: &[f64],
-) -> Result<Vec<f64>> {
-    use nalgebra::{Matrix6, Vector6};
-    let n = chain.dof();
-    let j = vsa_kinematics::compute_jacobian(
-        chain,
-        data,
-        q,
-        vsa_kinematics::JacobianFrame::WorldAligned,
-    )?;
-    let jjt: Matrix6<f64> = j * j.transpose();
-    let diag_max = (0..6).map(|i| jjt[(i, i)]).fold(0.0, f64::max);
-    if let Some(ch) = jjt.cholesky() {
-        let l = ch.l_dirty();
-        let dmin = (0..6)
-            .map(|i| l[(i, i)] * l[(i, i)])
-            .fold(f64::INFINITY, f64::min);
-        if dmin > 1e-10 * diag_max {
-            let jg: Vector6<f64> = j * nalgebra::DVector::from_column_slice(g);
-            let y = ch.solve(&jg);
-            let corr = j.transpose() * y;
-            return Ok((0..n).map(|i| g[i] - corr[i]).collect());
+/// smallest pivot is above 1e-10 of the largest diagonal entry, else with the orthonormal SVD nullspace basis.
+/// The factorisation of the last posture is kept: the search projects two vectors (the new gradient, then the
+/// quasi-Newton direction) at every accepted posture.
+struct Projector {
+    q: Vec<f64>,
+    j: nalgebra::Matrix6xX<f64>,
+    chol: Option<nalgebra::Cholesky<f64, nalgebra::U6>>,
+}
+
+impl Projector {
+    fn new(n: usize) -> Self {
+        Projector {
+            q: Vec::new(),
+            j: nalgebra::Matrix6xX::zeros(n),
+            chol: None,
         }
     }
-    let basis = nullspace_basis(chain, data, svd, q)?;
-    let coords: Vec<f64> = (0..basis.ncols())
-        .map(|c| (0..n).map(|i| basis[(i, c)] * g[i]).sum())
-        .collect();
-    Ok((0..n)
-        .map(|i| (0..basis.ncols()).map(|c| basis[(i, c)] * coords[c]).sum())
-        .collect())
+
+    fn project(
+        &mut self,
+        chain: &vsa_kinematics::Chain,
+        data: &mut vsa_kinematics::KinematicsData,
+        svd: &mut SvdWorkspace,
+        q: &[f64],
+        g: &[f64],
+    ) -> Result<Vec<f64>> {
+        use nalgebra::{Matrix6, Vector6};
+        let n = chain.dof();
+        if self.q != q {
+            let j = vsa_kinematics::compute_jacobian(
+                chain,
+                data,
+                q,
+                vsa_kinematics::JacobianFrame::WorldAligned,
+            )?;
+            self.j.copy_from(j);
+            let jjt: Matrix6<f64> = &self.j * self.j.transpose();
+            let diag_max = (0..6).map(|i| jjt[(i, i)]).fold(0.0, f64::max);
+            self.chol = jjt.cholesky().filter(|ch| {
+                let l = ch.l_dirty();
+                let dmin = (0..6)
+                    .map(|i| l[(i, i)] * l[(i, i)])
+                    .fold(f64::INFINITY, f64::min);
+                dmin > 1e-10 * diag_max
+            });
+            self.q.clear();
+            self.q.extend_from_slice(q);
+        }
+        if let Some(ch) = &self.chol {
+            let jg: Vector6<f64> = &self.j * nalgebra::DVector::from_column_slice(g);
+            let y = ch.solve(&jg);
+            let corr = self.j.transpose() * y;
+            return Ok((0..n).map(|i| g[i] - corr[i]).collect());
+        }
+        let basis = nullspace_basis(chain, data, svd, q)?;
+        let coords: Vec<f64> = (0..basis.ncols())
+            .map(|c| (0..n).map(|i| basis[(i, c)] * g[i]).sum())
+            .collect();
+        Ok((0..n)
+            .map(|i| (0..basis.ncols()).map(|c| basis[(i, c)] * coords[c]).sum())
+            .collect())
+    }
 }
 
 /// Tracking mode: re-optimise from the previous solution `q_prev` after the evaluator's task moved a little

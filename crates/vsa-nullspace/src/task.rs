@@ -141,8 +141,13 @@ impl<'a> Evaluator<'a> {
     /// `B(q)`. The first call (and the first after [`Evaluator::reset_warm_start`]) runs the global stiffness
     /// solve, later calls warm-start from the previous optimum.
     pub fn objective(&mut self, q: &[f64]) -> Result<f64> {
-        self.evaluations += 1;
         self.load_jacobian(q)?;
+        self.solve_loaded()
+    }
+
+    /// The inner stiffness solve for the Jacobian in `self.jt`; counts one evaluation.
+    fn solve_loaded(&mut self) -> Result<f64> {
+        self.evaluations += 1;
         let t = self.task;
         let sol = self
             .tracking
@@ -169,9 +174,11 @@ impl<'a> Evaluator<'a> {
     /// `dK_C/dq_l = -K_C (sum_i c_i (dJ_i/dq_l J_i^T + J_i dJ_i/dq_l^T)) K_C` from the closed-form dJ/dq.
     /// The inner solve follows [`Evaluator::objective`] (global first, then warm).
     pub fn objective_and_gradient(&mut self, q: &[f64]) -> Result<(f64, Vec<f64>)> {
-        let b = self.objective(q)?;
+        // One kinematics pass: the derivative tensor call fills the Jacobian too.
         let frame = self.frame();
         compute_jacobian_derivative(self.chain, &mut self.data, q, frame)?;
+        TaskSpace::SPATIAL.select_jacobian(self.data.jacobian(), &mut self.jt);
+        let b = self.solve_loaded()?;
         let n = self.chain.dof();
         let sol = self.tracking.solution();
         let kc = &sol.cartesian;

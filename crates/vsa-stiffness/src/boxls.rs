@@ -26,6 +26,9 @@ pub(crate) struct BoxLsWorkspace {
     /// Variables held because the free set was rank deficient.
     stuck: Vec<bool>,
     idx: Vec<usize>,
+    /// `R` of the QR factorisation of `A` (n x n, row-major) and `Q^T t` (n entries), when `p > n`.
+    rmat: Vec<f64>,
+    tred: Vec<f64>,
 }
 
 impl BoxLsWorkspace {
@@ -42,7 +45,69 @@ impl BoxLsWorkspace {
             xheld: vec![0.0; n],
             colnorm: vec![0.0; n],
             idx: vec![0; n],
+            rmat: vec![0.0; n * n],
+            tred: vec![0.0; n],
         }
+    }
+}
+
+/// Householder QR of the row-major `p x n` matrix `a` (p > n): `R` (n x n, row-major, upper triangular) into
+/// `r` and the first n entries of `Q^T t` into `tq`. `work` holds `p * n` entries and `tw` p. The bounded
+/// problem on `(R, Q^T t)` has the same minimiser and gradients as on `(A, t)`: `|A x - t|^2 = |R x - Q^T t|^2
+/// + const`, and `A^T (A x - t) = R^T (R x - Q^T t)`.
+#[allow(clippy::too_many_arguments)]
+fn reduce(
+    a: &[f64],
+    p: usize,
+    n: usize,
+    t: &[f64],
+    work: &mut [f64],
+    tw: &mut [f64],
+    r: &mut [f64],
+    tq: &mut [f64],
+) {
+    for c in 0..n {
+        for row in 0..p {
+            work[c * p + row] = a[row * n + c];
+        }
+    }
+    tw[..p].copy_from_slice(&t[..p]);
+    for c in 0..n {
+        let norm2: f64 = work[c * p + c..(c + 1) * p].iter().map(|x| x * x).sum();
+        let norm = norm2.sqrt();
+        let x0 = work[c * p + c];
+        let alpha = if x0 > 0.0 { -norm } else { norm };
+        // v = x - alpha e1 in place; v^T v = 2 (|x|^2 - alpha x0).
+        let vtv = 2.0 * (norm2 - alpha * x0);
+        if norm > 0.0 && vtv > 0.0 {
+            work[c * p + c] = x0 - alpha;
+            let beta = 2.0 / vtv;
+            let (head, tail) = work.split_at_mut((c + 1) * p);
+            let v = &head[c * p + c..(c + 1) * p];
+            for cc in 0..n - c - 1 {
+                let col = &mut tail[cc * p + c..(cc + 1) * p];
+                let d: f64 = v.iter().zip(col.iter()).map(|(x, y)| x * y).sum::<f64>() * beta;
+                for (y, x) in col.iter_mut().zip(v) {
+                    *y -= d * x;
+                }
+            }
+            let col = &mut tw[c..p];
+            let d: f64 = v.iter().zip(col.iter()).map(|(x, y)| x * y).sum::<f64>() * beta;
+            for (y, x) in col.iter_mut().zip(v) {
+                *y -= d * x;
+            }
+        }
+        // Row c of R: alpha on the diagonal, the reflected entries of the later columns to the right.
+        for cc in 0..n {
+            r[c * n + cc] = if cc < c {
+                0.0
+            } else if cc == c {
+                alpha
+            } else {
+                work[cc * p + c]
+            };
+        }
+        tq[c] = tw[c];
     }
 }
 
@@ -214,6 +279,51 @@ pub(crate) fn solve(
     for i in 0..n {
         x[i] = x[i].clamp(lo[i], hi[i]);
     }
+    let tnorm: f64 = t[..p].iter().map(|v| v * v).sum::<f64>().sqrt();
+    if p > n {
+        // One QR of the whole design matrix, then every active-set subproblem has n rows instead of p.
+        let mut r = std::mem::take(&mut ws.rmat);
+        let mut tq = std::mem::take(&mut ws.tred);
+        reduce(a, p, n, t, &mut ws.qr, &mut ws.rhs, &mut r, &mut tq);
+        // Start from the unconstrained minimiser (one back substitution with R) clamped into the box, when
+        // R is well conditioned and nothing is pinned: the clamped set is usually the optimal active set, so the
+        // first subproblem is often the last.
+        let dmax = (0..n).map(|i| r[i * n + i].abs()).fold(0.0, f64::max);
+        if !fixed[..n].iter().any(|f| *f) && (0..n).all(|i| r[i * n + i].abs() > 1e-10 * dmax) {
+            for i in (0..n).rev() {
+                let mut s = tq[i];
+                for c in i + 1..n {
+                    s -= r[i * n + c] * ws.sub[c];
+                }
+                ws.sub[i] = s / r[i * n + i];
+            }
+            for i in 0..n {
+                x[i] = ws.sub[i].clamp(lo[i], hi[i]);
+            }
+        }
+        let its = active_set(ws, &r, n, &tq, tnorm, lo, hi, fixed, x);
+        ws.rmat = r;
+        ws.tred = tq;
+        its
+    } else {
+        active_set(ws, a, p, t, tnorm, lo, hi, fixed, x)
+    }
+}
+
+/// The active-set iterations of [`solve`] on `(a, t)` (`p` rows); `tnorm` sets the scale of the optimality test.
+#[allow(clippy::too_many_arguments)]
+fn active_set(
+    ws: &mut BoxLsWorkspace,
+    a: &[f64],
+    p: usize,
+    t: &[f64],
+    tnorm: f64,
+    lo: &[f64],
+    hi: &[f64],
+    fixed: &[bool],
+    x: &mut [f64],
+) -> usize {
+    let n = ws.n;
     for i in 0..n {
         ws.free[i] = !fixed[i] && x[i] > lo[i] && x[i] < hi[i];
         ws.stuck[i] = false;
@@ -223,7 +333,6 @@ pub(crate) fn solve(
         }
         ws.colnorm[i] = cn.sqrt().max(f64::MIN_POSITIVE);
     }
-    let tnorm: f64 = t[..p].iter().map(|v| v * v).sum::<f64>().sqrt();
     let mut iterations = 0;
     let max_iter = 6 * n + 10;
     while iterations < max_iter {

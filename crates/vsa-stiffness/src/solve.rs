@@ -257,6 +257,28 @@ fn inverse_transpose(j: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     }
 }
 
+/// `J^-T` of the square `m x m` Jacobian whose columns are `cols[..m]` (entries beyond m zero), column by
+/// column into `out`. The 6 x 6 case runs on the stack (no allocation); the singularity test and the error are
+/// those of [`inverse_transpose`].
+fn inverse_transpose_cols(cols: &[Vector6<f64>], m: usize, out: &mut [Vector6<f64>]) -> Result<()> {
+    if m == 6 {
+        let (inv, pmin, pmax) = inverse6_full_pivot(&Matrix6::from_fn(|r, c| cols[c][r]));
+        if pmin > 1e-12 * pmax && inv.iter().all(|x| x.is_finite()) {
+            // Column i of J^-T is row i of J^-1.
+            for (i, o) in out.iter_mut().enumerate().take(6) {
+                *o = inv.row(i).transpose();
+            }
+            return Ok(());
+        }
+    }
+    let j = DMatrix::from_fn(m, m, |r, c| cols[c][r]);
+    let w = inverse_transpose(&j)?;
+    for (i, o) in out.iter_mut().enumerate().take(m) {
+        *o = Vector6::from_fn(|r, _| if r < m { w[(r, i)] } else { 0.0 });
+    }
+    Ok(())
+}
+
 /// Upper-triangle index pairs (row <= col) of an m x m symmetric matrix.
 fn pairs(m: usize) -> Vec<(usize, usize)> {
     let mut v = Vec::with_capacity(m * (m + 1) / 2);
@@ -328,6 +350,45 @@ const SNAP: f64 = 1e-10;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn inverse6_full_pivot_matches_nalgebra() {
+        let mut state = 99u64;
+        for case in 0..200 {
+            // Random matrices with column scales over six decades, and permuted near-triangular ones.
+            let a = Matrix6::from_fn(|_, c| {
+                (splitmix(&mut state) - 0.5) * 10f64.powi((c as i32) - 3 + (case % 3))
+            });
+            let (inv, pmin, pmax) = inverse6_full_pivot(&a);
+            let lu = a.full_piv_lu();
+            let reference = lu.try_inverse().unwrap();
+            let (mut umin, mut umax) = (f64::INFINITY, 0.0f64);
+            for i in 0..6 {
+                umin = umin.min(lu.u()[(i, i)].abs());
+                umax = umax.max(lu.u()[(i, i)].abs());
+            }
+            assert!(
+                (pmin - umin).abs() <= 1e-12 * umin,
+                "case {case}: {pmin} vs {umin}"
+            );
+            assert!(
+                (pmax - umax).abs() <= 1e-12 * umax,
+                "case {case}: {pmax} vs {umax}"
+            );
+            let err = (inv - reference).norm() / reference.norm();
+            assert!(err < 1e-11, "case {case}: relative difference {err:e}");
+            assert!(
+                (a * inv - Matrix6::identity()).norm() < 1e-10,
+                "case {case}"
+            );
+        }
+        // Exactly singular: reported by a zero pivot, no NaN.
+        let mut s = Matrix6::from_fn(|r, c| (r * 6 + c) as f64 + 1.0);
+        s.set_column(5, &(s.column(0) * 2.0));
+        let (inv, pmin, pmax) = inverse6_full_pivot(&s);
+        assert!(pmin <= 1e-12 * pmax, "{pmin} {pmax}");
+        assert!(inv.iter().all(|x| x.is_finite()));
+    }
 
     #[test]
     fn spd_inverse6_matches_nalgebra() {
@@ -420,6 +481,75 @@ fn spd_inverse6(a: &Matrix6<f64>) -> Option<Matrix6<f64>> {
     Some(out)
 }
 
+/// Inverse of a general 6 x 6 matrix by Gauss-Jordan elimination with full (rook-free, complete) pivoting,
+/// written out for the fixed size. Returns the inverse and the smallest and largest pivot magnitudes: the
+/// pivots are those of the fully pivoted LU factorisation (Gauss-Jordan leaves the Schur complement of the
+/// remaining rows and columns as LU does), so `pmin / pmax` is the same rank test.
+fn inverse6_full_pivot(a: &Matrix6<f64>) -> (Matrix6<f64>, f64, f64) {
+    let mut m = [[0.0f64; 6]; 6];
+    let mut e = [[0.0f64; 6]; 6];
+    for r in 0..6 {
+        for c in 0..6 {
+            m[r][c] = a[(r, c)];
+        }
+        e[r][r] = 1.0;
+    }
+    // colperm[k]: the original column now in position k.
+    let mut colperm = [0usize, 1, 2, 3, 4, 5];
+    let (mut pmin, mut pmax) = (f64::INFINITY, 0.0f64);
+    for k in 0..6 {
+        let (mut pr, mut pc, mut best) = (k, k, -1.0f64);
+        for (r, row) in m.iter().enumerate().skip(k) {
+            for (c, v) in row.iter().enumerate().skip(k) {
+                if v.abs() > best {
+                    best = v.abs();
+                    pr = r;
+                    pc = c;
+                }
+            }
+        }
+        if best.is_nan() || best <= 0.0 {
+            return (Matrix6::zeros(), 0.0, pmax.max(best.max(0.0)));
+        }
+        pmin = pmin.min(best);
+        pmax = pmax.max(best);
+        m.swap(k, pr);
+        e.swap(k, pr);
+        if pc != k {
+            for row in m.iter_mut() {
+                row.swap(k, pc);
+            }
+            colperm.swap(k, pc);
+        }
+        let inv = 1.0 / m[k][k];
+        for c in 0..6 {
+            m[k][c] *= inv;
+            e[k][c] *= inv;
+        }
+        let (mk, ek) = (m[k], e[k]);
+        for r in 0..6 {
+            if r == k {
+                continue;
+            }
+            let f = m[r][k];
+            if f != 0.0 {
+                for c in 0..6 {
+                    m[r][c] -= f * mk[c];
+                    e[r][c] -= f * ek[c];
+                }
+            }
+        }
+    }
+    // E (A P) = I, so A^-1 = P E: row colperm[k] of A^-1 is row k of E.
+    let mut out = Matrix6::zeros();
+    for k in 0..6 {
+        for c in 0..6 {
+            out[(colperm[k], c)] = e[k][c];
+        }
+    }
+    (out, pmin, pmax)
+}
+
 /// splitmix64: a tiny deterministic generator for the random starts.
 fn splitmix(state: &mut u64) -> f64 {
     *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -455,6 +585,10 @@ pub struct StiffnessSolver {
     /// Squared weighted norm of the target.
     tnorm2: f64,
     cols: Vec<Vector6<f64>>,
+    /// The desired stiffness, zero-padded to 6 x 6.
+    tmat: Matrix6<f64>,
+    /// Basis of the current linear fit (`J^-T` or `K_CD J`, column by column).
+    basis: Vec<Vector6<f64>>,
     rigid: Vec<bool>,
     /// Log bounds.
     lo: Vec<f64>,
@@ -524,6 +658,8 @@ impl StiffnessSolver {
             tw: Vec::new(),
             tnorm2: 0.0,
             cols: Vec::new(),
+            basis: Vec::new(),
+            tmat: Matrix6::zeros(),
             rigid: Vec::new(),
             lo: Vec::new(),
             hi: Vec::new(),
@@ -573,6 +709,7 @@ impl StiffnessSolver {
         self.sw = vec![0.0; p];
         self.tw = vec![0.0; p];
         self.cols = vec![Vector6::zeros(); n];
+        self.basis = vec![Vector6::zeros(); n];
         self.rigid = vec![false; n];
         for v in [
             &mut self.lo,
@@ -650,16 +787,11 @@ impl StiffnessSolver {
             self.hi[i] = self.kmax[i].ln();
         }
         self.target_blocks = target.blocks().map(|b| (b.k_t, b.k_r));
+        self.tmat = Matrix6::from_fn(|a, b| if a < m && b < m { t[(a, b)] } else { 0.0 });
         self.kref = self.kmin.iter().cloned().fold(0.0, f64::max);
-        for i in 0..n {
-            // J_i^T K_CD J_i without a temporary.
-            let mut d = 0.0;
-            for a in 0..m {
-                for b in 0..m {
-                    d += j[(a, i)] * t[(a, b)] * j[(b, i)];
-                }
-            }
-            self.kref = self.kref.max(d);
+        for col in &self.cols {
+            // J_i^T K_CD J_i.
+            self.kref = self.kref.max(col.dot(&(self.tmat * col)));
         }
         let compliant = self.rigid.iter().filter(|r| !**r).count();
         if compliant < m {
@@ -712,6 +844,30 @@ impl StiffnessSolver {
             }
             None => false,
         }
+    }
+
+    /// `K = sum_i k_i w_i w_i^T` with `w_i` the columns of `J^-T` in `self.basis` (n = m, no rigid joint).
+    fn eval_k_exact(&mut self, u: &[f64]) {
+        self.evaluations += 1;
+        let m = self.m;
+        let mut kmat = Matrix6::<f64>::zeros();
+        for i in 0..self.n {
+            let ki = u[i].exp();
+            self.c[i] = 1.0 / ki;
+            let w = &self.basis[i];
+            for b in 0..m {
+                let kb = ki * w[b];
+                for a in b..m {
+                    kmat[(a, b)] += kb * w[a];
+                }
+            }
+        }
+        for b in 0..m {
+            for a in b + 1..m {
+                kmat[(b, a)] = kmat[(a, b)];
+            }
+        }
+        self.kmat = kmat;
     }
 
     /// Weighted residuals `r_p = sw_p K_p - tw_p`; returns `f = |r|^2`.
@@ -994,26 +1150,31 @@ impl StiffnessSolver {
         }
     }
 
+    /// `self.basis = K_CD J`, column by column.
+    fn compliance_basis(&mut self) {
+        for (b, col) in self.basis.iter_mut().zip(&self.cols) {
+            *b = self.tmat * col;
+        }
+    }
+
     /// Bounded linear fit, the result into `self.u` as log-stiffness; returns the active-set iterations.
     ///
     /// - `compliance = true`: the compliance-space fit. `C(c) = sum c_i J_i J_i^T` is linear in `c`; to first
     ///   order `K(c) - K_CD = -K_CD (C(c) - C_CD) K_CD`, so we fit
     ///   `K_CD C(c) K_CD = sum c_i (K_CD J_i)(K_CD J_i)^T` to `K_CD` in the same weighted norm
-    ///   (bounds `1/k_max <= c <= 1/k_min`). `basis` must be `K_CD J`. (A plain fit of `C(c)` to `K_CD^-1`
+    ///   (bounds `1/k_max <= c <= 1/k_min`); the basis `K_CD J` is computed here. (A plain fit of `C(c)` to `K_CD^-1`
     ///   weights the compliant directions far too much.)
-    /// - `compliance = false` (n = m): `K = sum k_i w_i w_i^T` exactly, `basis` = `J^-T`.
-    fn linear_fit(
-        &mut self,
-        compliance: bool,
-        target: &CartesianStiffness,
-        basis: &DMatrix<f64>,
-    ) -> usize {
+    /// - `compliance = false` (n = m): `K = sum k_i w_i w_i^T` exactly; `self.basis` must hold `J^-T`.
+    fn linear_fit(&mut self, compliance: bool) -> usize {
         let (n, p) = (self.n, self.pairs.len());
-        let tgt = target.matrix();
+        if compliance {
+            self.compliance_basis();
+        }
         for (q, &(a, b)) in self.pairs.iter().enumerate() {
-            self.rhs[q] = self.sw[q] * tgt[(a, b)];
-            for i in 0..n {
-                self.design[q * n + i] = self.sw[q] * basis[(a, i)] * basis[(b, i)];
+            self.rhs[q] = self.tw[q];
+            let sw = self.sw[q];
+            for (d, w) in self.design[q * n..(q + 1) * n].iter_mut().zip(&self.basis) {
+                *d = sw * w[a] * w[b];
             }
         }
         let mut x = std::mem::take(&mut self.start);
@@ -1070,7 +1231,13 @@ impl StiffnessSolver {
         out: &mut StiffnessSolution,
     ) -> Result<()> {
         let u = std::mem::take(&mut self.u);
-        let ok = self.eval_k(&u);
+        let ok = if method == MethodUsed::ExactLinear {
+            // n = m: K = J^-T diag(k) J^-1 directly from the basis of the fit (no 6 x 6 inverse).
+            self.eval_k_exact(&u);
+            true
+        } else {
+            self.eval_k(&u)
+        };
         self.u = u;
         if !ok {
             return Err(self.rank_error());
@@ -1186,16 +1353,16 @@ impl StiffnessSolver {
                 if self.rigid.iter().any(|r| *r) {
                     return Err(self.rank_error());
                 }
-                let w = inverse_transpose(j)?;
-                let its = self.linear_fit(false, target, &w);
+                inverse_transpose_cols(&self.cols, m, &mut self.basis)?;
+                let its = self.linear_fit(false);
                 self.finish(MethodUsed::ExactLinear, its, 1, StopReason::Exact, out)
             }
             SolveMethod::ComplianceFit => {
-                let its = self.linear_fit(true, target, &(target.matrix() * j));
+                let its = self.linear_fit(true);
                 self.finish(MethodUsed::ComplianceFit, its, 1, StopReason::Exact, out)
             }
             SolveMethod::Local => {
-                let its0 = self.linear_fit(true, target, &(target.matrix() * j));
+                let its0 = self.linear_fit(true);
                 let mut u = std::mem::take(&mut self.u);
                 let ok = self.scale_start(&mut u);
                 self.u = u;
@@ -1268,7 +1435,7 @@ impl StiffnessSolver {
             used += 1;
             let mut started = false;
             if s == 0 {
-                let its = self.linear_fit(true, target, &(target.matrix() * j));
+                let its = self.linear_fit(true);
                 total_its += its;
                 started = true;
             }
@@ -1298,7 +1465,10 @@ impl StiffnessSolver {
                 });
                 let gw = WeightMatrix::new(g)?;
                 inner.prepare(&js, target, &gw, &b)?;
-                inner.linear_fit(false, target, &w);
+                for (c, col) in inner.basis.iter_mut().enumerate() {
+                    *col = Vector6::from_fn(|r, _| if r < m { w[(r, c)] } else { 0.0 });
+                }
+                inner.linear_fit(false);
                 let kmax_sub = inner.u.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
                 for i in 0..n {
                     self.u[i] = (kmax_sub + 3.0 * 10f64.ln()).min(self.hi[i]);

@@ -81,6 +81,7 @@ fn stiffness(c: &mut Criterion) {
         let bounds = JointStiffnessBounds::uniform(n, 10.0, 1e4).unwrap();
         let local = SolveOptions {
             method: SolveMethod::Local,
+            error_vector: false,
             ..SolveOptions::default()
         };
         c.bench_function(

@@ -628,6 +628,8 @@ pub struct StiffnessSolver {
     want_errors: bool,
     /// Whether local solves try the full Newton step.
     use_newton: bool,
+    /// Whether `h` and `h2` belong to the current point and free set.
+    hessian_valid: bool,
     /// Desired K_T and K_R blocks (m = 6).
     target_blocks: Option<(Matrix3<f64>, Matrix3<f64>)>,
     /// Reference stiffness: the largest entry of diag(J^T K_CD J) (at least the largest k_min).
@@ -695,6 +697,7 @@ impl StiffnessSolver {
             target_blocks: None,
             want_errors: true,
             use_newton: true,
+            hessian_valid: false,
         }
     }
 
@@ -881,52 +884,60 @@ impl StiffnessSolver {
         f
     }
 
-    /// Jacobian of the residuals with respect to `u = ln k`: `sw_p c_i v_a v_b`, `v = K J_i`; gradient
-    /// `g = Jr^T r` and Gauss-Newton matrix `H = Jr^T Jr`.
+    /// First derivatives at the current point: `v_i = K J_i`, `R v_i` and the gradient
+    /// `g_i = d f / d u_i = c_i v_i^T R v_i` (R the weighted residual matrix) for every joint. The second
+    /// derivatives follow in [`StiffnessSolver::hessian`], only for the joints the step moves.
     fn derivatives(&mut self) {
-        let (n, p) = (self.n, self.pairs.len());
-        // Residual Jacobian stored per joint (column-major, `jr[i * p + q]`), so that the Gauss-Newton
-        // products below are contiguous dot products.
-        for i in 0..n {
+        let rm = self.residual_matrix();
+        for i in 0..self.n {
             let v = self.kmat * self.cols[i];
+            let rv = rm * v;
             self.v[i] = v;
+            self.rv[i] = rv;
+            self.g[i] = self.c[i] * v.dot(&rv);
+        }
+        self.hessian_valid = false;
+    }
+
+    /// Gauss-Newton matrix `H = Jr^T Jr` and the second-order part `h2` on the free joints `self.idx[..k]`
+    /// (entries `h[i * n + j]` for free i, j; the others are not touched). The residual Jacobian with respect
+    /// to `u = ln k` is `sw_p c_i v_a v_b` (`v = K J_i`), stored per free joint so that the products are
+    /// contiguous dot products.
+    fn hessian(&mut self, k: usize) {
+        let (n, p) = (self.n, self.pairs.len());
+        for a in 0..k {
+            let i = self.idx[a];
+            let v = self.v[i];
             let ci = self.c[i];
-            let col = &mut self.jr[i * p..(i + 1) * p];
-            for ((out, &(a, b)), &sw) in col.iter_mut().zip(&self.pairs).zip(&self.sw) {
-                *out = sw * ci * v[a] * v[b];
+            let col = &mut self.jr[a * p..(a + 1) * p];
+            for ((out, &(x, y)), &sw) in col.iter_mut().zip(&self.pairs).zip(&self.sw) {
+                *out = sw * ci * v[x] * v[y];
             }
         }
         // Second-order part of the Hessian, M_ij = <R, d2K/du_i du_j> with R the weighted residual matrix:
         // d2K/du_i du_j = -delta_ij c_i v_i v_i^T + c_i c_j s_ij (v_i v_j^T + v_j v_i^T), s_ij = J_i^T K J_j,
         // so M_ij = 2 c_i c_j s_ij (v_i^T R v_j) - delta_ij c_i (v_i^T R v_i).
-        let rm = self.residual_matrix();
-        for i in 0..n {
-            self.rv[i] = rm * self.v[i];
-        }
-        for i in 0..n {
-            if !self.use_newton {
-                break;
-            }
-            for j in 0..=i {
-                let sij = self.cols[i].dot(&self.v[j]);
-                let pij = self.v[i].dot(&self.rv[j]);
-                let mut mij = 2.0 * self.c[i] * self.c[j] * sij * pij;
-                if i == j {
-                    mij -= self.c[i] * pij;
+        for a in 0..k {
+            let i = self.idx[a];
+            let ji = &self.jr[a * p..(a + 1) * p];
+            for b in 0..=a {
+                let j = self.idx[b];
+                let s = dot(ji, &self.jr[b * p..(b + 1) * p]);
+                self.h[i * n + j] = s;
+                self.h[j * n + i] = s;
+                if self.use_newton {
+                    let sij = self.cols[i].dot(&self.v[j]);
+                    let pij = self.v[i].dot(&self.rv[j]);
+                    let mut mij = 2.0 * self.c[i] * self.c[j] * sij * pij;
+                    if i == j {
+                        mij -= self.c[i] * pij;
+                    }
+                    self.h2[i * n + j] = mij;
+                    self.h2[j * n + i] = mij;
                 }
-                self.h2[i * n + j] = mij;
-                self.h2[j * n + i] = mij;
             }
         }
-        for i in 0..n {
-            let ji = &self.jr[i * p..(i + 1) * p];
-            self.g[i] = dot(ji, &self.r[..p]);
-            for k in 0..=i {
-                let s = dot(ji, &self.jr[k * p..(k + 1) * p]);
-                self.h[i * n + k] = s;
-                self.h[k * n + i] = s;
-            }
-        }
+        self.hessian_valid = true;
     }
 
     /// The weighted residual as a symmetric matrix `R` with `sum_ab R_ab X_ab = sum_p sw_p r_p X_p` for
@@ -943,16 +954,6 @@ impl StiffnessSolver {
             }
         }
         rm
-    }
-
-    /// Only the gradient `g_i = c_i v_i^T R v_i` (R the weighted residual matrix), for reporting.
-    fn gradient_only(&mut self) {
-        let rm = self.residual_matrix();
-        for i in 0..self.n {
-            let v = self.kmat * self.cols[i];
-            self.v[i] = v;
-            self.g[i] = self.c[i] * v.dot(&(rm * v));
-        }
     }
 
     /// Projected-gradient violation of joint i (log space).
@@ -1043,6 +1044,10 @@ impl StiffnessSolver {
             if k == 0 {
                 stop = StopReason::Converged;
                 break;
+            }
+            // The free set depends only on u and g, which a rejected step leaves as they were.
+            if !self.hessian_valid {
+                self.hessian(k);
             }
             // Newton step with the full Hessian when it is positive definite on the free set (near a minimum:
             // quadratic convergence even with a non-zero residual), otherwise the Gauss-Newton step.
@@ -1243,7 +1248,7 @@ impl StiffnessSolver {
             return Err(self.rank_error());
         }
         let f = self.residuals();
-        self.gradient_only();
+        self.derivatives();
         let (m, n) = (self.m, self.n);
         out.k.clear();
         out.bounds.clear();

@@ -782,9 +782,9 @@ fn conclusions(all: &[(String, Vec<Value>)]) -> crate::paper::Section {
         "3. **Fast (linear) optimisation over joint stiffness, slow (nonlinear) nullspace optimisation that \
          can only run offline.** Differs. The stiffness part is not linear for n > m (eq. 12 is exact only for \
          n = m; NOTES.md) and is not convex (the global multi-start of `vsa-stiffness`); and the nullspace part \
-         is not offline-only: the full search with N = 100 representatives takes about 15 ms (7 DoF) and 41 ms \
-         (10 DoF) on this 2-core machine, and a tracking update after a 1 mm / 1 deg / 5 % change 82 us \
-         (docs/PERFORMANCE.md), which fits a 1 ms Cartesian cycle. Verdict: **differs (faster than the paper \
+         is not offline-only: the full search with N = 100 representatives takes about 13 ms (7 DoF) and 35 ms \
+         (10 DoF) on a 2-core machine, and a tracking update after a 1 mm / 1 deg / 5 % change 70 us \
+         (`cargo bench -p vsa-benches --bench nullspace`, docs/PERFORMANCE.md), which fits a 1 ms Cartesian cycle. Verdict: **differs (faster than the paper \
          thought possible)**.
 "
     );

@@ -257,19 +257,27 @@ fn inverse_transpose(j: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     }
 }
 
+/// `J^-T` of the 6 x 6 Jacobian with columns `cols[..6]` into `out[..6]` on the stack; false (and `out`
+/// untouched) if J is singular by the rank test of [`inverse_transpose`].
+fn inverse_transpose6(cols: &[Vector6<f64>], out: &mut [Vector6<f64>]) -> bool {
+    let (inv, pmin, pmax) = inverse6_full_pivot(&Matrix6::from_fn(|r, c| cols[c][r]));
+    if pmin > 1e-12 * pmax && inv.iter().all(|x| x.is_finite()) {
+        // Column i of J^-T is row i of J^-1.
+        for (i, o) in out.iter_mut().enumerate().take(6) {
+            *o = inv.row(i).transpose();
+        }
+        true
+    } else {
+        false
+    }
+}
+
 /// `J^-T` of the square `m x m` Jacobian whose columns are `cols[..m]` (entries beyond m zero), column by
 /// column into `out`. The 6 x 6 case runs on the stack (no allocation); the singularity test and the error are
 /// those of [`inverse_transpose`].
 fn inverse_transpose_cols(cols: &[Vector6<f64>], m: usize, out: &mut [Vector6<f64>]) -> Result<()> {
-    if m == 6 {
-        let (inv, pmin, pmax) = inverse6_full_pivot(&Matrix6::from_fn(|r, c| cols[c][r]));
-        if pmin > 1e-12 * pmax && inv.iter().all(|x| x.is_finite()) {
-            // Column i of J^-T is row i of J^-1.
-            for (i, o) in out.iter_mut().enumerate().take(6) {
-                *o = inv.row(i).transpose();
-            }
-            return Ok(());
-        }
+    if m == 6 && inverse_transpose6(cols, out) {
+        return Ok(());
     }
     let j = DMatrix::from_fn(m, m, |r, c| cols[c][r]);
     let w = inverse_transpose(&j)?;
@@ -550,6 +558,20 @@ fn inverse6_full_pivot(a: &Matrix6<f64>) -> (Matrix6<f64>, f64, f64) {
     (out, pmin, pmax)
 }
 
+/// Position (among `len` compliant joints) of the dropped window of the global mode's `c`-th subset candidate:
+/// the first `budget` candidates spread over the chain (`s * len / budget`), then every other position in
+/// order.
+fn window_start(c: usize, len: usize, budget: usize) -> usize {
+    if c < budget {
+        return (c * len) / budget;
+    }
+    let spread = |p: usize| (0..budget).any(|s| (s * len) / budget == p);
+    (0..len)
+        .filter(|&p| !spread(p))
+        .nth(c - budget)
+        .unwrap_or(0)
+}
+
 /// splitmix64: a tiny deterministic generator for the random starts.
 fn splitmix(state: &mut u64) -> f64 {
     *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -587,6 +609,13 @@ pub struct StiffnessSolver {
     cols: Vec<Vector6<f64>>,
     /// The desired stiffness, zero-padded to 6 x 6.
     tmat: Matrix6<f64>,
+    /// Random-start baseline of the global mode (log of diag(J^T K_CD J) in the bounds).
+    base: Vec<f64>,
+    /// Global mode: objective, convergence and end point (n entries each) of every start, and their order.
+    probe_f: Vec<f64>,
+    probe_converged: Vec<bool>,
+    probe_u: Vec<f64>,
+    probe_order: Vec<usize>,
     /// Basis of the current linear fit (`J^-T` or `K_CD J`, column by column).
     basis: Vec<Vector6<f64>>,
     rigid: Vec<bool>,
@@ -661,6 +690,11 @@ impl StiffnessSolver {
             tnorm2: 0.0,
             cols: Vec::new(),
             basis: Vec::new(),
+            base: Vec::new(),
+            probe_f: Vec::new(),
+            probe_converged: Vec::new(),
+            probe_u: Vec::new(),
+            probe_order: Vec::new(),
             tmat: Matrix6::zeros(),
             rigid: Vec::new(),
             lo: Vec::new(),
@@ -729,6 +763,7 @@ impl StiffnessSolver {
             &mut self.d,
             &mut self.xlo,
             &mut self.xhi,
+            &mut self.base,
         ] {
             *v = vec![0.0; n];
         }
@@ -1377,17 +1412,11 @@ impl StiffnessSolver {
                 let run = self.local(options.max_iterations, tol, LAMBDA_COLD)?;
                 self.finish(MethodUsed::Local, its0 + run.iterations, 1, run.stop, out)
             }
-            SolveMethod::Global | SolveMethod::Auto => self.global(j, target, options, out),
+            SolveMethod::Global | SolveMethod::Auto => self.global(options, out),
         }
     }
 
-    fn global(
-        &mut self,
-        j: &DMatrix<f64>,
-        target: &CartesianStiffness,
-        options: &SolveOptions,
-        out: &mut StiffnessSolution,
-    ) -> Result<()> {
+    fn global(&mut self, options: &SolveOptions, out: &mut StiffnessSolution) -> Result<()> {
         let (m, n) = (self.m, self.n);
         let starts = if options.starts == 0 {
             8 + 2 * (n - m)
@@ -1399,41 +1428,23 @@ impl StiffnessSolver {
         let mut total_its = 0;
         let mut used = 0;
         // Baseline scale for random starts: diag(J^T K_CD J), clamped into the bounds.
-        let tm = target.matrix();
-        let mut base = vec![0.0; n];
         for i in 0..n {
-            let col = j.column(i);
-            let d = (tm * col).dot(&col);
-            base[i] = d.max(self.kmin[i]).min(self.kmax[i]).max(self.kmin[i]).ln();
+            let d = self.cols[i].dot(&(self.tmat * self.cols[i]));
+            self.base[i] = d.max(self.kmin[i]).min(self.kmax[i]).max(self.kmin[i]).ln();
         }
         // Exact subset solves: m compliant joints, the others (nearly) rigid. Candidates drop a window of
-        // (compliant - m) consecutive joints at every position; singular subsets are skipped.
-        let compliant: Vec<usize> = (0..n).filter(|&i| !self.rigid[i]).collect();
+        // (compliant - m) consecutive joints at every position, the first ones spread over the chain;
+        // singular subsets are skipped.
+        let compliant = self.rigid.iter().filter(|r| !**r).count();
         let subset_budget = if n > m { ((starts - 1) / 3).min(3) } else { 0 };
-        let mut candidates: Vec<Vec<usize>> = Vec::new();
-        if subset_budget > 0 && compliant.len() > m {
-            let extra = compliant.len() - m;
-            let len = compliant.len();
-            // Spread the first candidates over the chain, then the rest in order.
-            let mut order: Vec<usize> = (0..subset_budget)
-                .map(|s| (s * len) / subset_budget)
-                .collect();
-            let rest: Vec<usize> = (0..len).filter(|p| !order.contains(p)).collect();
-            order.extend(rest);
-            for startpos in order {
-                let drop: Vec<usize> = (0..extra)
-                    .map(|e| compliant[(startpos + e) % len])
-                    .collect();
-                candidates.push(
-                    compliant
-                        .iter()
-                        .copied()
-                        .filter(|i| !drop.contains(i))
-                        .collect(),
-                );
-            }
-        }
-        let mut probes: Vec<(f64, bool, Vec<f64>)> = Vec::with_capacity(starts);
+        let candidates = if subset_budget > 0 && compliant > m {
+            compliant
+        } else {
+            0
+        };
+        self.probe_f.clear();
+        self.probe_converged.clear();
+        self.probe_u.clear();
         let mut next_candidate = 0;
         let mut subsets_used = 0;
         for s in 0..starts {
@@ -1444,42 +1455,11 @@ impl StiffnessSolver {
                 total_its += its;
                 started = true;
             }
-            while !started && subsets_used < subset_budget && next_candidate < candidates.len() {
-                let sub = candidates[next_candidate].clone();
+            while !started && subsets_used < subset_budget && next_candidate < candidates {
+                let startpos = window_start(next_candidate, compliant, subset_budget);
                 next_candidate += 1;
-                let js = DMatrix::from_fn(m, m, |r, c| j[(r, sub[c])]);
-                let Ok(w) = inverse_transpose(&js) else {
+                if !self.subset_fit(startpos, compliant) {
                     continue;
-                };
-                // Fit the subset exactly with a temporary m-joint problem of the same weights.
-                let mut inner = StiffnessSolver::new();
-                let kmin: Vec<f64> = sub.iter().map(|&i| self.kmin[i]).collect();
-                let kmax: Vec<f64> = sub.iter().map(|&i| self.kmax[i]).collect();
-                let b = JointStiffnessBounds::new(kmin, kmax)?;
-                let g = DMatrix::from_fn(m, m, |a, c| {
-                    let p = self
-                        .pairs
-                        .iter()
-                        .position(|&pp| pp == (a.min(c), a.max(c)))
-                        .unwrap_or(0);
-                    if a == c {
-                        self.sw[p] * self.sw[p]
-                    } else {
-                        0.5 * self.sw[p] * self.sw[p]
-                    }
-                });
-                let gw = WeightMatrix::new(g)?;
-                inner.prepare(&js, target, &gw, &b)?;
-                for (c, col) in inner.basis.iter_mut().enumerate() {
-                    *col = Vector6::from_fn(|r, _| if r < m { w[(r, c)] } else { 0.0 });
-                }
-                inner.linear_fit(false);
-                let kmax_sub = inner.u.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-                for i in 0..n {
-                    self.u[i] = (kmax_sub + 3.0 * 10f64.ln()).min(self.hi[i]);
-                }
-                for (a, &i) in sub.iter().enumerate() {
-                    self.u[i] = inner.u[a];
                 }
                 subsets_used += 1;
                 started = true;
@@ -1487,7 +1467,7 @@ impl StiffnessSolver {
             if !started {
                 for i in 0..n {
                     let r = splitmix(&mut rng) * 2.0 - 1.0;
-                    self.u[i] = (base[i] + r * 30f64.ln() * 1.5).clamp(self.lo[i], self.hi[i]);
+                    self.u[i] = (self.base[i] + r * 30f64.ln() * 1.5).clamp(self.lo[i], self.hi[i]);
                 }
             }
             let mut u = std::mem::take(&mut self.u);
@@ -1499,18 +1479,25 @@ impl StiffnessSolver {
             // Phase 1: a few iterations from every start.
             let run = self.local(options.probe_iterations, options.kkt_tolerance, LAMBDA_WARM)?;
             total_its += run.iterations;
-            probes.push((run.f, run.stop == StopReason::Converged, self.u.clone()));
+            self.probe_f.push(run.f);
+            self.probe_converged.push(run.stop == StopReason::Converged);
+            self.probe_u.extend_from_slice(&self.u);
         }
         // Phase 2 (successive halving): continue the most promising half (at least 2) to the iteration cap
-        // of a start; the best of those is polished to full convergence.
-        probes.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let keep = probes.len().div_ceil(2).max(2).min(probes.len());
-        for (f0, converged, u0) in probes.iter().take(keep) {
-            let f = if *converged {
-                self.u.copy_from_slice(u0);
-                *f0
+        // of a start; the best of those is polished to full convergence. (Ties keep the start order.)
+        let probes = self.probe_f.len();
+        self.probe_order.clear();
+        self.probe_order.extend(0..probes);
+        let pf = &self.probe_f;
+        self.probe_order
+            .sort_unstable_by(|&a, &b| pf[a].total_cmp(&pf[b]).then(a.cmp(&b)));
+        let keep = probes.div_ceil(2).max(2).min(probes);
+        for rank in 0..keep {
+            let at = self.probe_order[rank];
+            self.u.copy_from_slice(&self.probe_u[at * n..(at + 1) * n]);
+            let f = if self.probe_converged[at] {
+                self.probe_f[at]
             } else {
-                self.u.copy_from_slice(u0);
                 let run =
                     self.local(options.start_iterations, options.kkt_tolerance, LAMBDA_WARM)?;
                 total_its += run.iterations;
@@ -1528,6 +1515,88 @@ impl StiffnessSolver {
         let run = self.local(options.max_iterations, options.kkt_tolerance, LAMBDA_WARM)?;
         total_its += run.iterations;
         self.finish(MethodUsed::Global, total_its, used, run.stop, out)
+    }
+
+    /// Start of the global mode from an exact fit on m compliant joints: the compliant joints from position
+    /// `startpos` on (a window of `compliant - m`, cyclic, in the order of the compliant joints) are dropped,
+    /// the remaining m are fitted exactly (bounded linear least squares with `J_sub^-T`), and the dropped ones
+    /// start three decades stiffer than the stiffest fitted joint (within their bounds). Returns false if
+    /// `J_sub` is singular. Allocates nothing.
+    fn subset_fit(&mut self, startpos: usize, compliant: usize) -> bool {
+        let (m, n) = (self.m, self.n);
+        let extra = compliant - m;
+        // Mark the subset in `xfix` (false = in the subset) and gather its columns.
+        let mut sub = [0usize; 6];
+        let mut cols = [Vector6::zeros(); 6];
+        let mut k = 0;
+        let mut rank = 0;
+        for i in 0..n {
+            let mut keep = !self.rigid[i];
+            if keep {
+                let offset = (rank + compliant - startpos) % compliant;
+                keep = offset >= extra;
+                rank += 1;
+            }
+            self.xfix[i] = !keep;
+            if keep {
+                sub[k] = i;
+                cols[k] = self.cols[i];
+                k += 1;
+            }
+        }
+        debug_assert_eq!(k, m);
+        let mut w = [Vector6::zeros(); 6];
+        // m = 6 on the stack; a singular subset is only skipped, so no error (and its SVD) is built.
+        let ok = if m == 6 {
+            inverse_transpose6(&cols, &mut w)
+        } else {
+            inverse_transpose_cols(&cols[..m], m, &mut w[..m]).is_ok()
+        };
+        if !ok {
+            return false;
+        }
+        for b in self.basis.iter_mut() {
+            *b = Vector6::zeros();
+        }
+        for a in 0..m {
+            self.basis[sub[a]] = w[a];
+        }
+        let p = self.pairs.len();
+        for (q, &(a, b)) in self.pairs.iter().enumerate() {
+            self.rhs[q] = self.tw[q];
+            let sw = self.sw[q];
+            for (d, w) in self.design[q * n..(q + 1) * n].iter_mut().zip(&self.basis) {
+                *d = sw * w[a] * w[b];
+            }
+        }
+        let mut x = std::mem::take(&mut self.start);
+        for i in 0..n {
+            self.xlo[i] = self.kmin[i];
+            self.xhi[i] = self.kmax[i];
+            x[i] = self.kmin[i];
+        }
+        boxls::solve(
+            &mut self.boxls,
+            &self.design,
+            p,
+            &self.rhs,
+            &self.xlo,
+            &self.xhi,
+            &self.xfix,
+            &mut x,
+        );
+        let mut kmax_sub = f64::NEG_INFINITY;
+        for &i in &sub[..m] {
+            self.u[i] = x[i].max(self.kmin[i]).ln().clamp(self.lo[i], self.hi[i]);
+            kmax_sub = kmax_sub.max(self.u[i]);
+        }
+        for i in 0..n {
+            if self.xfix[i] {
+                self.u[i] = (kmax_sub + 3.0 * 10f64.ln()).min(self.hi[i]);
+            }
+        }
+        self.start = x;
+        true
     }
 
     /// Warm-started stiffness-space solve from `k0` (e.g. the solution at a nearby posture): no global search,

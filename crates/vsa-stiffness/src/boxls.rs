@@ -1,7 +1,10 @@
 //! Bounded linear least squares `min sum_p (A x - t)_p^2` subject to `lo <= x <= hi` for the small problems
 //! of this crate (at most 21 residuals, n unknowns): an active-set method in the style of Lawson and Hanson's
 //! NNLS, each subproblem solved by Householder QR of the free columns (never the normal equations, whose
-//! squared conditioning lost two digits on stiffness ranges of 1e3 in our tests).
+//! squared conditioning lost two digits on stiffness ranges of 1e3 in our tests). When there are more
+//! residuals than unknowns, one QR of the whole matrix first reduces the problem to its n x n triangular
+//! factor (same minimiser, same gradients), and the active set starts from the unconstrained minimiser
+//! clamped into the box.
 //!
 //! The rows of `A` and `t` are already weighted (multiplied by `sqrt(w_p)`). All buffers live in a
 //! [`BoxLsWorkspace`]; solving allocates nothing.

@@ -339,11 +339,46 @@ pub fn forward_dynamics<'d>(
     qd: &[f64],
     tau: &[f64],
 ) -> Result<&'d [f64]> {
+    forward_dynamics_inner(chain, data, q, qd, tau, None)
+}
+
+/// Forward dynamics with an external wrench `w = (f, m)` acting at the tool origin (world-aligned axes,
+/// translation first, N and Nm): `qdd = M^-1 (tau + J^T w - C qd - g)` with `J` the world-aligned geometric
+/// Jacobian of the tool. The same as [`forward_dynamics`] with `tau + J^T w`, but from one kinematics pass (J
+/// is not formed: the wrench is moved to the base origin and projected on the joints' motion subspaces).
+pub fn forward_dynamics_with_tool_wrench<'d>(
+    chain: &Chain,
+    data: &'d mut DynamicsData,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    wrench: &Vector6<f64>,
+) -> Result<&'d [f64]> {
+    check_vector("tool wrench", wrench.as_slice(), 6)?;
+    forward_dynamics_inner(chain, data, q, qd, tau, Some(wrench))
+}
+
+fn forward_dynamics_inner<'d>(
+    chain: &Chain,
+    data: &'d mut DynamicsData,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    tool_wrench: Option<&Vector6<f64>>,
+) -> Result<&'d [f64]> {
     let n = chain.dof();
     check_len("q", q, n)?;
     check_len("qd", qd, n)?;
     check_len("tau", tau, n)?;
     data.update(chain, q)?;
+    // The tool wrench moved to the base origin, where the motion subspaces s_i are expressed:
+    // (J^T w)_i = s_i . (f, m + p_tool x f) for the world-aligned tool Jacobian J.
+    let w0 = tool_wrench.map(|w| {
+        let f = Vector3::new(w[0], w[1], w[2]);
+        let p = data.kin.tool_pose().translation.vector;
+        let m0 = Vector3::new(w[3], w[4], w[5]) + p.cross(&f);
+        Vector6::new(f.x, f.y, f.z, m0.x, m0.y, m0.z)
+    });
     rnea_updated(data, qd, None, true);
     crba_updated(data);
     // Cholesky M = L L^T in place (lower triangle of `chol`).
@@ -369,7 +404,7 @@ pub fn forward_dynamics<'d>(
         }
     }
     for i in 0..n {
-        let mut s = tau[i] - data.tau[i];
+        let mut s = tau[i] - data.tau[i] + w0.map_or(0.0, |w| data.s[i].dot(&w));
         for k in 0..i {
             s -= data.chol[(i, k)] * data.qdd[k];
         }

@@ -14,8 +14,8 @@ mod urdf;
 
 pub use dh::{DhConvention, DhRow};
 pub use dynamics::{
-    DynamicsData, coriolis_matrix, crba, forward_dynamics, gravity_torques, kinetic_energy,
-    nonlinear_effects, potential_energy, rnea,
+    DynamicsData, coriolis_matrix, crba, forward_dynamics, forward_dynamics_with_tool_wrench,
+    gravity_torques, kinetic_energy, nonlinear_effects, potential_energy, rnea,
 };
 pub use error::{KinematicsError, Result};
 pub use ik::{IkOptions, IkReport, LimitHandling, project_to_pose, solve_ik};

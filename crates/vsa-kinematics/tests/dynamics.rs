@@ -8,8 +8,9 @@ mod common;
 use proptest::prelude::*;
 use serde::Deserialize;
 use vsa_kinematics::{
-    DynamicsData, KinematicsError, coriolis_matrix, crba, forward_dynamics, gravity_torques,
-    kinetic_energy, nonlinear_effects, potential_energy, rnea,
+    DynamicsData, JacobianFrame, KinematicsError, compute_jacobian, coriolis_matrix, crba,
+    forward_dynamics, forward_dynamics_with_tool_wrench, gravity_torques, kinetic_energy,
+    nonlinear_effects, potential_energy, rnea,
 };
 
 #[derive(Deserialize)]
@@ -136,6 +137,41 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 24, ..ProptestConfig::default() })]
+
+    /// The tool-wrench forward dynamics (one kinematics pass, the wrench moved to the base origin) equals the
+    /// plain forward dynamics with `tau + J^T w`, J the world-aligned tool Jacobian computed separately.
+    #[test]
+    fn tool_wrench_forward_dynamics_equals_jacobian_transpose(
+        u in prop::collection::vec(0.0f64..1.0, 42),
+        w in prop::collection::vec(-50.0f64..50.0, 6),
+        which in 0usize..4,
+    ) {
+        let name = ["lwr4", "lwr4_on_base", "ur5", "panda"][which];
+        let chain = common::robot(name);
+        let n = chain.dof();
+        let (q, qd, qdd) = state(&chain, &u);
+        let mut data = DynamicsData::new(&chain);
+        let tau: Vec<f64> = qdd.iter().map(|x| 3.0 * x).collect();
+        let wrench = nalgebra::Vector6::from_column_slice(&w);
+        let mut kin = chain.new_data();
+        let j = compute_jacobian(&chain, &mut kin, &q, JacobianFrame::WorldAligned).unwrap().clone();
+        let jtw = j.transpose() * wrench;
+        let tau_full: Vec<f64> = (0..n).map(|i| tau[i] + jtw[i]).collect();
+        let reference = forward_dynamics(&chain, &mut data, &q, &qd, &tau_full).unwrap().to_vec();
+        let got = forward_dynamics_with_tool_wrench(&chain, &mut data, &q, &qd, &tau, &wrench)
+            .unwrap()
+            .to_vec();
+        for i in 0..n {
+            prop_assert!(
+                (got[i] - reference[i]).abs() <= 1e-9 * (1.0 + reference[i].abs()),
+                "{name} joint {i}: {} vs {}", got[i], reference[i]
+            );
+        }
+    }
+}
+
 #[test]
 fn bad_input_is_an_error() {
     let chain = common::robot("lwr4");
@@ -155,6 +191,15 @@ fn bad_input_is_an_error() {
     ));
     let other = common::robot("ur5");
     assert!(gravity_torques(&other, &mut data, &[0.0; 6]).is_err());
+    let bad = nalgebra::Vector6::new(0.0, f64::NAN, 0.0, 0.0, 0.0, 0.0);
+    assert!(matches!(
+        forward_dynamics_with_tool_wrench(&chain, &mut data, &q, &[0.0; 7], &[0.0; 7], &bad),
+        Err(KinematicsError::NonFinite {
+            what: "tool wrench",
+            index: 1,
+            ..
+        })
+    ));
     // A chain whose last joint moves no mass: forward dynamics reports it instead of returning NaN.
     let massless = vsa_kinematics::ChainBuilder::new("massless")
         .continuous(

@@ -37,8 +37,8 @@
 use nalgebra::Vector6;
 use thiserror::Error;
 use vsa_kinematics::{
-    Chain, DynamicsData, JacobianFrame, KinematicsData, KinematicsError, compute_jacobian,
-    forward_dynamics, kinetic_energy, potential_energy,
+    Chain, DynamicsData, KinematicsData, KinematicsError, forward_dynamics_with_tool_wrench,
+    kinetic_energy, potential_energy,
 };
 
 /// Everything that can go wrong in `vsa-plant`.
@@ -427,18 +427,21 @@ impl<'a> Plant<'a> {
         let n = self.chain.dof();
         let s = if trial { &self.trial } else { &self.state };
         let p = self.params;
-        // Joint torques: springs, damping, extra, external wrench.
-        let j = compute_jacobian(self.chain, &mut self.kin, &s.q, JacobianFrame::WorldAligned)?;
+        // Joint torques: springs, damping, extra; the external wrench enters the forward dynamics as J^T w
+        // (one kinematics pass for both).
         for i in 0..n {
             let delta = s.theta[i] - s.q[i];
-            let mut t =
+            self.tau[i] =
                 p.spring.torque(s.k[i], delta) - p.link_damping * s.qd[i] + self.command.torque[i];
-            for r in 0..6 {
-                t += j[(r, i)] * self.wrench[r];
-            }
-            self.tau[i] = t;
         }
-        let qdd = forward_dynamics(self.chain, &mut self.dynamics, &s.q, &s.qd, &self.tau)?;
+        let qdd = forward_dynamics_with_tool_wrench(
+            self.chain,
+            &mut self.dynamics,
+            &s.q,
+            &s.qd,
+            &self.tau,
+            &self.wrench,
+        )?;
         let w = 2.0 * std::f64::consts::PI * p.motor_bandwidth_hz;
         let st = &mut self.stages[si];
         for i in 0..n {

@@ -860,6 +860,13 @@ pub fn table1(root: &Path, out: &Path, quick: bool) -> Result<Section> {
             r.ours.best.position_error,
             "m",
         ));
+        // Wall time of our search in this run (all threads), for the conclusions section; not checked.
+        values.push(val(format!("{key}.search_time"), r.ours_time, "s"));
+        values.push(val(
+            format!("{key}.representatives"),
+            r.sc.representatives as f64,
+            "",
+        ));
     }
     std::fs::write(out.join("table1.csv"), csv)?;
     files.push(out.join("table1.csv"));

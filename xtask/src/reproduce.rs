@@ -747,6 +747,9 @@ fn conclusions(all: &[(String, Vec<Value>)]) -> crate::paper::Section {
     let b10 = get(all, "table1", "dof10.relative_B");
     let a7 = get(all, "atlas", "dof7.atlas_median_relative_B");
     let a10 = get(all, "atlas", "dof10.atlas_median_relative_B");
+    let t7 = get(all, "table1", "dof7.search_time");
+    let t10 = get(all, "table1", "dof10.search_time");
+    let n_reps = get(all, "table1", "dof7.representatives");
     let e13 = get(all, "fig6", "eq13_worst_error");
     let e2 = get(all, "fig6", "two_layer_worst_error");
     let mut s = String::from(
@@ -777,15 +780,24 @@ fn conclusions(all: &[(String, Vec<Value>)]) -> crate::paper::Section {
         f(a10, 4),
         f(a7, 4)
     );
+    let in_this_run = match (t7, t10, n_reps) {
+        (Some(a), Some(b), Some(n)) => format!(
+            "in this run the Table I searches (N = {n:.0}) took {:.0} ms (7 DoF) and {:.0} ms (10 DoF) of wall \
+             time; ",
+            1e3 * a,
+            1e3 * b
+        ),
+        _ => String::new(),
+    };
     let _ = writeln!(
         s,
         "3. **Fast (linear) optimisation over joint stiffness, slow (nonlinear) nullspace optimisation that \
          can only run offline.** Differs. The stiffness part is not linear for n > m (eq. 12 is exact only for \
          n = m; NOTES.md) and is not convex (the global multi-start of `vsa-stiffness`); and the nullspace part \
-         is not offline-only: the full search with N = 100 representatives takes about 13 ms (7 DoF) and 35 ms \
-         (10 DoF) on a 2-core machine, and a tracking update after a 1 mm / 1 deg / 5 % change 70 us \
-         (`cargo bench -p vsa-benches --bench nullspace`, docs/PERFORMANCE.md), which fits a 1 ms Cartesian cycle. Verdict: **differs (faster than the paper \
-         thought possible)**.
+         is not offline-only: {in_this_run}the criterion benches (`cargo bench -p vsa-benches --bench \
+         nullspace`, docs/PERFORMANCE.md) give about 13 ms (7 DoF) and 35 ms (10 DoF) for N = 100 on a 2-core \
+         machine, and a tracking update after a 1 mm / 1 deg / 5 % change 70 us, which fits a 1 ms Cartesian \
+         cycle. Verdict: **differs (faster than the paper thought possible)**.
 "
     );
     let _ = writeln!(

@@ -572,6 +572,27 @@ fn window_start(c: usize, len: usize, budget: usize) -> usize {
         .unwrap_or(0)
 }
 
+/// Adds `s v v^T` to the lower triangle (rows and columns `< m`) of `mat`.
+#[inline]
+fn add_outer_lower(mat: &mut Matrix6<f64>, s: f64, v: &Vector6<f64>, m: usize) {
+    for b in 0..m {
+        let sb = s * v[b];
+        for a in b..m {
+            mat[(a, b)] += sb * v[a];
+        }
+    }
+}
+
+/// Copies the lower triangle of the leading `m x m` block of `mat` to its upper triangle.
+#[inline]
+fn mirror_lower(mat: &mut Matrix6<f64>, m: usize) {
+    for b in 0..m {
+        for a in b + 1..m {
+            mat[(b, a)] = mat[(a, b)];
+        }
+    }
+}
+
 /// splitmix64: a tiny deterministic generator for the random starts.
 fn splitmix(state: &mut u64) -> f64 {
     *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
@@ -862,19 +883,9 @@ impl StiffnessSolver {
             if ci == 0.0 {
                 continue;
             }
-            let col = &self.cols[i];
-            for b in 0..m {
-                let cb = ci * col[b];
-                for a in b..m {
-                    cmat[(a, b)] += cb * col[a];
-                }
-            }
+            add_outer_lower(&mut cmat, ci, &self.cols[i], m);
         }
-        for b in 0..m {
-            for a in b + 1..m {
-                cmat[(b, a)] = cmat[(a, b)];
-            }
-        }
+        mirror_lower(&mut cmat, m);
         match spd_inverse6(&cmat) {
             Some(k) => {
                 self.kmat = k;
@@ -892,19 +903,9 @@ impl StiffnessSolver {
         for i in 0..self.n {
             let ki = u[i].exp();
             self.c[i] = 1.0 / ki;
-            let w = &self.basis[i];
-            for b in 0..m {
-                let kb = ki * w[b];
-                for a in b..m {
-                    kmat[(a, b)] += kb * w[a];
-                }
-            }
+            add_outer_lower(&mut kmat, ki, &self.basis[i], m);
         }
-        for b in 0..m {
-            for a in b + 1..m {
-                kmat[(b, a)] = kmat[(a, b)];
-            }
-        }
+        mirror_lower(&mut kmat, m);
         self.kmat = kmat;
     }
 
@@ -1190,6 +1191,19 @@ impl StiffnessSolver {
         }
     }
 
+    /// The weighted design matrix of a linear fit in the current basis, `design[q, i] = sw_q w_i[a] w_i[b]` for
+    /// the upper-triangle entry q = (a, b), and its right-hand side `sw_q T_q`.
+    fn fill_design(&mut self) {
+        let n = self.n;
+        for (q, &(a, b)) in self.pairs.iter().enumerate() {
+            self.rhs[q] = self.tw[q];
+            let sw = self.sw[q];
+            for (d, w) in self.design[q * n..(q + 1) * n].iter_mut().zip(&self.basis) {
+                *d = sw * w[a] * w[b];
+            }
+        }
+    }
+
     /// `self.basis = K_CD J`, column by column.
     fn compliance_basis(&mut self) {
         for (b, col) in self.basis.iter_mut().zip(&self.cols) {
@@ -1210,13 +1224,7 @@ impl StiffnessSolver {
         if compliance {
             self.compliance_basis();
         }
-        for (q, &(a, b)) in self.pairs.iter().enumerate() {
-            self.rhs[q] = self.tw[q];
-            let sw = self.sw[q];
-            for (d, w) in self.design[q * n..(q + 1) * n].iter_mut().zip(&self.basis) {
-                *d = sw * w[a] * w[b];
-            }
-        }
+        self.fill_design();
         let mut x = std::mem::take(&mut self.start);
         for i in 0..n {
             self.xfix[i] = self.rigid[i];
@@ -1562,13 +1570,7 @@ impl StiffnessSolver {
             self.basis[sub[a]] = w[a];
         }
         let p = self.pairs.len();
-        for (q, &(a, b)) in self.pairs.iter().enumerate() {
-            self.rhs[q] = self.tw[q];
-            let sw = self.sw[q];
-            for (d, w) in self.design[q * n..(q + 1) * n].iter_mut().zip(&self.basis) {
-                *d = sw * w[a] * w[b];
-            }
-        }
+        self.fill_design();
         let mut x = std::mem::take(&mut self.start);
         for i in 0..n {
             self.xlo[i] = self.kmin[i];

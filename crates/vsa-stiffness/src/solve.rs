@@ -1220,14 +1220,20 @@ impl StiffnessSolver {
     ///   weights the compliant directions far too much.)
     /// - `compliance = false` (n = m): `K = sum k_i w_i w_i^T` exactly; `self.basis` must hold `J^-T`.
     fn linear_fit(&mut self, compliance: bool) -> usize {
-        let (n, p) = (self.n, self.pairs.len());
         if compliance {
             self.compliance_basis();
         }
+        self.xfix.copy_from_slice(&self.rigid);
+        self.pinned_fit(compliance)
+    }
+
+    /// [`StiffnessSolver::linear_fit`] in the current basis with the joints marked in `self.xfix` pinned
+    /// (rigid joints must be among them); a pinned compliant joint ends at `ln k_min` in `self.u`.
+    fn pinned_fit(&mut self, compliance: bool) -> usize {
+        let (n, p) = (self.n, self.pairs.len());
         self.fill_design();
         let mut x = std::mem::take(&mut self.start);
         for i in 0..n {
-            self.xfix[i] = self.rigid[i];
             if compliance {
                 // An infinite k_max is taken as 1e6 x the reference stiffness in this starting fit.
                 self.xlo[i] = 1.0 / self.kmax[i].min(1e6 * self.kref);
@@ -1569,35 +1575,16 @@ impl StiffnessSolver {
         for a in 0..m {
             self.basis[sub[a]] = w[a];
         }
-        let p = self.pairs.len();
-        self.fill_design();
-        let mut x = std::mem::take(&mut self.start);
-        for i in 0..n {
-            self.xlo[i] = self.kmin[i];
-            self.xhi[i] = self.kmax[i];
-            x[i] = self.kmin[i];
-        }
-        boxls::solve(
-            &mut self.boxls,
-            &self.design,
-            p,
-            &self.rhs,
-            &self.xlo,
-            &self.xhi,
-            &self.xfix,
-            &mut x,
-        );
-        let mut kmax_sub = f64::NEG_INFINITY;
-        for &i in &sub[..m] {
-            self.u[i] = x[i].max(self.kmin[i]).ln().clamp(self.lo[i], self.hi[i]);
-            kmax_sub = kmax_sub.max(self.u[i]);
-        }
+        self.pinned_fit(false);
+        let kmax_sub = sub[..m]
+            .iter()
+            .map(|&i| self.u[i])
+            .fold(f64::NEG_INFINITY, f64::max);
         for i in 0..n {
             if self.xfix[i] {
                 self.u[i] = (kmax_sub + 3.0 * 10f64.ln()).min(self.hi[i]);
             }
         }
-        self.start = x;
         true
     }
 

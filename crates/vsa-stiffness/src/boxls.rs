@@ -54,6 +54,37 @@ impl BoxLsWorkspace {
     }
 }
 
+/// One Householder step on the column-major `work` (`p` rows, column `c` at `work[c * p..]`): the reflector
+/// that maps rows `c..p` of column `c` to `alpha e1`, stored in place of that column, applied to the columns
+/// `c + 1..k` and to `rhs`. Returns `alpha = R_cc` (0 for a zero column, to which nothing is applied).
+fn householder_column(work: &mut [f64], p: usize, c: usize, k: usize, rhs: &mut [f64]) -> f64 {
+    let norm2: f64 = work[c * p + c..(c + 1) * p].iter().map(|x| x * x).sum();
+    let norm = norm2.sqrt();
+    let x0 = work[c * p + c];
+    let alpha = if x0 > 0.0 { -norm } else { norm };
+    // v = x - alpha e1 in place; v^T v = 2 (|x|^2 - alpha x0).
+    let vtv = 2.0 * (norm2 - alpha * x0);
+    if norm > 0.0 && vtv > 0.0 {
+        work[c * p + c] = x0 - alpha;
+        let beta = 2.0 / vtv;
+        let (head, tail) = work.split_at_mut((c + 1) * p);
+        let v = &head[c * p + c..(c + 1) * p];
+        for cc in 0..k - c - 1 {
+            let col = &mut tail[cc * p + c..(cc + 1) * p];
+            let d: f64 = v.iter().zip(col.iter()).map(|(x, y)| x * y).sum::<f64>() * beta;
+            for (y, x) in col.iter_mut().zip(v) {
+                *y -= d * x;
+            }
+        }
+        let col = &mut rhs[c..p];
+        let d: f64 = v.iter().zip(col.iter()).map(|(x, y)| x * y).sum::<f64>() * beta;
+        for (y, x) in col.iter_mut().zip(v) {
+            *y -= d * x;
+        }
+    }
+    alpha
+}
+
 /// Householder QR of the row-major `p x n` matrix `a` (p > n): `R` (n x n, row-major, upper triangular) into
 /// `r` and the first n entries of `Q^T t` into `tq`. `work` holds `p * n` entries and `tw` p. The bounded
 /// problem on `(R, Q^T t)` has the same minimiser and gradients as on `(A, t)`: `|A x - t|^2 = |R x - Q^T t|^2
@@ -76,30 +107,7 @@ fn reduce(
     }
     tw[..p].copy_from_slice(&t[..p]);
     for c in 0..n {
-        let norm2: f64 = work[c * p + c..(c + 1) * p].iter().map(|x| x * x).sum();
-        let norm = norm2.sqrt();
-        let x0 = work[c * p + c];
-        let alpha = if x0 > 0.0 { -norm } else { norm };
-        // v = x - alpha e1 in place; v^T v = 2 (|x|^2 - alpha x0).
-        let vtv = 2.0 * (norm2 - alpha * x0);
-        if norm > 0.0 && vtv > 0.0 {
-            work[c * p + c] = x0 - alpha;
-            let beta = 2.0 / vtv;
-            let (head, tail) = work.split_at_mut((c + 1) * p);
-            let v = &head[c * p + c..(c + 1) * p];
-            for cc in 0..n - c - 1 {
-                let col = &mut tail[cc * p + c..(cc + 1) * p];
-                let d: f64 = v.iter().zip(col.iter()).map(|(x, y)| x * y).sum::<f64>() * beta;
-                for (y, x) in col.iter_mut().zip(v) {
-                    *y -= d * x;
-                }
-            }
-            let col = &mut tw[c..p];
-            let d: f64 = v.iter().zip(col.iter()).map(|(x, y)| x * y).sum::<f64>() * beta;
-            for (y, x) in col.iter_mut().zip(v) {
-                *y -= d * x;
-            }
-        }
+        let alpha = householder_column(work, p, c, n, tw);
         // Row c of R: alpha on the diagonal, the reflected entries of the later columns to the right.
         for cc in 0..n {
             r[c * n + cc] = if cc < c {
@@ -196,43 +204,9 @@ fn qr_lstsq(
     }
     let mut rmax: f64 = 0.0;
     for c in 0..k {
-        // Householder reflector for column c, rows c..p.
-        let mut norm = 0.0;
-        for r in c..p {
-            norm += work[c * p + r] * work[c * p + r];
-        }
-        let norm = norm.sqrt();
-        if norm == 0.0 {
+        let alpha = householder_column(work, p, c, k, rhs);
+        if alpha == 0.0 {
             return false;
-        }
-        let x0 = work[c * p + c];
-        let alpha = if x0 > 0.0 { -norm } else { norm };
-        // v = x - alpha e1, stored in place; beta = 2 / v^T v.
-        work[c * p + c] = x0 - alpha;
-        let mut vtv = 0.0;
-        for r in c..p {
-            vtv += work[c * p + r] * work[c * p + r];
-        }
-        if vtv > 0.0 {
-            let beta = 2.0 / vtv;
-            for cc in c + 1..k {
-                let mut d = 0.0;
-                for r in c..p {
-                    d += work[c * p + r] * work[cc * p + r];
-                }
-                let d = d * beta;
-                for r in c..p {
-                    work[cc * p + r] -= d * work[c * p + r];
-                }
-            }
-            let mut d = 0.0;
-            for r in c..p {
-                d += work[c * p + r] * rhs[r];
-            }
-            let d = d * beta;
-            for r in c..p {
-                rhs[r] -= d * work[c * p + r];
-            }
         }
         // R_cc = alpha (the reflected column is alpha e1); keep it on the diagonal slot of y for now.
         y[c] = alpha;

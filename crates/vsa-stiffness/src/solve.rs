@@ -214,22 +214,10 @@ fn inverse_transpose(j: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let m = j.nrows();
     // Full-pivoting LU is rank revealing: a tiny last pivot relative to the first flags a singular J. The SVD
     // is computed only to report the singular values in the error. The 6 x 6 case runs on the stack.
-    let inv = if m == 6 {
-        let a = nalgebra::Matrix6::from_fn(|r, c| j[(r, c)]);
-        let lu = a.full_piv_lu();
-        let u = lu.u();
-        let (mut pmax, mut pmin) = (0.0f64, f64::INFINITY);
-        for i in 0..6 {
-            pmax = pmax.max(u[(i, i)].abs());
-            pmin = pmin.min(u[(i, i)].abs());
-        }
-        let singular = pmin.is_nan() || pmin <= 1e-12 * pmax;
-        if singular {
-            None
-        } else {
-            lu.try_inverse()
-                .map(|x| DMatrix::from_fn(6, 6, |r, c| x[(r, c)]))
-        }
+    let inv_t = if m == 6 {
+        let cols: [Vector6<f64>; 6] = std::array::from_fn(|c| Vector6::from_fn(|r, _| j[(r, c)]));
+        let mut w = [Vector6::zeros(); 6];
+        inverse_transpose6(&cols, &mut w).then(|| DMatrix::from_fn(6, 6, |r, c| w[c][r]))
     } else {
         let lu = j.clone().full_piv_lu();
         let u = lu.u();
@@ -239,10 +227,14 @@ fn inverse_transpose(j: &DMatrix<f64>) -> Result<DMatrix<f64>> {
             pmin = pmin.min(u[(i, i)].abs());
         }
         let singular = pmin.is_nan() || pmin <= 1e-12 * pmax;
-        if singular { None } else { lu.try_inverse() }
+        if singular {
+            None
+        } else {
+            lu.try_inverse().map(|inv| inv.transpose())
+        }
     };
-    match inv {
-        Some(inv) => Ok(inv.transpose()),
+    match inv_t {
+        Some(w) => Ok(w),
         None => {
             let sv = j.clone().svd(false, false).singular_values;
             let smax = sv.max();

@@ -301,3 +301,113 @@ fn bad_input_errors_and_saturation_flags() {
         .is_err()
     );
 }
+
+/// The torque the plant applies under a two-layer command is the sum of the controller's terms: term 2 is
+/// the physical spring `K_J (q_C - q)` (motor at `q_C`), term 1 the constant `J^T K_C dx_C`, term 3 the
+/// software stiffness `dq_J^T dJ^T/dq K_C dx_C` (here from central differences of `J`), minus the link
+/// damping. Checked on the plant's reported torques and on one Euler step of its dynamics.
+#[test]
+fn two_layer_terms_reach_the_plant() {
+    use vsa_kinematics::{DynamicsData, forward_dynamics};
+    use vsa_plant::{ActuatorParams, Integrator, Plant};
+    let (chain, x_d, k, bounds) = setup();
+    let mut c = TwoLayerController::new(
+        &chain,
+        &x_d,
+        &k,
+        bounds,
+        JointStiffnessMode::Optimised,
+        3e-3,
+        false,
+    )
+    .unwrap();
+    let mut q_c = Q0;
+    q_c[0] += 0.15;
+    q_c[3] -= 0.1;
+    q_c[5] += 0.05;
+    let zero = [0.0; 7];
+    let (cmd, _) = c.update(&Measurement { q: &q_c, qd: &zero }).unwrap();
+    let cmd = cmd.clone();
+    // The links have moved on from q_C since the measurement.
+    let q: Vec<f64> = q_c
+        .iter()
+        .enumerate()
+        .map(|(i, v)| v - 0.01 * (1.0 + i as f64).cos())
+        .collect();
+    let dq_j: Vec<f64> = (0..7).map(|i| q_c[i] - q[i]).collect();
+    let p = ActuatorParams::default();
+    let mut plant = Plant::new(
+        &chain,
+        p,
+        Integrator::SemiImplicitEuler,
+        &q_c,
+        &cmd.stiffness,
+    )
+    .unwrap();
+    plant.set_gravity(nalgebra::Vector3::zeros());
+    let state = vsa_plant::PlantState {
+        time: 0.0,
+        q: q.clone(),
+        qd: vec![0.05; 7],
+        theta: q_c.to_vec(),
+        theta_d: vec![0.0; 7],
+        k: cmd.stiffness.clone(),
+    };
+    plant.set_state(state.clone()).unwrap();
+    plant.set_command(&cmd).unwrap();
+
+    // Independent terms at q_C.
+    let mut data = chain.new_data();
+    let jac = |data: &mut vsa_kinematics::KinematicsData, q: &[f64]| {
+        compute_jacobian(&chain, data, q, JacobianFrame::WorldAligned)
+            .unwrap()
+            .clone()
+    };
+    let j = jac(&mut data, &q_c);
+    let dx = pose_error(&x_d, data.tool_pose());
+    let w = k.matrix() * nalgebra::DVector::from_column_slice(dx.as_slice());
+    let h = 1e-6;
+    let mut term3 = [0.0; 7];
+    for (l, dql) in dq_j.iter().enumerate() {
+        let (mut qp, mut qm) = (q_c, q_c);
+        qp[l] += h;
+        qm[l] -= h;
+        let dj = (jac(&mut data, &qp) - jac(&mut data, &qm)) / (2.0 * h);
+        for (i, t) in term3.iter_mut().enumerate() {
+            *t += dql * dj.column(i).dot(&w);
+        }
+    }
+    let mut want = [0.0; 7];
+    for i in 0..7 {
+        let term1 = j.column(i).dot(&w);
+        let term2 = cmd.stiffness[i] * dq_j[i];
+        want[i] = term1 + term2 + term3[i] - p.link_damping * state.qd[i];
+    }
+    assert!(
+        term3.iter().any(|t| t.abs() > 1e-3),
+        "term 3 is not negligible here: {term3:?}"
+    );
+    let applied = plant.applied_torques();
+    for i in 0..7 {
+        assert!(
+            (applied[i] - want[i]).abs() < 1e-6 * (1.0 + want[i].abs()),
+            "joint {i}: {} vs {}",
+            applied[i],
+            want[i]
+        );
+    }
+    // The dynamics use exactly that torque.
+    let dt = 1e-4;
+    plant.step(dt).unwrap();
+    let mut dd = DynamicsData::new(&chain);
+    dd.gravity = nalgebra::Vector3::zeros();
+    let qdd = forward_dynamics(&chain, &mut dd, &q, &state.qd, &want).unwrap();
+    for i in 0..7 {
+        let got = (plant.state().qd[i] - state.qd[i]) / dt;
+        assert!(
+            (got - qdd[i]).abs() < 1e-5 * (1.0 + qdd[i].abs()),
+            "joint {i}: qdd {got} vs {}",
+            qdd[i]
+        );
+    }
+}

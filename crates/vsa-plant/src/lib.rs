@@ -306,6 +306,22 @@ fn check(what: &'static str, v: &[f64], n: usize) -> Result<()> {
     Ok(())
 }
 
+/// The joint torque of joint `i` at state `s` under `cmd`: spring, minus link damping, plus the command's
+/// extra torque and its software stiffness row `(K_s (theta_cmd - q))_i` (empty `K_s`: none).
+fn joint_torque(p: &ActuatorParams, cmd: &ActuatorCommand, s: &PlantState, i: usize) -> f64 {
+    let spring = p.spring.torque(s.k[i], s.theta[i] - s.q[i]);
+    let mut tau = spring - p.link_damping * s.qd[i] + cmd.torque[i];
+    let n = s.q.len();
+    if let Some(row) = cmd.coupling.get(i * n..(i + 1) * n) {
+        tau += row
+            .iter()
+            .zip(cmd.equilibrium.iter().zip(&s.q))
+            .map(|(k, (e, q))| k * (e - q))
+            .sum::<f64>();
+    }
+    tau
+}
+
 impl<'a> Plant<'a> {
     /// A plant at rest at `q0` (motors at `q0`, springs relaxed) with stiffness `k0` (clamped to the range).
     pub fn new(
@@ -427,12 +443,11 @@ impl<'a> Plant<'a> {
         let n = self.chain.dof();
         let s = if trial { &self.trial } else { &self.state };
         let p = self.params;
-        // Joint torques: springs, damping, extra; the external wrench enters the forward dynamics as J^T w
-        // (one kinematics pass for both).
+        // Joint torques: springs, damping, the command's torque and software stiffness (evaluated at this
+        // stage's state: the joint rate); the external wrench enters the forward dynamics as J^T w (one
+        // kinematics pass for both).
         for i in 0..n {
-            let delta = s.theta[i] - s.q[i];
-            self.tau[i] =
-                p.spring.torque(s.k[i], delta) - p.link_damping * s.qd[i] + self.command.torque[i];
+            self.tau[i] = joint_torque(&p, &self.command, s, i);
         }
         let qdd = forward_dynamics_with_tool_wrench(
             self.chain,
@@ -554,6 +569,15 @@ impl<'a> Plant<'a> {
             &mut self.kin,
             &self.state.q,
         )?)
+    }
+
+    /// The joint torques the actuators apply at the current state, without the external wrench: spring,
+    /// minus link damping, plus the command's `torque + K_s (theta_cmd - q)`. This is the `tau` of the
+    /// model's link-side equation (the dynamics add `J^T F_ext`).
+    pub fn applied_torques(&self) -> Vec<f64> {
+        (0..self.state.q.len())
+            .map(|i| joint_torque(&self.params, &self.command, &self.state, i))
+            .collect()
     }
 
     /// Spring torques at the current state (what joint torque sensors would measure).

@@ -1,314 +1,176 @@
 //! Bounded linear least squares `min sum_p (A x - t)_p^2` subject to `lo <= x <= hi` for the small problems
-//! of this crate (at most 21 residuals, n unknowns): an active-set method in the style of Lawson and Hanson's
-//! NNLS, each subproblem solved by Householder QR of the free columns (never the normal equations, whose
-//! squared conditioning lost two digits on stiffness ranges of 1e3 in our tests). When there are more
-//! residuals than unknowns, one QR of the whole matrix first reduces the problem to its n x n triangular
-//! factor (same minimiser, same gradients), and the active set starts from the unconstrained minimiser
-//! clamped into the box.
+//! of this crate (at most m(m+1)/2 = 21 residuals, n unknowns): an active-set method in the style of Lawson
+//! and Hanson's NNLS, each subproblem solved by Householder QR of the free columns (never the normal
+//! equations; see [`crate::dense::householder`]). When there are more residuals than unknowns, one QR of the
+//! whole matrix first reduces the problem to its n x n triangular factor (same minimiser, same gradients), and
+//! the active set starts from the unconstrained minimiser clamped into the box.
 //!
 //! The rows of `A` and `t` are already weighted (multiplied by `sqrt(w_p)`). All buffers live in a
-//! [`BoxLsWorkspace`]; solving allocates nothing.
+//! [`BoxLsWorkspace`] sized for the largest problem; solving allocates nothing.
 
-/// Scratch for [`solve`].
+use crate::dense::householder::{QrScratch, RowMajor, qr_lstsq, reduce};
+
+/// One bounded least-squares problem: `min |A x - t|^2` subject to `lo <= x <= hi`, with `x_i` pinned at its
+/// start where `fixed[i]`. `lo[i]` may be `-inf` and `hi[i]` `+inf`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BoxLsProblem<'a> {
+    /// The weighted design matrix (p x n).
+    pub(crate) a: RowMajor<'a>,
+    /// The weighted right-hand side (p entries).
+    pub(crate) t: &'a [f64],
+    /// Lower bounds (n entries).
+    pub(crate) lo: &'a [f64],
+    /// Upper bounds (n entries).
+    pub(crate) hi: &'a [f64],
+    /// Variables held at their start (n entries).
+    pub(crate) fixed: &'a [bool],
+}
+
+/// Scratch for [`solve`], sized by [`BoxLsWorkspace::new`] for at most `max_rows` residuals and `n` unknowns.
 #[derive(Debug, Clone)]
 pub(crate) struct BoxLsWorkspace {
-    n: usize,
-    free: Vec<bool>,
-    /// Solution of the reduced system.
-    sub: Vec<f64>,
-    /// Right-hand side (p entries).
-    rhs: Vec<f64>,
-    /// Residual (p entries).
-    res: Vec<f64>,
-    /// QR work space (p x n).
-    qr: Vec<f64>,
-    colscale: Vec<f64>,
-    /// Held values (0 for free variables) and column norms of A.
-    xheld: Vec<f64>,
-    colnorm: Vec<f64>,
-    /// Variables held because the free set was rank deficient.
-    stuck: Vec<bool>,
-    idx: Vec<usize>,
-    /// `R` of the QR factorisation of `A` (n x n, row-major) and `Q^T t` (n entries), when `p > n`.
+    /// The triangular reduction of a tall problem.
+    reduced: Reduced,
+    /// The buffers of the active-set iterations.
+    iter: ActiveSetWork,
+}
+
+/// `R` and `Q^T t` of the QR reduction of a problem with more rows than unknowns.
+#[derive(Debug, Clone)]
+struct Reduced {
+    /// `R` (n x n, row-major, upper triangular).
     rmat: Vec<f64>,
+    /// The first n entries of `Q^T t`.
     tred: Vec<f64>,
 }
 
+/// The active-set state and the buffers of its subproblems.
+#[derive(Debug, Clone)]
+struct ActiveSetWork {
+    /// Number of unknowns.
+    n: usize,
+    /// Whether each variable is in the free set (n).
+    free: Vec<bool>,
+    /// Variables held because the free set was rank deficient, never released again in this solve (n).
+    stuck: Vec<bool>,
+    /// The free variables in order, `idx[..k]` (n).
+    idx: Vec<usize>,
+    /// Solution of the current subproblem, one entry per free variable (n).
+    sub: Vec<f64>,
+    /// Right-hand side of the subproblem, `t - A_B x_B` (max(max_rows, n) entries).
+    rhs: Vec<f64>,
+    /// Residual `A x - t` of the optimality test (max_rows).
+    res: Vec<f64>,
+    /// Column-major QR work space (max_rows x n).
+    qr: Vec<f64>,
+    /// Unit-norm scaling of each free column in the subproblem QR (n).
+    colscale: Vec<f64>,
+    /// Held values, 0 for free variables (n).
+    xheld: Vec<f64>,
+    /// Column norms of A, the scale of the gradient test (n).
+    colnorm: Vec<f64>,
+}
+
 impl BoxLsWorkspace {
-    pub(crate) fn new(n: usize) -> Self {
+    /// Buffers for problems of at most `max_rows` residuals and exactly `n` unknowns.
+    pub(crate) fn new(max_rows: usize, n: usize) -> Self {
         BoxLsWorkspace {
-            n,
-            free: vec![false; n],
-            sub: vec![0.0; n],
-            rhs: vec![0.0; 21.max(n)],
-            res: vec![0.0; 21],
-            qr: vec![0.0; 21 * n],
-            colscale: vec![0.0; n],
-            stuck: vec![false; n],
-            xheld: vec![0.0; n],
-            colnorm: vec![0.0; n],
-            idx: vec![0; n],
-            rmat: vec![0.0; n * n],
-            tred: vec![0.0; n],
+            reduced: Reduced {
+                rmat: vec![0.0; n * n],
+                tred: vec![0.0; n],
+            },
+            iter: ActiveSetWork {
+                n,
+                free: vec![false; n],
+                stuck: vec![false; n],
+                idx: vec![0; n],
+                sub: vec![0.0; n],
+                rhs: vec![0.0; max_rows.max(n)],
+                res: vec![0.0; max_rows],
+                qr: vec![0.0; max_rows * n],
+                colscale: vec![0.0; n],
+                xheld: vec![0.0; n],
+                colnorm: vec![0.0; n],
+            },
+        }
+    }
+
+    /// Grows the row buffers to `p` rows (only if a problem is larger than the workspace was sized for).
+    fn ensure_rows(&mut self, p: usize) {
+        let w = &mut self.iter;
+        if w.res.len() < p {
+            w.res.resize(p, 0.0);
+            w.rhs.resize(p.max(w.n), 0.0);
+        }
+        if w.qr.len() < p * w.n {
+            w.qr.resize(p * w.n, 0.0);
         }
     }
 }
 
-/// One Householder step on the column-major `work` (`p` rows, column `c` at `work[c * p..]`): the reflector
-/// that maps rows `c..p` of column `c` to `alpha e1`, stored in place of that column, applied to the columns
-/// `c + 1..k` and to `rhs`. Returns `alpha = R_cc` (0 for a zero column, to which nothing is applied).
-fn householder_column(work: &mut [f64], p: usize, c: usize, k: usize, rhs: &mut [f64]) -> f64 {
-    let norm2: f64 = work[c * p + c..(c + 1) * p].iter().map(|x| x * x).sum();
-    let norm = norm2.sqrt();
-    let x0 = work[c * p + c];
-    let alpha = if x0 > 0.0 { -norm } else { norm };
-    // v = x - alpha e1 in place; v^T v = 2 (|x|^2 - alpha x0).
-    let vtv = 2.0 * (norm2 - alpha * x0);
-    if norm > 0.0 && vtv > 0.0 {
-        work[c * p + c] = x0 - alpha;
-        let beta = 2.0 / vtv;
-        let (head, tail) = work.split_at_mut((c + 1) * p);
-        let v = &head[c * p + c..(c + 1) * p];
-        for cc in 0..k - c - 1 {
-            let col = &mut tail[cc * p + c..(cc + 1) * p];
-            let d: f64 = v.iter().zip(col.iter()).map(|(x, y)| x * y).sum::<f64>() * beta;
-            for (y, x) in col.iter_mut().zip(v) {
-                *y -= d * x;
-            }
-        }
-        let col = &mut rhs[c..p];
-        let d: f64 = v.iter().zip(col.iter()).map(|(x, y)| x * y).sum::<f64>() * beta;
-        for (y, x) in col.iter_mut().zip(v) {
-            *y -= d * x;
-        }
-    }
-    alpha
-}
-
-/// Householder QR of the row-major `p x n` matrix `a` (p > n): `R` (n x n, row-major, upper triangular) into
-/// `r` and the first n entries of `Q^T t` into `tq`. `work` holds `p * n` entries and `tw` p. The bounded
-/// problem on `(R, Q^T t)` has the same minimiser and gradients as on `(A, t)`: `|A x - t|^2 = |R x - Q^T t|^2
-/// + const`, and `A^T (A x - t) = R^T (R x - Q^T t)`.
-#[allow(clippy::too_many_arguments)]
-fn reduce(
-    a: &[f64],
-    p: usize,
-    n: usize,
-    t: &[f64],
-    work: &mut [f64],
-    tw: &mut [f64],
-    r: &mut [f64],
-    tq: &mut [f64],
-) {
-    for c in 0..n {
-        for row in 0..p {
-            work[c * p + row] = a[row * n + c];
-        }
-    }
-    tw[..p].copy_from_slice(&t[..p]);
-    for c in 0..n {
-        let alpha = householder_column(work, p, c, n, tw);
-        // Row c of R: alpha on the diagonal, the reflected entries of the later columns to the right.
-        for cc in 0..n {
-            r[c * n + cc] = if cc < c {
-                0.0
-            } else if cc == c {
-                alpha
-            } else {
-                work[cc * p + c]
-            };
-        }
-        tq[c] = tw[c];
-    }
-}
-
-/// Cholesky solve of the `k x k` system in `a` (row-major, leading dimension `ld`), right-hand side `b`,
-/// solution into `x`. A tiny ridge (relative 1e-14 of the diagonal) keeps rank-deficient systems solvable.
-/// Returns false if the matrix is not positive (semi)definite.
-pub(crate) fn cholesky_solve(
-    a: &[f64],
-    ld: usize,
-    k: usize,
-    b: &[f64],
-    l: &mut [f64],
-    x: &mut [f64],
-) -> bool {
-    let mut dmax: f64 = 0.0;
-    for i in 0..k {
-        dmax = dmax.max(a[i * ld + i].abs());
-    }
-    let ridge = 1e-14 * dmax.max(f64::MIN_POSITIVE);
-    for i in 0..k {
-        for j in 0..=i {
-            let mut s = a[i * ld + j];
-            if i == j {
-                s += ridge;
-            }
-            for p in 0..j {
-                s -= l[i * k + p] * l[j * k + p];
-            }
-            if i == j {
-                if s.is_nan() || s <= 0.0 {
-                    return false;
-                }
-                l[i * k + i] = s.sqrt();
-            } else {
-                l[i * k + j] = s / l[j * k + j];
-            }
-        }
-    }
-    for i in 0..k {
-        let mut s = b[i];
-        for p in 0..i {
-            s -= l[i * k + p] * x[p];
-        }
-        x[i] = s / l[i * k + i];
-    }
-    for i in (0..k).rev() {
-        let mut s = x[i];
-        for p in i + 1..k {
-            s -= l[p * k + i] * x[p];
-        }
-        x[i] = s / l[i * k + i];
-    }
-    true
-}
-
-/// Least squares `min |A_F y - rhs|` over the columns `idx[..k]` of the row-major `p x n` matrix `a`, by
-/// Householder QR (no normal equations: the conditioning is that of `A_F`, not its square). `work` holds
-/// `p * k` entries, `colscale` `k`, `y` receives `k`. Returns false if `A_F` is numerically rank deficient.
-#[allow(clippy::too_many_arguments)]
-fn qr_lstsq(
-    a: &[f64],
-    p: usize,
-    n: usize,
-    idx: &[usize],
-    k: usize,
-    rhs: &mut [f64],
-    work: &mut [f64],
-    colscale: &mut [f64],
-    y: &mut [f64],
-) -> bool {
-    // Column-major copy of A_F, each column scaled to unit norm (undone after the solve): the rank test
-    // then judges directions, not units.
-    for (c, &i) in idx[..k].iter().enumerate() {
-        let mut nrm = 0.0;
-        for r in 0..p {
-            nrm += a[r * n + i] * a[r * n + i];
-        }
-        let inv = if nrm > 0.0 { 1.0 / nrm.sqrt() } else { 0.0 };
-        for r in 0..p {
-            work[c * p + r] = a[r * n + i] * inv;
-        }
-        colscale[c] = inv;
-    }
-    let mut rmax: f64 = 0.0;
-    for c in 0..k {
-        let alpha = householder_column(work, p, c, k, rhs);
-        if alpha == 0.0 {
-            return false;
-        }
-        // R_cc = alpha (the reflected column is alpha e1); keep it on the diagonal slot of y for now.
-        y[c] = alpha;
-        rmax = rmax.max(alpha.abs());
-    }
-    for c in 0..k {
-        if y[c].abs() <= 1e-13 * rmax {
-            return false;
-        }
-    }
-    // Back substitution with R: R_cc = y[c] (saved), R_{c,cc} = work[cc * p + c] for cc > c.
-    for c in (0..k).rev() {
-        let mut s = rhs[c];
-        for cc in c + 1..k {
-            s -= work[cc * p + c] * rhs[cc];
-        }
-        rhs[c] = s / y[c];
-    }
-    for c in 0..k {
-        y[c] = rhs[c] * colscale[c];
-    }
-    true
-}
-
-/// Solves the bounded problem. `a` is `p x n` row-major (`a[r * n + i]`), `t` has `p` entries. `x` holds a
-/// feasible start on entry (it is clamped) and the solution on exit. `lo[i]` may be `-inf`, `hi[i]` `+inf`;
-/// `fixed[i]` pins `x[i]` at its start. Returns the number of active-set iterations.
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn solve(
-    ws: &mut BoxLsWorkspace,
-    a: &[f64],
-    p: usize,
-    t: &[f64],
-    lo: &[f64],
-    hi: &[f64],
-    fixed: &[bool],
-    x: &mut [f64],
-) -> usize {
-    let n = ws.n;
-    if ws.res.len() < p {
-        ws.res.resize(p, 0.0);
-        ws.rhs.resize(p.max(n), 0.0);
-    }
-    if ws.qr.len() < p * n {
-        ws.qr.resize(p * n, 0.0);
-    }
+/// Solves the bounded problem. `x` holds a start on entry (it is clamped into the box) and the solution on
+/// exit. Returns the number of active-set iterations.
+pub(crate) fn solve(ws: &mut BoxLsWorkspace, problem: &BoxLsProblem<'_>, x: &mut [f64]) -> usize {
+    let (p, n) = (problem.a.rows, problem.a.cols);
+    debug_assert_eq!(n, ws.iter.n);
+    ws.ensure_rows(p);
     for i in 0..n {
-        x[i] = x[i].clamp(lo[i], hi[i]);
+        x[i] = x[i].clamp(problem.lo[i], problem.hi[i]);
     }
-    let tnorm: f64 = t[..p].iter().map(|v| v * v).sum::<f64>().sqrt();
-    if p > n {
-        // One QR of the whole design matrix, then every active-set subproblem has n rows instead of p.
-        let mut r = std::mem::take(&mut ws.rmat);
-        let mut tq = std::mem::take(&mut ws.tred);
-        reduce(a, p, n, t, &mut ws.qr, &mut ws.rhs, &mut r, &mut tq);
-        // Start from the unconstrained minimiser (one back substitution with R) clamped into the box, when
-        // R is well conditioned and nothing is pinned: the clamped set is usually the optimal active set, so the
-        // first subproblem is often the last.
-        let dmax = (0..n).map(|i| r[i * n + i].abs()).fold(0.0, f64::max);
-        if !fixed[..n].iter().any(|f| *f) && (0..n).all(|i| r[i * n + i].abs() > 1e-10 * dmax) {
-            for i in (0..n).rev() {
-                let mut s = tq[i];
-                for c in i + 1..n {
-                    s -= r[i * n + c] * ws.sub[c];
-                }
-                ws.sub[i] = s / r[i * n + i];
+    let tnorm: f64 = problem.t[..p].iter().map(|v| v * v).sum::<f64>().sqrt();
+    if p <= n {
+        return active_set(&mut ws.iter, problem, tnorm, x);
+    }
+    // One QR of the whole design matrix, then every active-set subproblem has n rows instead of p.
+    let (red, w) = (&mut ws.reduced, &mut ws.iter);
+    let scratch = QrScratch {
+        work: &mut w.qr,
+        rhs: &mut w.rhs,
+    };
+    reduce(problem.a, problem.t, scratch, &mut red.rmat, &mut red.tred);
+    let (r, tq) = (&red.rmat, &red.tred);
+    // Start from the unconstrained minimiser (one back substitution with R) clamped into the box, when R is
+    // well conditioned and nothing is pinned: the clamped set is usually the optimal active set, so the first
+    // subproblem is often the last.
+    let dmax = (0..n).map(|i| r[i * n + i].abs()).fold(0.0, f64::max);
+    if !problem.fixed[..n].iter().any(|f| *f) && (0..n).all(|i| r[i * n + i].abs() > 1e-10 * dmax) {
+        for i in (0..n).rev() {
+            let mut s = tq[i];
+            for c in i + 1..n {
+                s -= r[i * n + c] * w.sub[c];
             }
-            for i in 0..n {
-                x[i] = ws.sub[i].clamp(lo[i], hi[i]);
-            }
+            w.sub[i] = s / r[i * n + i];
         }
-        let its = active_set(ws, &r, n, &tq, tnorm, lo, hi, fixed, x);
-        ws.rmat = r;
-        ws.tred = tq;
-        its
-    } else {
-        active_set(ws, a, p, t, tnorm, lo, hi, fixed, x)
+        for i in 0..n {
+            x[i] = w.sub[i].clamp(problem.lo[i], problem.hi[i]);
+        }
     }
+    let reduced = BoxLsProblem {
+        a: RowMajor::new(r, n, n),
+        t: tq,
+        ..*problem
+    };
+    active_set(w, &reduced, tnorm, x)
 }
 
-/// The active-set iterations of [`solve`] on `(a, t)` (`p` rows); `tnorm` sets the scale of the optimality test.
-#[allow(clippy::too_many_arguments)]
+/// The active-set iterations of [`solve`] on `problem`; `tnorm` (the norm of the original `t`) sets the scale
+/// of the optimality test.
 fn active_set(
-    ws: &mut BoxLsWorkspace,
-    a: &[f64],
-    p: usize,
-    t: &[f64],
+    w: &mut ActiveSetWork,
+    problem: &BoxLsProblem<'_>,
     tnorm: f64,
-    lo: &[f64],
-    hi: &[f64],
-    fixed: &[bool],
     x: &mut [f64],
 ) -> usize {
-    let n = ws.n;
+    let n = w.n;
+    let a = problem.a;
     for i in 0..n {
-        ws.free[i] = !fixed[i] && x[i] > lo[i] && x[i] < hi[i];
-        ws.stuck[i] = false;
+        w.free[i] = !problem.fixed[i] && x[i] > problem.lo[i] && x[i] < problem.hi[i];
+        w.stuck[i] = false;
         let mut cn = 0.0;
-        for r in 0..p {
-            cn += a[r * n + i] * a[r * n + i];
+        for r in 0..a.rows {
+            cn += a.at(r, i) * a.at(r, i);
         }
-        ws.colnorm[i] = cn.sqrt().max(f64::MIN_POSITIVE);
+        w.colnorm[i] = cn.sqrt().max(f64::MIN_POSITIVE);
     }
     let mut iterations = 0;
     let max_iter = 6 * n + 10;
@@ -316,88 +178,111 @@ fn active_set(
         iterations += 1;
         let mut k = 0;
         for i in 0..n {
-            if ws.free[i] {
-                ws.idx[k] = i;
+            if w.free[i] {
+                w.idx[k] = i;
                 k += 1;
             }
         }
-        let mut blocked = false;
-        if k > 0 {
-            // rhs = t - A_B x_B (branch-free: the free variables contribute zero).
-            for j in 0..n {
-                ws.xheld[j] = if ws.free[j] { 0.0 } else { x[j] };
-            }
-            for (r, row) in a.chunks_exact(n).take(p).enumerate() {
-                let s: f64 = row.iter().zip(&ws.xheld).map(|(aij, xj)| aij * xj).sum();
-                ws.rhs[r] = t[r] - s;
-            }
-            if !qr_lstsq(
-                a,
-                p,
-                n,
-                &ws.idx,
-                k,
-                &mut ws.rhs,
-                &mut ws.qr,
-                &mut ws.colscale,
-                &mut ws.sub,
-            ) {
-                // Rank-deficient free set (more free variables than independent equations): hold the last
-                // freed variable where it is and never release it again in this solve.
-                let i = ws.idx[k - 1];
-                ws.free[i] = false;
-                ws.stuck[i] = true;
-                continue;
-            }
-            let mut alpha: f64 = 1.0;
-            let mut blocking = None;
-            for (a_i, &i) in ws.idx[..k].iter().enumerate() {
-                let target = ws.sub[a_i];
-                let d = target - x[i];
-                if target < lo[i] && d < 0.0 {
-                    let s = (lo[i] - x[i]) / d;
-                    if s < alpha {
-                        alpha = s;
-                        blocking = Some((i, lo[i]));
-                    }
-                } else if target > hi[i] && d > 0.0 {
-                    let s = (hi[i] - x[i]) / d;
-                    if s < alpha {
-                        alpha = s;
-                        blocking = Some((i, hi[i]));
-                    }
-                }
-            }
-            let alpha = alpha.max(0.0);
-            for (a_i, &i) in ws.idx[..k].iter().enumerate() {
-                x[i] += alpha * (ws.sub[a_i] - x[i]);
-                x[i] = x[i].clamp(lo[i], hi[i]);
-            }
-            if let Some((i, b)) = blocking {
-                x[i] = b;
-                ws.free[i] = false;
-                blocked = true;
-            }
-        }
-        if blocked {
+        if k > 0 && w.solve_free_set(problem, k, x) {
             continue;
         }
-        // Optimal on the free set: check the held variables' gradients A^T (A x - t) and free the worst.
-        for (r, row) in a.chunks_exact(n).take(p).enumerate() {
+        if !w.release_worst_violator(problem, tnorm, x) {
+            break;
+        }
+    }
+    iterations
+}
+
+impl ActiveSetWork {
+    /// Minimises over the free variables `idx[..k]` with the others held and moves `x` towards that minimiser
+    /// as far as the box allows. Returns true if the free set changed (a variable hit a bound, or a
+    /// rank-deficient free set had its last variable held): the caller then iterates again.
+    fn solve_free_set(&mut self, problem: &BoxLsProblem<'_>, k: usize, x: &mut [f64]) -> bool {
+        let (a, t, lo, hi) = (problem.a, problem.t, problem.lo, problem.hi);
+        // rhs = t - A_B x_B (branch-free: the free variables contribute zero).
+        for j in 0..self.n {
+            self.xheld[j] = if self.free[j] { 0.0 } else { x[j] };
+        }
+        for (r, row) in a.row_slices().enumerate() {
+            let s: f64 = row.iter().zip(&self.xheld).map(|(aij, xj)| aij * xj).sum();
+            self.rhs[r] = t[r] - s;
+        }
+        let scratch = QrScratch {
+            work: &mut self.qr,
+            rhs: &mut self.rhs,
+        };
+        if !qr_lstsq(
+            a,
+            &self.idx[..k],
+            scratch,
+            &mut self.colscale,
+            &mut self.sub,
+        ) {
+            // Rank-deficient free set (more free variables than independent equations): hold the last
+            // freed variable where it is and never release it again in this solve.
+            let i = self.idx[k - 1];
+            self.free[i] = false;
+            self.stuck[i] = true;
+            return true;
+        }
+        let mut alpha: f64 = 1.0;
+        let mut blocking = None;
+        for (a_i, &i) in self.idx[..k].iter().enumerate() {
+            let target = self.sub[a_i];
+            let d = target - x[i];
+            if target < lo[i] && d < 0.0 {
+                let s = (lo[i] - x[i]) / d;
+                if s < alpha {
+                    alpha = s;
+                    blocking = Some((i, lo[i]));
+                }
+            } else if target > hi[i] && d > 0.0 {
+                let s = (hi[i] - x[i]) / d;
+                if s < alpha {
+                    alpha = s;
+                    blocking = Some((i, hi[i]));
+                }
+            }
+        }
+        let alpha = alpha.max(0.0);
+        for (a_i, &i) in self.idx[..k].iter().enumerate() {
+            x[i] += alpha * (self.sub[a_i] - x[i]);
+            x[i] = x[i].clamp(lo[i], hi[i]);
+        }
+        match blocking {
+            Some((i, b)) => {
+                x[i] = b;
+                self.free[i] = false;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// At the minimiser on the free set: checks the held variables' gradients `A^T (A x - t)` and frees the
+    /// one that violates optimality most (relative to its column norm). Returns false if none does (optimal).
+    fn release_worst_violator(
+        &mut self,
+        problem: &BoxLsProblem<'_>,
+        tnorm: f64,
+        x: &[f64],
+    ) -> bool {
+        let (a, t, lo, hi) = (problem.a, problem.t, problem.lo, problem.hi);
+        for (r, row) in a.row_slices().enumerate() {
             let s: f64 = row.iter().zip(x.iter()).map(|(aij, xj)| aij * xj).sum();
-            ws.res[r] = s - t[r];
+            self.res[r] = s - t[r];
         }
         let mut worst = 0.0;
         let mut release = None;
-        for i in 0..n {
-            if ws.free[i] || fixed[i] || ws.stuck[i] {
+        for i in 0..self.n {
+            if self.free[i] || problem.fixed[i] || self.stuck[i] {
                 continue;
             }
             let mut gr = 0.0;
-            for r in 0..p {
-                gr += a[r * n + i] * ws.res[r];
+            for r in 0..a.rows {
+                gr += a.at(r, i) * self.res[r];
             }
-            let scale = ws.colnorm[i];
+            let scale = self.colnorm[i];
             let viol = if x[i] <= lo[i] {
                 -gr
             } else if x[i] >= hi[i] {
@@ -411,16 +296,36 @@ fn active_set(
             }
         }
         match release {
-            Some(i) => ws.free[i] = true,
-            None => break,
+            Some(i) => {
+                self.free[i] = true;
+                true
+            }
+            None => false,
         }
     }
-    iterations
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Deterministic numbers in [0, 1) for the randomised cases (a 64-bit LCG, so that failures replay).
+    struct Lcg(u64);
+    impl Lcg {
+        fn next(&mut self) -> f64 {
+            self.0 = self
+                .0
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    fn objective(a: &[f64], p: usize, n: usize, t: &[f64], x: &[f64]) -> f64 {
+        (0..p)
+            .map(|r| ((0..n).map(|i| a[r * n + i] * x[i]).sum::<f64>() - t[r]).powi(2))
+            .sum()
+    }
 
     /// Brute force: every assignment of (lower, upper, free) to the variables; keep the best feasible one.
     fn brute(a: &[f64], p: usize, n: usize, t: &[f64], lo: &[f64], hi: &[f64]) -> f64 {
@@ -459,36 +364,35 @@ mod tests {
                     continue;
                 }
             }
-            let f: f64 = (0..p)
-                .map(|r| ((0..n).map(|i| a[r * n + i] * x[i]).sum::<f64>() - t[r]).powi(2))
-                .sum();
-            best = best.min(f);
+            best = best.min(objective(a, p, n, t, &x));
         }
         best
     }
 
     #[test]
     fn active_set_matches_brute_force() {
-        let mut state = 12345u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = Lcg(12345);
         for case in 0..300 {
             let (n, p) = (2 + case % 4, 6 + case % 5);
-            let scale: Vec<f64> = (0..n).map(|_| 10f64.powf(4.0 * rnd() - 2.0)).collect();
-            let a: Vec<f64> = (0..p * n).map(|k| (rnd() - 0.5) * scale[k % n]).collect();
-            let t: Vec<f64> = (0..p).map(|_| rnd() - 0.5).collect();
-            let lo: Vec<f64> = (0..n).map(|i| (rnd() - 0.8) / scale[i]).collect();
-            let hi: Vec<f64> = (0..n).map(|i| lo[i] + rnd() / scale[i]).collect();
-            let mut ws = BoxLsWorkspace::new(n);
+            let scale: Vec<f64> = (0..n).map(|_| 10f64.powf(4.0 * rng.next() - 2.0)).collect();
+            let a: Vec<f64> = (0..p * n)
+                .map(|k| (rng.next() - 0.5) * scale[k % n])
+                .collect();
+            let t: Vec<f64> = (0..p).map(|_| rng.next() - 0.5).collect();
+            let lo: Vec<f64> = (0..n).map(|i| (rng.next() - 0.8) / scale[i]).collect();
+            let hi: Vec<f64> = (0..n).map(|i| lo[i] + rng.next() / scale[i]).collect();
+            let mut ws = BoxLsWorkspace::new(p, n);
             let mut x: Vec<f64> = (0..n).map(|i| 0.5 * (lo[i] + hi[i])).collect();
-            solve(&mut ws, &a, p, &t, &lo, &hi, &vec![false; n], &mut x);
-            let f: f64 = (0..p)
-                .map(|r| ((0..n).map(|i| a[r * n + i] * x[i]).sum::<f64>() - t[r]).powi(2))
-                .sum();
+            let fixed = vec![false; n];
+            let problem = BoxLsProblem {
+                a: RowMajor::new(&a, p, n),
+                t: &t,
+                lo: &lo,
+                hi: &hi,
+                fixed: &fixed,
+            };
+            solve(&mut ws, &problem, &mut x);
+            let f = objective(&a, p, n, &t, &x);
             let b = brute(&a, p, n, &t, &lo, &hi);
             assert!(
                 f <= b * (1.0 + 1e-9) + 1e-14,
@@ -497,43 +401,94 @@ mod tests {
             assert!((0..n).all(|i| x[i] >= lo[i] && x[i] <= hi[i]));
         }
     }
-}
 
-#[cfg(test)]
-mod exact_tests {
-    use super::*;
+    /// Fewer residuals than unknowns (the m = 2 task with a 7-joint arm has 3 residuals): the free set can
+    /// outgrow the rows, and the workspace holds only `max_rows x n`. The solution stays in the box and improves
+    /// on the start. (It is not always the minimum: a rank-deficient free set is resolved by holding variables
+    /// where they are, which the brute force beats on some of these cases; the solver uses such fits only as
+    /// starting points or as the documented approximate `ComplianceFit`.)
+    #[test]
+    fn wide_problems_stay_feasible_and_improve_on_the_start() {
+        let mut rng = Lcg(4242);
+        for case in 0..200 {
+            let (n, p) = (3 + case % 4, 1 + case % 3);
+            let a: Vec<f64> = (0..p * n).map(|_| rng.next() - 0.5).collect();
+            let t: Vec<f64> = (0..p).map(|_| rng.next() - 0.5).collect();
+            let lo: Vec<f64> = (0..n).map(|_| rng.next() - 0.8).collect();
+            let hi: Vec<f64> = (0..n).map(|i| lo[i] + rng.next()).collect();
+            let mut ws = BoxLsWorkspace::new(p, n);
+            let mut x: Vec<f64> = (0..n).map(|i| 0.5 * (lo[i] + hi[i])).collect();
+            let f0 = objective(&a, p, n, &t, &x);
+            let fixed = vec![false; n];
+            let problem = BoxLsProblem {
+                a: RowMajor::new(&a, p, n),
+                t: &t,
+                lo: &lo,
+                hi: &hi,
+                fixed: &fixed,
+            };
+            solve(&mut ws, &problem, &mut x);
+            let f = objective(&a, p, n, &t, &x);
+            assert!(
+                f <= f0 * (1.0 + 1e-12),
+                "case {case}: {f} above the start {f0}"
+            );
+            assert!(
+                (0..n).all(|i| x[i] >= lo[i] && x[i] <= hi[i]),
+                "case {case}"
+            );
+        }
+    }
 
     #[test]
     fn interior_exact_solution_is_recovered() {
-        let mut state = 777u64;
-        let mut rnd = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = Lcg(777);
         for case in 0..50 {
             let (n, p) = (6 + case % 5, 21);
-            let a: Vec<f64> = (0..p * n).map(|_| rnd() - 0.5).collect();
-            let xs: Vec<f64> = (0..n).map(|_| 0.2 + 0.6 * rnd()).collect();
+            let a: Vec<f64> = (0..p * n).map(|_| rng.next() - 0.5).collect();
+            let xs: Vec<f64> = (0..n).map(|_| 0.2 + 0.6 * rng.next()).collect();
             let t: Vec<f64> = (0..p)
                 .map(|r| (0..n).map(|i| a[r * n + i] * xs[i]).sum())
                 .collect();
-            let mut ws = BoxLsWorkspace::new(n);
+            let mut ws = BoxLsWorkspace::new(p, n);
             let mut x = vec![0.5; n];
-            solve(
-                &mut ws,
-                &a,
-                p,
-                &t,
-                &vec![0.0; n],
-                &vec![1.0; n],
-                &vec![false; n],
-                &mut x,
-            );
+            let (lo, hi, fixed) = (vec![0.0; n], vec![1.0; n], vec![false; n]);
+            let problem = BoxLsProblem {
+                a: RowMajor::new(&a, p, n),
+                t: &t,
+                lo: &lo,
+                hi: &hi,
+                fixed: &fixed,
+            };
+            solve(&mut ws, &problem, &mut x);
             for i in 0..n {
                 assert!((x[i] - xs[i]).abs() < 1e-10, "case {case}: {x:?} vs {xs:?}");
             }
         }
+    }
+
+    /// A pinned variable stays at its start; the others solve the problem with it held.
+    #[test]
+    fn fixed_variables_stay_at_their_start() {
+        // A = I (3 x 3), t = (1, 2, 3): the unconstrained optimum is t; pin x_1 at 0.5.
+        let a = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0];
+        let t = [1.0, 2.0, 3.0];
+        let (lo, hi) = ([0.0; 3], [10.0; 3]);
+        let fixed = [false, true, false];
+        let mut ws = BoxLsWorkspace::new(3, 3);
+        let mut x = [0.0, 0.5, 0.0];
+        let problem = BoxLsProblem {
+            a: RowMajor::new(&a, 3, 3),
+            t: &t,
+            lo: &lo,
+            hi: &hi,
+            fixed: &fixed,
+        };
+        solve(&mut ws, &problem, &mut x);
+        assert_eq!(x[1], 0.5);
+        assert!(
+            (x[0] - 1.0).abs() < 1e-14 && (x[2] - 3.0).abs() < 1e-14,
+            "{x:?}"
+        );
     }
 }

@@ -31,6 +31,7 @@
 //! ```
 
 mod boxls;
+mod dense;
 mod dof;
 mod error;
 mod finger;

@@ -18,7 +18,11 @@
 
 use nalgebra::{DMatrix, Matrix3, Matrix6, Vector6};
 
-use crate::boxls::{self, BoxLsWorkspace};
+use crate::boxls::{self, BoxLsProblem, BoxLsWorkspace};
+use crate::dense::cholesky::cholesky_solve;
+use crate::dense::householder::RowMajor;
+use crate::dense::inverse6::spd_inverse6;
+use crate::dense::{add_outer_lower, dot, mirror_lower, splitmix};
 use crate::error::{Result, StiffnessError, check_finite, shape};
 use crate::measures::ErrorVector;
 use crate::types::{CartesianStiffness, JointStiffnessBounds, WeightMatrix};
@@ -217,7 +221,8 @@ fn inverse_transpose(j: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     let inv_t = if m == 6 {
         let cols: [Vector6<f64>; 6] = std::array::from_fn(|c| Vector6::from_fn(|r, _| j[(r, c)]));
         let mut w = [Vector6::zeros(); 6];
-        inverse_transpose6(&cols, &mut w).then(|| DMatrix::from_fn(6, 6, |r, c| w[c][r]))
+        crate::dense::inverse6::inverse_transpose_cols(&cols, 6, &mut w)
+            .then(|| DMatrix::from_fn(6, 6, |r, c| w[c][r]))
     } else {
         let lu = j.clone().full_piv_lu();
         let u = lu.u();
@@ -249,26 +254,11 @@ fn inverse_transpose(j: &DMatrix<f64>) -> Result<DMatrix<f64>> {
     }
 }
 
-/// `J^-T` of the 6 x 6 Jacobian with columns `cols[..6]` into `out[..6]` on the stack; false (and `out`
-/// untouched) if J is singular by the rank test of [`inverse_transpose`].
-fn inverse_transpose6(cols: &[Vector6<f64>], out: &mut [Vector6<f64>]) -> bool {
-    let (inv, pmin, pmax) = inverse6_full_pivot(&Matrix6::from_fn(|r, c| cols[c][r]));
-    if pmin > 1e-12 * pmax && inv.iter().all(|x| x.is_finite()) {
-        // Column i of J^-T is row i of J^-1.
-        for (i, o) in out.iter_mut().enumerate().take(6) {
-            *o = inv.row(i).transpose();
-        }
-        true
-    } else {
-        false
-    }
-}
-
 /// `J^-T` of the square `m x m` Jacobian whose columns are `cols[..m]` (entries beyond m zero), column by
 /// column into `out`. The 6 x 6 case runs on the stack (no allocation); the singularity test and the error are
 /// those of [`inverse_transpose`].
 fn inverse_transpose_cols(cols: &[Vector6<f64>], m: usize, out: &mut [Vector6<f64>]) -> Result<()> {
-    if m == 6 && inverse_transpose6(cols, out) {
+    if m == 6 && crate::dense::inverse6::inverse_transpose_cols(cols, 6, out) {
         return Ok(());
     }
     let j = DMatrix::from_fn(m, m, |r, c| cols[c][r]);
@@ -347,209 +337,6 @@ const LAMBDA_WARM: f64 = 1e-3;
 /// Distance in log-stiffness (relative stiffness 1e-10) below which a step lands exactly on a bound.
 const SNAP: f64 = 1e-10;
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn inverse6_full_pivot_matches_nalgebra() {
-        let mut state = 99u64;
-        for case in 0..200 {
-            // Random matrices with column scales over six decades, and permuted near-triangular ones.
-            let a = Matrix6::from_fn(|_, c| {
-                (splitmix(&mut state) - 0.5) * 10f64.powi((c as i32) - 3 + (case % 3))
-            });
-            let (inv, pmin, pmax) = inverse6_full_pivot(&a);
-            let lu = a.full_piv_lu();
-            let reference = lu.try_inverse().unwrap();
-            let (mut umin, mut umax) = (f64::INFINITY, 0.0f64);
-            for i in 0..6 {
-                umin = umin.min(lu.u()[(i, i)].abs());
-                umax = umax.max(lu.u()[(i, i)].abs());
-            }
-            assert!(
-                (pmin - umin).abs() <= 1e-12 * umin,
-                "case {case}: {pmin} vs {umin}"
-            );
-            assert!(
-                (pmax - umax).abs() <= 1e-12 * umax,
-                "case {case}: {pmax} vs {umax}"
-            );
-            let err = (inv - reference).norm() / reference.norm();
-            assert!(err < 1e-11, "case {case}: relative difference {err:e}");
-            assert!(
-                (a * inv - Matrix6::identity()).norm() < 1e-10,
-                "case {case}"
-            );
-        }
-        // Exactly singular: reported by a zero pivot, no NaN.
-        let mut s = Matrix6::from_fn(|r, c| (r * 6 + c) as f64 + 1.0);
-        s.set_column(5, &(s.column(0) * 2.0));
-        let (inv, pmin, pmax) = inverse6_full_pivot(&s);
-        assert!(pmin <= 1e-12 * pmax, "{pmin} {pmax}");
-        assert!(inv.iter().all(|x| x.is_finite()));
-    }
-
-    #[test]
-    fn spd_inverse6_matches_nalgebra() {
-        let mut state = 3u64;
-        for _ in 0..100 {
-            let a = Matrix6::from_fn(|_, _| splitmix(&mut state) - 0.5);
-            let spd = a * a.transpose() + Matrix6::identity() * 1e-3;
-            let mine = spd_inverse6(&spd).unwrap();
-            let theirs = spd.try_inverse().unwrap();
-            assert!(
-                (mine - theirs).amax() <= 1e-9 * theirs.amax(),
-                "{}",
-                (mine - theirs).amax()
-            );
-            assert!((mine * spd - Matrix6::identity()).amax() < 1e-8);
-        }
-        let mut bad = Matrix6::identity();
-        bad[(3, 3)] = -1.0;
-        assert!(spd_inverse6(&bad).is_none());
-        bad[(3, 3)] = f64::NAN;
-        assert!(spd_inverse6(&bad).is_none());
-    }
-}
-
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    // Four independent accumulators let the compiler pipeline the multiply-adds.
-    let mut acc = [0.0f64; 4];
-    let chunks = a.len() / 4;
-    for c in 0..chunks {
-        for l in 0..4 {
-            acc[l] += a[4 * c + l] * b[4 * c + l];
-        }
-    }
-    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for i in 4 * chunks..a.len().min(b.len()) {
-        s += a[i] * b[i];
-    }
-    s
-}
-
-/// Inverse of a symmetric positive definite 6 x 6 matrix through its Cholesky factor, written out for the
-/// fixed size (the generic routine is about a third slower). `None` if a pivot is not positive.
-#[inline]
-fn spd_inverse6(a: &Matrix6<f64>) -> Option<Matrix6<f64>> {
-    let mut l = [[0.0f64; 6]; 6];
-    for j in 0..6 {
-        let mut d = a[(j, j)];
-        for k in 0..j {
-            d -= l[j][k] * l[j][k];
-        }
-        if d.is_nan() || d <= 0.0 {
-            return None;
-        }
-        let djj = d.sqrt();
-        l[j][j] = djj;
-        let inv = 1.0 / djj;
-        for i in j + 1..6 {
-            let mut s = a[(i, j)];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
-            }
-            l[i][j] = s * inv;
-        }
-    }
-    // W = L^-1 (lower triangular).
-    let mut w = [[0.0f64; 6]; 6];
-    for i in 0..6 {
-        w[i][i] = 1.0 / l[i][i];
-        for j in 0..i {
-            let mut s = 0.0;
-            for k in j..i {
-                s -= l[i][k] * w[k][j];
-            }
-            w[i][j] = s * w[i][i];
-        }
-    }
-    // A^-1 = W^T W.
-    let mut out = Matrix6::zeros();
-    for i in 0..6 {
-        for j in 0..=i {
-            let mut s = 0.0;
-            for k in i..6 {
-                s += w[k][i] * w[k][j];
-            }
-            out[(i, j)] = s;
-            out[(j, i)] = s;
-        }
-    }
-    Some(out)
-}
-
-/// Inverse of a general 6 x 6 matrix by Gauss-Jordan elimination with full (rook-free, complete) pivoting,
-/// written out for the fixed size. Returns the inverse and the smallest and largest pivot magnitudes: the
-/// pivots are those of the fully pivoted LU factorisation (Gauss-Jordan leaves the Schur complement of the
-/// remaining rows and columns as LU does), so `pmin / pmax` is the same rank test.
-fn inverse6_full_pivot(a: &Matrix6<f64>) -> (Matrix6<f64>, f64, f64) {
-    let mut m = [[0.0f64; 6]; 6];
-    let mut e = [[0.0f64; 6]; 6];
-    for r in 0..6 {
-        for c in 0..6 {
-            m[r][c] = a[(r, c)];
-        }
-        e[r][r] = 1.0;
-    }
-    // colperm[k]: the original column now in position k.
-    let mut colperm = [0usize, 1, 2, 3, 4, 5];
-    let (mut pmin, mut pmax) = (f64::INFINITY, 0.0f64);
-    for k in 0..6 {
-        let (mut pr, mut pc, mut best) = (k, k, -1.0f64);
-        for (r, row) in m.iter().enumerate().skip(k) {
-            for (c, v) in row.iter().enumerate().skip(k) {
-                if v.abs() > best {
-                    best = v.abs();
-                    pr = r;
-                    pc = c;
-                }
-            }
-        }
-        if best.is_nan() || best <= 0.0 {
-            return (Matrix6::zeros(), 0.0, pmax.max(best.max(0.0)));
-        }
-        pmin = pmin.min(best);
-        pmax = pmax.max(best);
-        m.swap(k, pr);
-        e.swap(k, pr);
-        if pc != k {
-            for row in m.iter_mut() {
-                row.swap(k, pc);
-            }
-            colperm.swap(k, pc);
-        }
-        let inv = 1.0 / m[k][k];
-        for c in 0..6 {
-            m[k][c] *= inv;
-            e[k][c] *= inv;
-        }
-        let (mk, ek) = (m[k], e[k]);
-        for r in 0..6 {
-            if r == k {
-                continue;
-            }
-            let f = m[r][k];
-            if f != 0.0 {
-                for c in 0..6 {
-                    m[r][c] -= f * mk[c];
-                    e[r][c] -= f * ek[c];
-                }
-            }
-        }
-    }
-    // E (A P) = I, so A^-1 = P E: row colperm[k] of A^-1 is row k of E.
-    let mut out = Matrix6::zeros();
-    for k in 0..6 {
-        for c in 0..6 {
-            out[(colperm[k], c)] = e[k][c];
-        }
-    }
-    (out, pmin, pmax)
-}
-
 /// Position (among `len` compliant joints) of the dropped window of the global mode's `c`-th subset candidate:
 /// the first `budget` candidates spread over the chain (`s * len / budget`), then every other position in
 /// order.
@@ -562,37 +349,6 @@ fn window_start(c: usize, len: usize, budget: usize) -> usize {
         .filter(|&p| !spread(p))
         .nth(c - budget)
         .unwrap_or(0)
-}
-
-/// Adds `s v v^T` to the lower triangle (rows and columns `< m`) of `mat`.
-#[inline]
-fn add_outer_lower(mat: &mut Matrix6<f64>, s: f64, v: &Vector6<f64>, m: usize) {
-    for b in 0..m {
-        let sb = s * v[b];
-        for a in b..m {
-            mat[(a, b)] += sb * v[a];
-        }
-    }
-}
-
-/// Copies the lower triangle of the leading `m x m` block of `mat` to its upper triangle.
-#[inline]
-fn mirror_lower(mat: &mut Matrix6<f64>, m: usize) {
-    for b in 0..m {
-        for a in b + 1..m {
-            mat[(b, a)] = mat[(a, b)];
-        }
-    }
-}
-
-/// splitmix64: a tiny deterministic generator for the random starts.
-fn splitmix(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// Reusable solver state for one (m, n). See the module documentation for the algorithms.
@@ -738,7 +494,7 @@ impl StiffnessSolver {
             xlo: Vec::new(),
             xhi: Vec::new(),
             xfix: Vec::new(),
-            boxls: BoxLsWorkspace::new(0),
+            boxls: BoxLsWorkspace::new(0, 0),
             evaluations: 0,
             kref: 1.0,
             target_blocks: None,
@@ -793,7 +549,7 @@ impl StiffnessSolver {
         self.idx = vec![0; n];
         self.design = vec![0.0; p * n];
         self.rhs = vec![0.0; p];
-        self.boxls = BoxLsWorkspace::new(n);
+        self.boxls = BoxLsWorkspace::new(p, n);
     }
 
     fn prepare(
@@ -879,11 +635,11 @@ impl StiffnessSolver {
         }
         mirror_lower(&mut cmat, m);
         match spd_inverse6(&cmat) {
-            Some(k) => {
+            Ok(k) => {
                 self.kmat = k;
                 true
             }
-            None => false,
+            Err(_) => false,
         }
     }
 
@@ -1097,14 +853,13 @@ impl StiffnessSolver {
                         self.hred[a * k + b] = hij;
                     }
                 }
-                ok = boxls::cholesky_solve(
-                    &self.hred,
-                    k,
-                    k,
+                ok = cholesky_solve(
+                    RowMajor::new(&self.hred[..k * k], k, k),
                     &self.gred,
                     &mut self.lfac[..k * k],
                     &mut self.d,
-                );
+                )
+                .is_ok();
             }
             if !ok {
                 lambda *= 10.0;
@@ -1244,16 +999,14 @@ impl StiffnessSolver {
                 x[i] = self.kmin[i];
             }
         }
-        let its = boxls::solve(
-            &mut self.boxls,
-            &self.design,
-            p,
-            &self.rhs,
-            &self.xlo,
-            &self.xhi,
-            &self.xfix,
-            &mut x,
-        );
+        let problem = BoxLsProblem {
+            a: RowMajor::new(&self.design, p, n),
+            t: &self.rhs,
+            lo: &self.xlo,
+            hi: &self.xhi,
+            fixed: &self.xfix,
+        };
+        let its = boxls::solve(&mut self.boxls, &problem, &mut x);
         for i in 0..n {
             self.u[i] = if self.rigid[i] {
                 f64::INFINITY
@@ -1554,7 +1307,7 @@ impl StiffnessSolver {
         let mut w = [Vector6::zeros(); 6];
         // m = 6 on the stack; a singular subset is only skipped, so no error (and its SVD) is built.
         let ok = if m == 6 {
-            inverse_transpose6(&cols, &mut w)
+            crate::dense::inverse6::inverse_transpose_cols(&cols, 6, &mut w)
         } else {
             inverse_transpose_cols(&cols[..m], m, &mut w[..m]).is_ok()
         };

@@ -9,22 +9,43 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum KinematicsError {
-    /// The URDF text could not be read or parsed.
+    /// The URDF file could not be read.
     #[error("cannot read URDF {source_name}: {message}")]
     Urdf {
         /// File name, or `<string>` when parsed from memory.
         source_name: String,
-        /// What the parser reported.
+        /// What the operating system reported.
         message: String,
     },
+    /// The input is not a URDF at all (not XML, no `<robot>`, no links: a xacro file, a mesh).
+    #[error("cannot read URDF {source_name}: {reason}")]
+    NotUrdf {
+        /// File name, or `<string>` when parsed from memory.
+        source_name: String,
+        /// What the input looks like instead, with advice.
+        reason: String,
+    },
+    /// An element of the URDF that is read (link, inertial, joint, origin, axis, limit, mimic) is
+    /// malformed.
+    #[error("URDF {source_name}, line {line}, {element}: {reason}")]
+    UrdfElement {
+        /// File name, or `<string>` when parsed from memory.
+        source_name: String,
+        /// Line of the element (1-based).
+        line: u32,
+        /// The element, e.g. `<limit> of joint 'j1'`.
+        element: String,
+        /// What is wrong, with the offending value.
+        reason: String,
+    },
     /// A link name was not found in the URDF.
-    #[error("unknown {role} link '{link}' in URDF (links: {available})")]
+    #[error("unknown {role} link '{link}' in URDF ({available})")]
     UnknownLink {
         /// `"base"` or `"tip"`.
         role: &'static str,
         /// The name that was asked for.
         link: String,
-        /// A comma-separated list of the links the URDF has (truncated for very large models).
+        /// `links: a, b, ...` (all of them) or, for a large model, the closest names by edit distance.
         available: String,
     },
     /// The base link is not an ancestor of the tip link.

@@ -7,6 +7,7 @@ mod error;
 mod ik;
 mod kinematics;
 mod model;
+pub mod random;
 mod se3;
 mod svd;
 mod task;
@@ -23,10 +24,11 @@ pub use kinematics::{
     JacobianFrame, KinematicsData, compute_jacobian, compute_jacobian_derivative,
     forward_kinematics, jacobian_time_derivative,
 };
-pub use model::{Chain, ChainBuilder, Joint, JointKind, JointLimits, SpatialInertia};
+pub use model::{Chain, ChainBuilder, Joint, JointKind, JointLimits, Mimic, SpatialInertia};
 pub use se3::{Pose, pose_error, pose_from_xyz_rpy, rotation_from_rpy, rotation_log, skew};
 pub use svd::{JacobianAnalysis, RankTolerance, SvdWorkspace, analyze_jacobian};
 pub use task::TaskSpace;
+pub use urdf::{UrdfJoint, UrdfJointType, UrdfLink, UrdfModel};
 
 /// Re-export of the `nalgebra` version used in this crate's API.
 pub use nalgebra;

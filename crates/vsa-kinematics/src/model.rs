@@ -9,7 +9,7 @@ use crate::se3::Pose;
 /// The type of a movable joint.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum JointKind {
-    /// Rotation about the axis (rad), with finite limits.
+    /// Rotation about the axis (rad), with limits (finite, or infinite when a URDF gives none).
     Revolute,
     /// Rotation about the axis (rad) without limits.
     Continuous,
@@ -58,6 +58,38 @@ impl JointLimits {
     pub fn unlimited() -> Self {
         Self::new(f64::NEG_INFINITY, f64::INFINITY)
     }
+
+    /// Whether a position limit is infinite (continuous joints, URDF revolute joints without `lower` and
+    /// `upper`): kinematics accepts any value, and a posture search has to pick its own sampling range.
+    pub fn is_unbounded(&self) -> bool {
+        !self.lower.is_finite() || !self.upper.is_finite()
+    }
+
+    /// The range `[lower, upper]` capped at `[-pi, pi]`, what random postures are drawn from (see
+    /// `random::uniform_configuration`); for an unbounded joint it is `[-pi, pi]`.
+    ///
+    /// ```
+    /// use vsa_kinematics::JointLimits;
+    /// let pi = std::f64::consts::PI;
+    /// assert_eq!(JointLimits::unlimited().sampling_range(), (-pi, pi));
+    /// assert_eq!(JointLimits::new(-1.0, 5.0).sampling_range(), (-1.0, pi));
+    /// ```
+    pub fn sampling_range(&self) -> (f64, f64) {
+        use std::f64::consts::PI;
+        (self.lower.max(-PI), self.upper.min(PI))
+    }
+}
+
+/// The `<mimic>` relation of a URDF joint: `q = multiplier * q_joint + offset`. The chain keeps the joint as
+/// its own coordinate (as Pinocchio's default URDF parser does) and carries the relation for the caller.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mimic {
+    /// The joint that is mimicked.
+    pub joint: String,
+    /// Factor on the mimicked joint's value (URDF default 1).
+    pub multiplier: f64,
+    /// Offset added (rad or m, URDF default 0).
+    pub offset: f64,
 }
 
 /// Mass properties of one rigid body: mass (kg), centre of mass (m) and rotational inertia about the centre of
@@ -131,6 +163,9 @@ pub struct Joint {
     /// Mass properties of the body this joint moves (up to the next movable joint), in this joint's frame
     /// after its motion.
     pub inertia: SpatialInertia,
+    /// The mimic relation of a URDF mimic joint (`None` otherwise). Kinematics treats the joint as
+    /// independent.
+    pub mimic: Option<Mimic>,
 }
 
 /// A fixed rotation, with the identity singled out (it costs nothing).
@@ -363,6 +398,8 @@ enum Pending {
     },
     /// Inertia expressed in the frame reached so far.
     Inertia(SpatialInertia),
+    /// Mimic relation of the last joint.
+    Mimic(Mimic),
 }
 
 /// Builds a [`Chain`] in code, joint by joint from base to tip.
@@ -415,7 +452,7 @@ impl ChainBuilder {
         self
     }
 
-    /// Appends a revolute joint with finite limits (rad).
+    /// Appends a revolute joint with limits (rad; infinite limits make it unbounded).
     pub fn revolute(
         self,
         name: impl Into<String>,
@@ -467,6 +504,12 @@ impl ChainBuilder {
         self
     }
 
+    /// Marks the last joint as mimicking another one (see [`Mimic`]; kinematics is unchanged).
+    pub fn mimic(mut self, mimic: Mimic) -> Self {
+        self.items.push(Pending::Mimic(mimic));
+        self
+    }
+
     /// Adds mass properties, expressed in the frame reached so far, to the body of the last joint (bodies
     /// before the first joint are fixed to the base and ignored).
     pub fn inertia(mut self, inertia: SpatialInertia) -> Self {
@@ -483,6 +526,11 @@ impl ChainBuilder {
                 Pending::Fixed(t) => {
                     check_pose("fixed transform", &t)?;
                     pending *= t;
+                }
+                Pending::Mimic(m) => {
+                    if let Some(j) = joints.last_mut() {
+                        j.mimic = Some(m);
+                    }
                 }
                 Pending::Inertia(b) => {
                     let valid = b.mass.is_finite()
@@ -529,6 +577,7 @@ impl ChainBuilder {
                         axis: Unit::new_normalize(axis),
                         limits,
                         inertia: SpatialInertia::zero(),
+                        mimic: None,
                     });
                     pending = Pose::identity();
                 }
@@ -579,10 +628,10 @@ fn check_limits(name: &str, kind: JointKind, l: &JointLimits) -> Result<()> {
     match kind {
         JointKind::Continuous => {}
         JointKind::Revolute | JointKind::Prismatic => {
-            if !l.lower.is_finite() || !l.upper.is_finite() {
+            if kind == JointKind::Prismatic && (!l.lower.is_finite() || !l.upper.is_finite()) {
                 return bad(format!(
-                    "{:?} joint needs finite limits, got [{}, {}] (use a continuous joint for an unlimited rotation)",
-                    kind, l.lower, l.upper
+                    "prismatic joint needs finite limits, got [{}, {}]",
+                    l.lower, l.upper
                 ));
             }
             if l.lower >= l.upper {

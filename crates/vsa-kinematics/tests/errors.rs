@@ -37,8 +37,11 @@ fn good_urdf_loads_and_ignores_side_branch() {
 #[test]
 fn malformed_urdf() {
     let e = Chain::from_urdf_str("<robot name='x'><link name='a'>", None, "a").unwrap_err();
-    assert!(matches!(e, KinematicsError::Urdf { .. }), "{e}");
-    assert!(e.to_string().contains("<string>"));
+    assert!(matches!(e, KinematicsError::NotUrdf { .. }), "{e}");
+    assert!(
+        e.to_string().contains("<string>") && e.to_string().contains("not XML"),
+        "{e}"
+    );
     let e = Chain::from_urdf_file("/nonexistent/robot.urdf", None, "a").unwrap_err();
     assert!(e.to_string().contains("/nonexistent/robot.urdf"), "{e}");
 }
@@ -96,12 +99,14 @@ fn zero_length_axis() {
 }
 
 #[test]
-fn revolute_without_limits_is_rejected_with_advice() {
+fn revolute_with_zero_range_is_rejected_with_advice() {
     let xml = r#"<robot name="r"><link name="base"/><link name="a"/>
-      <joint name="nolimit" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/></joint></robot>"#;
+      <joint name="zero" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+      <limit lower="0" upper="0" effort="1" velocity="1"/></joint></robot>"#;
     let e = Chain::from_urdf_str(xml, None, "a").unwrap_err();
+    let text = e.to_string();
     assert!(
-        e.to_string().contains("nolimit") && e.to_string().contains("continuous"),
+        text.contains("zero") && text.contains("line 3") && text.contains("fixed"),
         "{e}"
     );
 }

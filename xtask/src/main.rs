@@ -7,9 +7,12 @@ use std::path::PathBuf;
 use anyhow::{Result, bail};
 use clap::{Parser, Subcommand};
 
-mod paper;
+mod check;
+mod experiment;
+mod experiments;
 mod plot;
 mod reproduce;
+mod scenario;
 
 #[derive(Parser)]
 #[command(name = "xtask", about = "vsa-stiffness project tasks")]

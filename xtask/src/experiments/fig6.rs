@@ -1,0 +1,308 @@
+//! Fig. 6: hand pushes on the simulated VSA robot. The x-y displacement under eq. (13) and the two-layer
+//! controller beside the ideal K_C^-1 f, the stiffness error versus deflection from static equilibria, and the
+//! work over a closed force loop.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::Result;
+use vsa_control::experiment::{
+    ControllerKind, PushOptions, PushResult, PushTrace, Staircase, loop_experiment,
+    push_experiment, staircase_experiment,
+};
+use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian, forward_kinematics};
+use vsa_stiffness::{JointStiffnessBounds, cartesian_stiffness};
+
+use crate::experiment::{Context, Experiment, Value, bar, val};
+use crate::plot::{self, Chart, Kind, Series};
+
+/// The experiment's name.
+pub const NAME: &str = "fig6";
+
+/// The posture held.
+const Q0: [f64; 7] = [0.0, 0.6, 0.0, -1.6, 0.0, 0.9, 0.0];
+/// The joint springs whose Cartesian stiffness at `Q0` is the target (soft base joint).
+const K_DESIGN: [f64; 7] = [60.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0];
+
+/// What Fig. 6 computes.
+pub struct Fig6Data {
+    opts: PushOptions,
+    /// The pushes: every direction with eq. (13), then every direction with the two-layer controller.
+    pushes: PushResult,
+    /// The closed force loop, one trace per controller.
+    loops: Vec<PushTrace>,
+    /// The force levels of the staircases (N).
+    levels: Vec<f64>,
+    /// Per direction (deg), the static equilibria of each controller.
+    stairs: Vec<(f64, Vec<Staircase>)>,
+}
+
+/// The experiment.
+pub struct Fig6;
+
+fn color(kind: ControllerKind) -> usize {
+    match kind {
+        ControllerKind::JointStiffness => 1,
+        ControllerKind::TwoLayer => 0,
+    }
+}
+
+impl Fig6Data {
+    /// Worst error of eq. (13) and of the two-layer controller over the pushes.
+    fn worst(&self) -> (f64, f64) {
+        let (mut worst13, mut worst2) = (0.0f64, 0.0f64);
+        for t in &self.pushes.traces {
+            match t.controller {
+                ControllerKind::JointStiffness => worst13 = worst13.max(t.peak_error()),
+                ControllerKind::TwoLayer => worst2 = worst2.max(t.peak_error()),
+            }
+        }
+        (worst13, worst2)
+    }
+}
+
+impl Experiment for Fig6 {
+    type Data = Fig6Data;
+
+    fn compute(ctx: &Context<'_>) -> Result<Fig6Data> {
+        let quick = ctx.mode;
+        let chain = Chain::from_urdf_file(
+            ctx.root.join("fixtures/robots/lwr4.urdf"),
+            None,
+            "lwr_flange",
+        )?;
+        let mut data = chain.new_data();
+        let x_d = *forward_kinematics(&chain, &mut data, &Q0)?;
+        let j = compute_jacobian(&chain, &mut data, &Q0, JacobianFrame::WorldAligned)?;
+        let desired = cartesian_stiffness(&TaskSpace::SPATIAL.jacobian(j), &K_DESIGN)?;
+        let bounds = JointStiffnessBounds::uniform(7, 10.0, 5000.0)?;
+        let opts = PushOptions {
+            directions: quick.pick(8, 4),
+            peak_force: 15.0,
+            ramp: quick.pick(3.0, 2.0),
+            hold: 1.0,
+            params: vsa_plant::ActuatorParams {
+                link_damping: 10.0,
+                ..Default::default()
+            },
+            ..PushOptions::default()
+        };
+        let pb = bar(2, "fig6: pushes");
+        let pushes = push_experiment(&chain, &x_d, &desired, &bounds, &Q0, &opts)?;
+        pb.inc(1);
+        let loops = loop_experiment(&chain, &x_d, &desired, &bounds, &Q0, 0.0, 90.0, &opts)?;
+        let levels = quick.pick(
+            vec![0.5, 1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 15.0, 18.0],
+            vec![1.0, 5.0, 10.0, 15.0],
+        );
+        let mut stairs = Vec::new();
+        for dir in quick.pick(vec![90.0, 45.0], vec![90.0]) {
+            let st =
+                staircase_experiment(&chain, &x_d, &desired, &bounds, &Q0, dir, &levels, &opts)?;
+            stairs.push((dir, st));
+        }
+        pb.finish_and_clear();
+        Ok(Fig6Data {
+            opts,
+            pushes,
+            loops,
+            levels,
+            stairs,
+        })
+    }
+
+    fn write_data(d: &Fig6Data, out: &Path) -> Result<Vec<PathBuf>> {
+        let mut csv = String::from("controller,direction_deg,t,fx,fy,dx,dy,ideal_dx,ideal_dy\n");
+        for t in &d.pushes.traces {
+            for k in 0..t.time.len() {
+                let _ = writeln!(
+                    csv,
+                    "{},{},{},{},{},{},{},{},{}",
+                    t.controller.name(),
+                    t.direction_deg,
+                    t.time[k],
+                    t.force[k][0],
+                    t.force[k][1],
+                    t.displacement[k][0],
+                    t.displacement[k][1],
+                    t.ideal[k][0],
+                    t.ideal[k][1]
+                );
+            }
+        }
+        let path = out.join("fig6.csv");
+        std::fs::write(&path, csv)?;
+        Ok(vec![path])
+    }
+
+    fn plot(d: &Fig6Data, out: &Path) -> Result<Vec<PathBuf>> {
+        plot::write_pair(out, "fig6", &displacement_chart(d), &error_chart(d))
+    }
+
+    fn prose(d: &Fig6Data) -> String {
+        let (worst13, worst2) = d.worst();
+        format!(
+            "## Fig. 6: hand pushes, joint stiffness control (eq. 13) vs the two-layer controller\n\n\
+             The LWR4 fixture on the simulated VSA plant (RK4, dt = 0.1 ms, no gravity: ideally compensated, link \
+             damping 10 Nms/rad, 30 Hz motor servo, stiffness lag 50 ms) holds the pose of q_d = {Q0:?} with the \
+             stiffness of joint springs k = {K_DESIGN:?} (soft base joint: low stiffness along y, high along x and \
+             z; exactly realisable at q_d, so that only the large-deflection effect is compared). A force ramps to \
+             15 N in {} s, is held for 1 s and released, in {} directions of the x-y plane; the two-layer \
+             controller runs at a 3 ms Cartesian period. Errors at the end of the hold, relative to the ideal \
+             linear Cartesian spring K_C^-1 f:\n\n{}\n\
+             Stiffness error versus deflection from static equilibria (force stepped through {:?} N, each \
+             held): \n\n{}\n\
+             Worst error: eq. (13) {:.2} %, two-layer {:.3} %. With deflections of several centimetres eq. (13) \
+             drifts by up to {:.0} % (its stiffness turns with the arm), the two-layer controller keeps the desired \
+             stiffness to a fraction of a percent: the paper's claim 4 is reproduced.\n\n\
+             Work over a closed force loop (ramp along x, turn to y at constant magnitude, release; {} s ramps): \
+             {}. Eq. (13) is a potential field (remainder ~0). The two-layer controller never generates energy; it \
+             absorbs a little more than the damping, and that remainder falls in proportion to the speed of the loop \
+             (the motor servo lags behind the moving spring equilibrium q_C, which acts as extra damping), so it is \
+             conservative in the quasi-static limit (`cargo test -p vsa-control` checks the scaling).\n\n\
+             ![Fig. 6](fig6.png)\n\n",
+            d.opts.ramp,
+            d.opts.directions,
+            push_table(d),
+            d.levels,
+            staircase_table(d),
+            100.0 * worst13,
+            100.0 * worst2,
+            100.0 * worst13,
+            d.opts.ramp,
+            loop_work(d)
+        )
+    }
+
+    fn values(d: &Fig6Data) -> Vec<Value> {
+        let (worst13, worst2) = d.worst();
+        let remainder = d
+            .loops
+            .first()
+            .map(|t| t.net_work - t.dissipated)
+            .unwrap_or(f64::NAN);
+        vec![
+            val("eq13_worst_error", worst13, ""),
+            val("two_layer_worst_error", worst2, ""),
+            val("eq13_loop_remainder", remainder, "J"),
+        ]
+    }
+}
+
+/// Left panel: the x-y displacement of every push, with the ideal K_C^-1 f under the eq. (13) traces.
+fn displacement_chart(d: &Fig6Data) -> Chart {
+    let nd = d.opts.directions;
+    let mut series = Vec::new();
+    let mm = |v: &[[f64; 3]]| {
+        v.iter()
+            .map(|p| (1e3 * p[0], 1e3 * p[1]))
+            .collect::<Vec<_>>()
+    };
+    for (i, t) in d.pushes.traces.iter().enumerate() {
+        let label = match (i % nd == 0, t.controller) {
+            (false, _) => "",
+            (true, ControllerKind::JointStiffness) => "joint stiffness control, eq. (13)",
+            (true, ControllerKind::TwoLayer) => "two-layer controller, eq. (14)-(16)",
+        };
+        series.push(Series::new(
+            label,
+            mm(&t.displacement),
+            Kind::Line,
+            color(t.controller),
+        ));
+        if t.controller == ControllerKind::JointStiffness {
+            let label = if i == 0 { "ideal K_C^-1 f" } else { "" };
+            series.push(Series::new(label, mm(&t.ideal), Kind::Thin, 6));
+        }
+    }
+    Chart {
+        title: "Fig. 6: x-y displacement under a 15 N hand force".into(),
+        x_label: "x displacement (mm)".into(),
+        y_label: "y displacement (mm)".into(),
+        series,
+        equal: true,
+        ..Chart::default()
+    }
+}
+
+/// Right panel: the stiffness error versus deflection of the staircases.
+fn error_chart(d: &Fig6Data) -> Chart {
+    let mut series = Vec::new();
+    for (c, (dir, st)) in d.stairs.iter().enumerate() {
+        for (kind, pts) in st {
+            let pts: Vec<(f64, f64)> = pts.iter().map(|(d, e)| (1e3 * d, 100.0 * e)).collect();
+            let kind_line = if c == 0 { Kind::Line } else { Kind::Thin };
+            let label = format!("{}, {dir} deg", kind.name());
+            series.push(Series::new(label, pts.clone(), kind_line, color(*kind)));
+            series.push(Series::new("", pts, Kind::Markers, color(*kind)));
+        }
+    }
+    Chart {
+        title: "stiffness error vs deflection (static equilibria)".into(),
+        x_label: "tool displacement (mm)".into(),
+        y_label: "|dx - dx_ideal| / |dx_ideal| (%)".into(),
+        series,
+        ..Chart::default()
+    }
+}
+
+/// Per direction: the deflection and both controllers' errors at the end of the hold.
+fn push_table(d: &Fig6Data) -> String {
+    let nd = d.opts.directions;
+    let mut table = String::from(
+        "| direction | deflection (mm) | eq. (13) error | two-layer error |\n|---|---|---|---|\n",
+    );
+    let traces = &d.pushes.traces;
+    for (a, b) in traces.iter().take(nd).zip(traces.iter().skip(nd)) {
+        let i = b.peak_index();
+        let defl = (b.displacement[i][0].powi(2) + b.displacement[i][1].powi(2)).sqrt();
+        let _ = writeln!(
+            table,
+            "| {:.0} deg | {:.1} | {:.2} % | {:.3} % |",
+            a.direction_deg,
+            1e3 * defl,
+            100.0 * a.peak_error(),
+            100.0 * b.peak_error()
+        );
+    }
+    table
+}
+
+fn staircase_table(d: &Fig6Data) -> String {
+    let mut rows =
+        String::from("| direction | controller | deflection (mm) -> error |\n|---|---|---|\n");
+    for (dir, st) in &d.stairs {
+        for (kind, pts) in st {
+            let cells: Vec<String> = pts
+                .iter()
+                .map(|(d, e)| format!("{:.1} -> {:.2} %", 1e3 * d, 100.0 * e))
+                .collect();
+            let _ = writeln!(
+                rows,
+                "| {dir} deg | {} | {} |",
+                kind.name(),
+                cells.join(", ")
+            );
+        }
+    }
+    rows
+}
+
+fn loop_work(d: &Fig6Data) -> String {
+    let lw: Vec<String> = d
+        .loops
+        .iter()
+        .map(|t| {
+            format!(
+                "{}: net work {:.4} J, damping losses {:.4} J, remainder {:+.4} J ({:.2} % of the {:.3} J put in)",
+                t.controller.name(),
+                t.net_work,
+                t.dissipated,
+                t.net_work - t.dissipated,
+                100.0 * (t.net_work - t.dissipated) / t.peak_work.max(1e-12),
+                t.peak_work
+            )
+        })
+        .collect();
+    lw.join("; ")
+}

@@ -1,0 +1,93 @@
+"""Type stubs of vsa_stiffness. Units: m, rad, N/m, Nm/rad; twist rows [v; w]; poses (4, 4) in base coordinates."""
+
+from os import PathLike
+from typing import Any, Dict, List, Literal, Optional, Sequence, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+ArrayLike = npt.ArrayLike
+Frame = Literal["world", "world-aligned", "tool"]
+F64 = npt.NDArray[np.float64]
+
+class VsaError(ValueError):
+    """Bad input (shape, NaN, non-SPD stiffness, bounds, frame name, file, unreachable pose)."""
+
+class Robot:
+    """A serial chain of movable joints from a base link to a tip link of a URDF. Picklable."""
+
+    @staticmethod
+    def from_urdf(path: Union[str, PathLike[str]], tip: str, base: Optional[str] = None) -> "Robot":
+        """Loads the chain from `base` (default: the URDF's root link) to `tip` from a URDF file."""
+    @staticmethod
+    def from_urdf_string(xml: str, tip: str, base: Optional[str] = None) -> "Robot":
+        """Builds the chain from URDF text."""
+    @property
+    def dof(self) -> int:
+        """Number of movable joints n."""
+    @property
+    def joint_names(self) -> List[str]:
+        """Joint names, base to tip: the order of every joint vector."""
+    @property
+    def lower(self) -> F64:
+        """(n,) lower joint position limits, rad or m (-inf for continuous joints)."""
+    @property
+    def upper(self) -> F64:
+        """(n,) upper joint position limits, rad or m (+inf for continuous joints)."""
+    @property
+    def base(self) -> str:
+        """Base link name."""
+    @property
+    def tip(self) -> str:
+        """Tip link name."""
+    def fk(self, q: ArrayLike) -> F64:
+        """(4, 4) homogeneous tool pose at joint values q (n,), base coordinates, m."""
+    def jacobian(self, q: ArrayLike, frame: Frame = "world-aligned") -> F64:
+        """(6, n) geometric Jacobian, rows [v; w]: world = base axes and origin, world-aligned = base axes at
+        the tool point, tool = tool axes at the tool point."""
+    def jacobian_derivative(self, q: ArrayLike, frame: Frame = "world-aligned") -> F64:
+        """(n, 6, n) closed-form dJ/dq: entry [k, r, j] is dJ[r, j]/dq_k."""
+    def ik(self, pose: ArrayLike, seed: ArrayLike) -> F64:
+        """(n,) joint values reaching the (4, 4) pose from `seed`, inside the joint limits."""
+    def jacobians(
+        self, q: ArrayLike, frame: Frame = "world-aligned", threads: Optional[int] = None
+    ) -> F64:
+        """(N, 6, n) Jacobians at the N rows of Q (N, n), in parallel (GIL released)."""
+
+class StiffnessResult:
+    """The best bounded joint stiffness of `best_joint_stiffness`."""
+
+    @property
+    def k(self) -> F64:
+        """(n,) joint stiffnesses, N/m or Nm/rad (+inf for rigid joints)."""
+    @property
+    def objective(self) -> float:
+        """||K_C(k) - K_CD||_G, the weighted Frobenius norm."""
+    @property
+    def cartesian_stiffness(self) -> F64:
+        """(m, m) obtained K_C(k), in the frame of the desired stiffness."""
+    @property
+    def active_bounds(self) -> List[str]:
+        """Per joint: "free", "k_min", "k_max" or "rigid"."""
+    @property
+    def errors(self) -> Optional[Dict[str, Optional[float]]]:
+        """Error vector of eq. (11) (axis angles in degrees, relative errors as fractions); None for m < 6."""
+    @property
+    def starts(self) -> int:
+        """Starts of the global search that were run."""
+    @property
+    def iterations(self) -> int:
+        """Iterations of the stiffness-space solver."""
+
+def best_joint_stiffness(
+    jacobian: ArrayLike,
+    k_desired: ArrayLike,
+    k_min: Union[float, ArrayLike],
+    k_max: Union[float, ArrayLike],
+    weights: Optional[ArrayLike] = None,
+    starts: int = 0,
+    seed: int = 0,
+) -> StiffnessResult:
+    """Best joint stiffness (eq. 12) for J (m, n) and an SPD K_desired (m, m) in the same frame."""

@@ -1,0 +1,31 @@
+//! # vsa-py
+//!
+//! The Python package `vsa_stiffness` (distribution `vsa-stiffness`): a thin PyO3 layer over
+//! `vsa-kinematics`, `vsa-stiffness` and `vsa-nullspace`. No algorithm lives here: every function converts
+//! its arguments (any array-like of floats, checked here so that bad input raises `VsaError` with the
+//! message the `vsa` command prints), calls the library crates with the GIL released when the call is
+//! longer than a few microseconds, and converts the results to numpy arrays.
+//!
+//! The compiled module is `vsa_stiffness._vsa_stiffness`; `python/vsa_stiffness/__init__.py` re-exports
+//! it. Build it with maturin (`pip install ./crates/vsa-py`); the tests are the pytest suite in `tests/`.
+
+use pyo3::prelude::*;
+
+mod convert;
+mod error;
+mod robot;
+mod stiffness;
+mod threads;
+
+pub use error::VsaError;
+
+/// The compiled part of the `vsa_stiffness` package.
+#[pymodule]
+fn _vsa_stiffness(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("VsaError", m.py().get_type::<VsaError>())?;
+    m.add_class::<robot::Robot>()?;
+    m.add_class::<stiffness::StiffnessResult>()?;
+    m.add_function(wrap_pyfunction!(stiffness::best_joint_stiffness, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -1,0 +1,142 @@
+"""Every bad input raises VsaError (a ValueError) with a message naming what is wrong; never a crash."""
+
+import numpy as np
+import pytest
+
+import vsa_stiffness as vsa
+from conftest import ROBOTS
+
+Q0 = np.zeros(7)
+
+
+def raises(match):
+    return pytest.raises(vsa.VsaError, match=match)
+
+
+def test_vsa_error_is_a_value_error():
+    assert issubclass(vsa.VsaError, ValueError)
+
+
+@pytest.mark.parametrize("method", ["fk", "jacobian", "jacobian_derivative"])
+def test_bad_joint_vectors(panda, method):
+    f = getattr(panda, method)
+    with raises(r"q has 6 values but the chain has 7 joints \(panda_joint1"):
+        f(np.zeros(6))
+    with raises(r"q must be a 1-D array, got shape \(1, 7\)"):
+        f(np.zeros((1, 7)))
+    with raises(r"q must be a 1-D array, got shape \(\)"):
+        f(1.0)
+    q = Q0.copy()
+    q[3] = np.nan
+    with raises(r"q\[3\] is NaN, not a finite number"):
+        f(q)
+    q[3] = np.inf
+    with raises(r"q\[3\] is inf"):
+        f(q)
+    with raises("q is not an array of numbers"):
+        f(["a"] * 7)
+    with raises("q is not an array of numbers"):
+        f([[0.0], [0.0, 1.0]])
+    with raises(r"q must be a 1-D array, got shape \(\)"):
+        f(None)
+
+
+def test_unknown_frame(panda):
+    for call in (
+        lambda: panda.jacobian(Q0, "base"),
+        lambda: panda.jacobian_derivative(Q0, frame="World"),
+        lambda: panda.jacobians(np.zeros((3, 7)), frame="local"),
+    ):
+        with raises("is not one of world, world-aligned, tool"):
+            call()
+
+
+def test_bad_configuration_batches(panda):
+    with raises(r"Q has no configurations \(N = 0\)"):
+        panda.jacobians(np.zeros((0, 7)))
+    with raises(r"Q has 6 columns but the chain has 7 joints"):
+        panda.jacobians(np.zeros((4, 6)))
+    with raises(r"Q must be a 2-D array, got shape \(7,\)"):
+        panda.jacobians(Q0)
+    qs = np.zeros((5, 7))
+    qs[4, 2] = np.nan
+    with raises(r"Q\[4, 2\] is NaN"):
+        panda.jacobians(qs)
+    with raises("threads must be at least 1"):
+        panda.jacobians(np.zeros((2, 7)), threads=0)
+
+
+def test_bad_urdf_files(tmp_path):
+    missing = tmp_path / "missing.urdf"
+    with raises(f"cannot read URDF {missing}"):
+        vsa.Robot.from_urdf(str(missing), tip="x")
+    broken = tmp_path / "broken.urdf"
+    broken.write_text("<robot name='r'><link name='a'></robot>")
+    with raises(str(broken)):
+        vsa.Robot.from_urdf(str(broken), tip="a")
+    with raises(r"unknown tip link 'nope'.*panda_link0"):
+        vsa.Robot.from_urdf(str(ROBOTS / "panda.urdf"), tip="nope")
+    with raises("unknown base link 'nope'"):
+        vsa.Robot.from_urdf(str(ROBOTS / "panda.urdf"), tip="panda_flange", base="nope")
+    with raises("no kinematic path"):
+        vsa.Robot.from_urdf(str(ROBOTS / "panda.urdf"), tip="panda_link0", base="panda_flange")
+    with raises("cannot read URDF"):
+        vsa.Robot.from_urdf_string("not xml at all", tip="a")
+
+
+def test_bad_ik_inputs(panda):
+    target = panda.fk(Q0 + 0.3)
+    with raises("inverse kinematics did not converge"):
+        far = target.copy()
+        far[:3, 3] = [3.0, 0.0, 0.5]
+        panda.ik(far, Q0)
+    with raises(r"pose must have shape \(4, 4\), got \(3, 4\)"):
+        panda.ik(target[:3], Q0)
+    bad = target.copy()
+    bad[3, 0] = 1.0
+    with raises("bottom row"):
+        panda.ik(bad, Q0)
+    bad = target.copy()
+    bad[:3, :3] *= 2.0
+    with raises("not a rotation"):
+        panda.ik(bad, Q0)
+    mirrored = target.copy()
+    mirrored[:3, 0] *= -1.0
+    with raises("not a rotation"):
+        panda.ik(mirrored, Q0)
+    with raises("q has 3 values"):
+        panda.ik(target, np.zeros(3))
+
+
+J6 = np.vstack([np.eye(6), np.ones((0, 6))])
+K6 = np.diag([1000.0, 1000.0, 1000.0, 50.0, 50.0, 50.0])
+
+
+def test_bad_stiffness_inputs():
+    f = vsa.best_joint_stiffness
+    asym = K6.copy()
+    asym[0, 1] = 5.0
+    with raises("k_desired"):
+        f(J6, asym, 1.0, 1e5)
+    with raises("k_desired"):
+        f(J6, -K6, 1.0, 1e5)
+    with raises(r"k_desired must have shape \(6, 6\), got \(5, 5\)"):
+        f(J6, K6[:5, :5], 1.0, 1e5)
+    with raises("k_min > k_max"):
+        f(J6, K6, 10.0, 1.0)
+    with raises("k_min must be positive"):
+        f(J6, K6, 0.0, 1.0)
+    with raises("NaN"):
+        f(J6, K6, np.nan, 1.0)
+    with raises(r"k_min must be a number or an array of 6 values"):
+        f(J6, K6, [1.0, 2.0], 1e5)
+    with raises("weights"):
+        f(J6, K6, 1.0, 1e5, weights=-np.ones((6, 6)))
+    with raises(r"weights must have shape \(6, 6\)"):
+        f(J6, K6, 1.0, 1e5, weights=np.ones((3, 3)))
+    with raises("jacobian must have 1 to 6 rows"):
+        f(np.ones((7, 7)), K6, 1.0, 1e5)
+    with raises(r"jacobian\[0, 0\] is NaN"):
+        f(np.full((6, 6), np.nan), K6, 1.0, 1e5)
+    with raises("jacobian must be a 2-D array"):
+        f(np.ones(6), K6, 1.0, 1e5)

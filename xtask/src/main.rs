@@ -13,6 +13,7 @@ mod experiments;
 mod plot;
 mod reproduce;
 mod scenario;
+mod test_cmd;
 
 #[derive(Parser)]
 #[command(name = "xtask", about = "vsa-stiffness project tasks")]
@@ -25,6 +26,8 @@ struct Cli {
 enum Command {
     /// Regenerate the paper's figures and Table I (what exists so far) with a report beside the paper's numbers.
     Reproduce(reproduce::Options),
+    /// Every test, Rust and Python: cargo test --workspace, then the Python package's pytest suite.
+    Test(test_cmd::Options),
 }
 
 fn project_root() -> Result<PathBuf> {
@@ -41,5 +44,6 @@ fn main() -> Result<()> {
     std::env::set_current_dir(&root)?;
     match cli.command {
         Command::Reproduce(opts) => reproduce::run(&root, &opts),
+        Command::Test(opts) => test_cmd::run_all(&root, &opts),
     }
 }

@@ -1,0 +1,123 @@
+//! `cargo xtask test`: every test of the project, Rust and Python, in one command on a fresh machine.
+//!
+//! 1. `cargo test --workspace` (the Rust tests, doctests and the README's Rust example);
+//! 2. `cargo build -p vsa-cli` (the `vsa` binary, which the Python tests compare `.to_dict()` with);
+//! 3. a virtual environment in `target/python` (`python3 -m venv`, then `pip install` of the test
+//!    requirements; skipped when the requirements have not changed since the last run);
+//! 4. the Python package built into it once with `maturin develop` (the dev profile: optimised
+//!    dependencies, our crates at opt-level 1, the build `cargo test` just did is reused);
+//! 5. `pytest crates/vsa-py/tests` (values against `fixtures/reference`, the CLI's JSON, pickling, threads,
+//!    bad input, the README's Python example).
+//!
+//! Python 3.9 or newer is needed (`python3`, or the interpreter named by the `PYTHON` variable).
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+
+/// What the Python tests need (the package itself only needs numpy).
+const REQUIREMENTS: &[&str] = &["maturin>=1.7,<2", "numpy", "pytest", "hypothesis"];
+
+/// Options of `cargo xtask test`.
+#[derive(Args, Debug)]
+pub struct Options {
+    /// Run only the Python part (build the package, run pytest).
+    #[arg(long)]
+    python_only: bool,
+    /// Extra arguments for pytest (after `--`), e.g. `-- -k pickle`.
+    #[arg(last = true)]
+    pytest_args: Vec<String>,
+}
+
+fn run(cmd: &mut Command, what: &str) -> Result<()> {
+    eprintln!("xtask test: {what}");
+    let status = cmd
+        .status()
+        .with_context(|| format!("cannot start {what} ({cmd:?})"))?;
+    if !status.success() {
+        bail!("{what} failed ({status})");
+    }
+    Ok(())
+}
+
+fn venv_python(venv: &Path) -> PathBuf {
+    if cfg!(windows) {
+        venv.join("Scripts").join("python.exe")
+    } else {
+        venv.join("bin").join("python")
+    }
+}
+
+/// Creates the venv if needed and installs the requirements when they changed.
+fn ensure_venv(venv: &Path) -> Result<PathBuf> {
+    let python = venv_python(venv);
+    if !python.exists() {
+        let base = std::env::var("PYTHON").unwrap_or_else(|_| "python3".into());
+        run(
+            Command::new(&base).args(["-m", "venv"]).arg(venv),
+            &format!("{base} -m venv {}", venv.display()),
+        )?;
+    }
+    let stamp = venv.join("vsa-requirements.txt");
+    let wanted = REQUIREMENTS.join("\n");
+    if std::fs::read_to_string(&stamp).ok().as_deref() != Some(wanted.as_str()) {
+        run(
+            Command::new(&python)
+                .args([
+                    "-m",
+                    "pip",
+                    "install",
+                    "--quiet",
+                    "--disable-pip-version-check",
+                ])
+                .args(REQUIREMENTS),
+            "pip install of the test requirements",
+        )?;
+        std::fs::write(&stamp, &wanted)
+            .with_context(|| format!("cannot write {}", stamp.display()))?;
+    }
+    Ok(python)
+}
+
+/// Runs every test. `root` is the workspace root (the current directory).
+pub fn run_all(root: &Path, opts: &Options) -> Result<()> {
+    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    if !opts.python_only {
+        run(
+            Command::new(&cargo).args(["test", "--workspace"]),
+            "cargo test --workspace",
+        )?;
+    }
+    run(
+        Command::new(&cargo).args(["build", "-p", "vsa-cli", "--bin", "vsa"]),
+        "cargo build -p vsa-cli (the vsa binary for the comparison tests)",
+    )?;
+    let venv = root.join("target").join("python");
+    let python = ensure_venv(&venv)?;
+    let maturin = python.with_file_name(if cfg!(windows) {
+        "maturin.exe"
+    } else {
+        "maturin"
+    });
+    run(
+        Command::new(&maturin)
+            .args([
+                "develop",
+                "--quiet",
+                "--manifest-path",
+                "crates/vsa-py/Cargo.toml",
+            ])
+            .env("VIRTUAL_ENV", &venv),
+        "maturin develop (the vsa_stiffness package into target/python)",
+    )?;
+    let vsa = root.join("target").join("debug").join("vsa");
+    run(
+        Command::new(&python)
+            .args(["-m", "pytest", "crates/vsa-py/tests", "-q"])
+            .args(&opts.pytest_args)
+            .env("VSA_BIN", &vsa),
+        "pytest crates/vsa-py/tests",
+    )
+}

@@ -7,7 +7,9 @@ use std::hint::black_box;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use vsa_control::{JointStiffnessMode, Measurement, TwoLayerController};
+use vsa_control::{
+    Controller, JointStiffnessMode, Measurement, TwoLayerController, TwoLayerOptions,
+};
 use vsa_kinematics::{
     Chain, DynamicsData, JacobianFrame, TaskSpace, compute_jacobian, crba, forward_dynamics,
     forward_kinematics, rnea,
@@ -73,9 +75,7 @@ fn controller_and_push(c: &mut Criterion) {
         &x_d,
         &target,
         bounds.clone(),
-        JointStiffnessMode::Optimised,
-        3e-3,
-        false,
+        &TwoLayerOptions::default(),
     )
     .unwrap();
     let mut q = Q0;
@@ -118,16 +118,13 @@ fn controller_and_push(c: &mut Criterion) {
             b.iter(|| {
                 let mut p = Plant::new(&chain, ActuatorParams::default(), integ, &Q0, &K).unwrap();
                 p.set_gravity(nalgebra::Vector3::zeros());
-                let mut ctl = TwoLayerController::new(
-                    &chain,
-                    &x_d,
-                    &target,
-                    bounds.clone(),
-                    mode,
-                    3e-3,
-                    false,
-                )
-                .unwrap();
+                let options = TwoLayerOptions {
+                    stiffness: mode,
+                    ..TwoLayerOptions::default()
+                };
+                let mut ctl =
+                    TwoLayerController::new(&chain, &x_d, &target, bounds.clone(), &options)
+                        .unwrap();
                 let push = HandPush {
                     direction: nalgebra::Vector3::y(),
                     peak: 15.0,
@@ -137,16 +134,14 @@ fn controller_and_push(c: &mut Criterion) {
                 };
                 for s in 0..100_000usize {
                     if s % 30 == 0 {
-                        let st = p.state().clone();
-                        let cmd = ctl
+                        let st = p.state();
+                        let (cmd, _) = ctl
                             .update(&Measurement {
                                 q: &st.q,
                                 qd: &st.qd,
                             })
-                            .unwrap()
-                            .0
-                            .clone();
-                        p.set_command(&cmd).unwrap();
+                            .unwrap();
+                        p.set_command(cmd).unwrap();
                     }
                     p.set_wrench(push.wrench(s as f64 * 1e-4)).unwrap();
                     p.step(1e-4).unwrap();

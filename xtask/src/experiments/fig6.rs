@@ -6,11 +6,11 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use vsa_control::experiment::{
-    ControllerKind, PushOptions, PushResult, PushTrace, Staircase, loop_experiment,
-    push_experiment, staircase_experiment,
-};
 use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian, forward_kinematics};
+use vsa_plant::closed_loop::{
+    ControllerKind, ForceLoop, PushOptions, PushResult, PushTrace, Scenario, Staircase,
+    StaircasePoints, loop_experiment, push_experiment, staircase_experiment,
+};
 use vsa_stiffness::{JointStiffnessBounds, cartesian_stiffness};
 
 use crate::experiment::{Context, Experiment, Value, bar, val};
@@ -34,7 +34,7 @@ pub struct Fig6Data {
     /// The force levels of the staircases (N).
     levels: Vec<f64>,
     /// Per direction (deg), the static equilibria of each controller.
-    stairs: Vec<(f64, Vec<Staircase>)>,
+    stairs: Vec<(f64, Vec<StaircasePoints>)>,
 }
 
 /// The experiment.
@@ -87,18 +87,32 @@ impl Experiment for Fig6 {
             },
             ..PushOptions::default()
         };
+        let scenario = Scenario {
+            chain: &chain,
+            x_d,
+            desired,
+            bounds,
+            q_seed: Q0.to_vec(),
+        };
         let pb = bar(2, "fig6: pushes");
-        let pushes = push_experiment(&chain, &x_d, &desired, &bounds, &Q0, &opts)?;
+        let pushes = push_experiment(&scenario, &opts)?;
         pb.inc(1);
-        let loops = loop_experiment(&chain, &x_d, &desired, &bounds, &Q0, 0.0, 90.0, &opts)?;
+        let turn = ForceLoop {
+            from_deg: 0.0,
+            to_deg: 90.0,
+        };
+        let loops = loop_experiment(&scenario, &turn, &opts)?;
         let levels = quick.pick(
             vec![0.5, 1.0, 2.0, 4.0, 6.0, 8.0, 10.0, 12.0, 15.0, 18.0],
             vec![1.0, 5.0, 10.0, 15.0],
         );
         let mut stairs = Vec::new();
         for dir in quick.pick(vec![90.0, 45.0], vec![90.0]) {
-            let st =
-                staircase_experiment(&chain, &x_d, &desired, &bounds, &Q0, dir, &levels, &opts)?;
+            let stairs_at = Staircase {
+                direction_deg: dir,
+                levels: levels.clone(),
+            };
+            let st = staircase_experiment(&scenario, &stairs_at, &opts)?;
             stairs.push((dir, st));
         }
         pb.finish_and_clear();
@@ -159,7 +173,7 @@ impl Experiment for Fig6 {
              {}. Eq. (13) is a potential field (remainder ~0). The two-layer controller never generates energy; it \
              absorbs a little more than the damping, and that remainder falls in proportion to the speed of the loop \
              (the motor servo lags behind the moving spring equilibrium q_C, which acts as extra damping), so it is \
-             conservative in the quasi-static limit (`cargo test -p vsa-control` checks the scaling).\n\n\
+             conservative in the quasi-static limit (`cargo test -p vsa-plant` checks the scaling).\n\n\
              ![Fig. 6](fig6.png)\n\n",
             d.opts.ramp,
             d.opts.directions,

@@ -2,10 +2,10 @@
 //! and z; a hand force of 40 N is applied slowly in 8 directions of the x-y plane. Prints, per controller,
 //! the stiffness error at the peak force and the net work over the push.
 //!
-//! Run with `cargo run --release -p vsa-control --example hand_push`.
+//! Run with `cargo run --release -p vsa-plant --example hand_push`.
 
-use vsa_control::experiment::{PushOptions, push_experiment};
 use vsa_kinematics::{Chain, forward_kinematics};
+use vsa_plant::closed_loop::{ForceLoop, PushOptions, Scenario, loop_experiment, push_experiment};
 use vsa_stiffness::JointStiffnessBounds;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -45,7 +45,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         },
         ..PushOptions::default()
     };
-    let r = push_experiment(&arm, &x_d, &desired, &bounds, &q0, &opts)?;
+    let scenario = Scenario {
+        chain: &arm,
+        x_d,
+        desired,
+        bounds,
+        q_seed: q0.to_vec(),
+    };
+    let r = push_experiment(&scenario, &opts)?;
     println!("q_d = {:.3?}\nk_d = {:.1?}", r.q_d, r.k_d);
     for tr in &r.traces {
         let peak = tr
@@ -68,9 +75,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ramp,
             ..opts.clone()
         };
-        let loops = vsa_control::experiment::loop_experiment(
-            &arm, &x_d, &desired, &bounds, &q0, 0.0, 90.0, &lo,
-        )?;
+        let turn = ForceLoop {
+            from_deg: 0.0,
+            to_deg: 90.0,
+        };
+        let loops = loop_experiment(&scenario, &turn, &lo)?;
         println!("ramp {ramp} s");
         for tr in &loops {
             println!(

@@ -16,9 +16,10 @@ use crate::experiments::ExperimentId;
 /// Options of `cargo xtask reproduce`.
 #[derive(Args, Debug)]
 pub struct Options {
-    /// Output folder.
-    #[arg(long, default_value = "target/reproduce")]
-    out: PathBuf,
+    /// Output folder (default: target/reproduce, or target/reproduce-quick with --quick, so that a quick run
+    /// never overwrites the full report).
+    #[arg(long)]
+    out: Option<PathBuf>,
     /// Comma-separated experiments to run (default: all, in this order; `conclusions` needs the others'
     /// numbers).
     #[arg(long, value_delimiter = ',', value_enum)]
@@ -38,6 +39,15 @@ impl Options {
     fn mode(&self) -> Mode {
         if self.quick { Mode::Quick } else { Mode::Full }
     }
+
+    /// The output folder: `--out`, or the default of the mode (relative to the workspace root).
+    fn out_dir(&self) -> PathBuf {
+        match (&self.out, self.mode()) {
+            (Some(dir), _) => dir.clone(),
+            (None, Mode::Full) => PathBuf::from("target/reproduce"),
+            (None, Mode::Quick) => PathBuf::from("target/reproduce-quick"),
+        }
+    }
 }
 
 fn report_header(mode: Mode) -> String {
@@ -56,7 +66,8 @@ fn report_header(mode: Mode) -> String {
 /// Runs the selected experiments and writes the report.
 pub fn run(root: &Path, opts: &Options) -> Result<()> {
     let mode = opts.mode();
-    let out = opts.out.as_path();
+    let out_dir = opts.out_dir();
+    let out = out_dir.as_path();
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     let expected = opts
         .expected
@@ -105,7 +116,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<()> {
             values: outcome.values,
         });
     }
-    finish(opts, &report, &files, total)?;
+    finish(out, mode, &report, &files, total)?;
     if !failures.is_empty() {
         for f in &failures {
             eprintln!("regression: {f}");
@@ -116,25 +127,66 @@ pub fn run(root: &Path, opts: &Options) -> Result<()> {
 }
 
 /// Writes `report.md` (with its footer) and `files.txt`.
-fn finish(opts: &Options, report: &str, files: &[PathBuf], total: Instant) -> Result<()> {
+fn finish(out: &Path, mode: Mode, report: &str, files: &[PathBuf], total: Instant) -> Result<()> {
     let mut report = report.to_string();
     let _ = writeln!(
         report,
         "---\nGenerated in {:.1} s by `cargo xtask reproduce{}`.\n",
         total.elapsed().as_secs_f64(),
-        if opts.quick { " --quick" } else { "" }
+        match mode {
+            Mode::Quick => " --quick",
+            Mode::Full => "",
+        }
     );
-    std::fs::write(opts.out.join("report.md"), &report)?;
+    std::fs::write(out.join("report.md"), &report)?;
     let list: Vec<String> = files
         .iter()
-        .map(|p| p.strip_prefix(&opts.out).unwrap_or(p).display().to_string())
+        .map(|p| p.strip_prefix(out).unwrap_or(p).display().to_string())
         .collect();
-    std::fs::write(opts.out.join("files.txt"), list.join("\n") + "\n")?;
+    std::fs::write(out.join("files.txt"), list.join("\n") + "\n")?;
     println!(
         "report: {} ({} files, {:.1} s)",
-        opts.out.join("report.md").display(),
+        out.join("report.md").display(),
         files.len(),
         total.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Cli {
+        #[command(flatten)]
+        options: Options,
+    }
+
+    fn out_of(args: &[&str]) -> PathBuf {
+        let cli = Cli::parse_from(std::iter::once("reproduce").chain(args.iter().copied()));
+        cli.options.out_dir()
+    }
+
+    #[test]
+    fn quick_runs_write_to_their_own_folder_unless_told_otherwise() {
+        assert_eq!(out_of(&[]), PathBuf::from("target/reproduce"));
+        assert_eq!(
+            out_of(&["--quick"]),
+            PathBuf::from("target/reproduce-quick")
+        );
+        assert_eq!(out_of(&["--quick", "--out", "x"]), PathBuf::from("x"));
+        assert_eq!(out_of(&["--out", "y"]), PathBuf::from("y"));
+    }
+
+    #[test]
+    fn only_parses_experiment_names_and_rejects_unknown_ones() {
+        let cli = Cli::parse_from(["reproduce", "--only", "fig6,table1"]);
+        assert_eq!(
+            cli.options.only,
+            vec![ExperimentId::Fig6, ExperimentId::Table1]
+        );
+        assert!(Cli::try_parse_from(["reproduce", "--only", "fig99"]).is_err());
+    }
 }

@@ -1,5 +1,6 @@
 //! The crate's one error type.
 
+use nalgebra::{DMatrix, Vector6};
 use thiserror::Error;
 
 /// Everything that can go wrong in `vsa-stiffness`. Every variant names what was wrong and carries the
@@ -62,6 +63,17 @@ pub enum StiffnessError {
         /// All singular values, descending.
         singular_values: Vec<f64>,
     },
+    /// Fewer joints are compliant than the task has dimensions (the others are declared rigid): the Cartesian
+    /// stiffness is unbounded in some direction for every joint stiffness, whatever the rank of the Jacobian.
+    #[error(
+        "only {compliant} compliant joints for a task of dimension {m}: at least {m} joints must have a spring"
+    )]
+    TooFewCompliantJoints {
+        /// Number of compliant (not rigid) joints.
+        compliant: usize,
+        /// Task dimension.
+        m: usize,
+    },
     /// Joint stiffness bounds that describe no spring.
     #[error(
         "invalid stiffness bounds for joint {joint}: k_min = {k_min}, k_max = {k_max} ({reason})"
@@ -112,4 +124,26 @@ pub(crate) fn check_finite(what: &'static str, v: &[f64]) -> Result<()> {
 
 pub(crate) fn shape(r: usize, c: usize) -> String {
     format!("{r}x{c}")
+}
+
+/// The [`StiffnessError::RankDeficient`] of the m x n Jacobian with columns `cols` (zero-padded to 6 entries):
+/// its singular values (descending) and the numerical rank (those above `1e-12` of the largest). Allocates
+/// (an SVD): only for reporting.
+pub(crate) fn rank_deficient(cols: &[Vector6<f64>], m: usize) -> StiffnessError {
+    let j = DMatrix::from_fn(m, cols.len(), |r, c| cols[c][r]);
+    let singular_values: Vec<f64> = j
+        .svd(false, false)
+        .singular_values
+        .iter()
+        .copied()
+        .collect();
+    let smax = singular_values.iter().cloned().fold(0.0, f64::max);
+    StiffnessError::RankDeficient {
+        rank: singular_values
+            .iter()
+            .filter(|&&s| s > 1e-12 * smax)
+            .count(),
+        m,
+        singular_values,
+    }
 }

@@ -4,7 +4,7 @@
 //! Robotics: What Cartesian Stiffness Can We Obtain With Passively Compliant, Uncoupled Joints?", IROS 2004).
 //! It works on task Jacobians only and never sees a URDF.
 //!
-//! Implemented so far:
+//! A tour:
 //! - validated types: [`CartesianStiffness`] (symmetric positive definite, blocks of eq. 8, the desired
 //!   stiffness of eq. 9 via [`CartesianStiffness::from_principal_axes`], frame rotation), [`principal_axes`],
 //!   [`JointStiffnessBounds`], [`WeightMatrix`] with the paper's eq. (17) preset and the weighted Frobenius
@@ -12,11 +12,19 @@
 //! - the maps: eq. (2) [`joint_stiffness`], eq. (1) [`joint_stiffness_displaced`], the conservative
 //!   congruence under load [`joint_stiffness_under_load`], eq. (3) [`cartesian_compliance`], eq. (4)
 //!   [`cartesian_stiffness`] (rank loss is an error carrying the singular values) and eq. (5)
-//!   [`cartesian_stiffness_pseudoinverse`] with the `A = K_J` metric and the Moore-Penrose variant.
+//!   [`cartesian_stiffness_pseudoinverse`] with the `A = K_J` metric and the Moore-Penrose variant;
+//! - the error vector of eq. (11): [`error_vector`], [`axis_error`], [`relative_eigenvalue_error`];
+//! - the best bounded joint stiffness (eq. 12 done right), [`StiffnessSolver`]: the exact bounded least
+//!   squares for n = m, the compliance-space fit, the bounded stiffness-space optimum (local, multi-start
+//!   global, warm re-solve; [`SolveOptions`], [`HessianModel`]) and [`TrackingSolver`] for a moving problem;
+//!   the baselines [`diagonal_baseline`] and [`unconstrained_linear`]. Every mode allocates nothing once the
+//!   solver has seen the problem's (m, n), for every task dimension 1 <= m <= 6;
+//! - the 2-DoF finger of section III.A ([`finger_jacobian`], [`finger_stiffness`], [`planar_principal`]) and
+//!   the count of realisable stiffness degrees of freedom of section III.B.2 ([`stiffness_dof_count`],
+//!   [`local_stiffness_rank`]).
 //!
-//! Planned (issue 3): the error vector of eq. (11), the best bounded joint stiffness (eq. 12 done right: exact
-//! least squares for n = m, compliance-space fit, bounded stiffness-space optimum with multi-start) and the
-//! 2-DoF finger analysis.
+//! The `examples/best_stiffness.rs` example solves eq. (12) for the LWR4 fixture
+//! (`cargo run -p vsa-stiffness --example best_stiffness`).
 //!
 //! ```
 //! use nalgebra::DMatrix;
@@ -53,8 +61,8 @@ pub use measures::{
     relative_eigenvalue_error,
 };
 pub use solve::{
-    BoundState, MethodUsed, SolveMethod, SolveOptions, StiffnessSolution, StiffnessSolver,
-    StopReason, TrackingSolver, diagonal_baseline, unconstrained_linear,
+    BoundState, HessianModel, MethodUsed, SolveMethod, SolveOptions, StiffnessSolution,
+    StiffnessSolver, StopReason, TrackingSolver, diagonal_baseline, unconstrained_linear,
 };
 pub use types::{
     CartesianStiffness, JointStiffnessBounds, PrincipalAxes, SYMMETRY_TOLERANCE, StiffnessBlocks,

@@ -308,3 +308,78 @@ proptest! {
         }
     }
 }
+
+/// The Hessian model changes the path, not the optimum: on targets that are not realisable (non-zero residual)
+/// the full Hessian needs fewer iterations in total than pure Gauss-Newton over a set of postures, and both
+/// reach the same objectives.
+#[test]
+fn hessian_model_changes_the_iterations_not_the_optimum() {
+    use vsa_stiffness::HessianModel;
+    assert_eq!(HessianModel::default(), HessianModel::Full);
+    let chain = robot("lwr4", "lwr_flange");
+    let target = CartesianStiffness::diagonal(&[3000.0, 200.0, 900.0, 15.0, 150.0, 40.0]).unwrap();
+    let g = WeightMatrix::paper_eq17();
+    let bounds = JointStiffnessBounds::uniform(7, 10.0, 1e4).unwrap();
+    let mut solver = StiffnessSolver::new();
+    let (mut its_full, mut its_gn) = (0, 0);
+    for case in 0..12 {
+        let u: Vec<f64> = (0..7)
+            .map(|i| ((case * 7 + i) as f64 * 0.618).fract())
+            .collect();
+        let j = tool_jacobian(&chain, &u);
+        let mut solve = |hessian| {
+            let opts = SolveOptions {
+                method: SolveMethod::Local,
+                hessian,
+                max_iterations: 1000,
+                ..SolveOptions::default()
+            };
+            solver.solve(&j, &target, &g, &bounds, &opts).unwrap()
+        };
+        let full = solve(HessianModel::Full);
+        let gauss_newton = solve(HessianModel::GaussNewton);
+        assert!(
+            full.objective > 1.0,
+            "case {case}: residual {}",
+            full.objective
+        );
+        assert!(
+            (full.objective - gauss_newton.objective).abs() <= 1e-6 * full.objective,
+            "case {case}: {} vs {}",
+            full.objective,
+            gauss_newton.objective
+        );
+        its_full += full.iterations;
+        its_gn += gauss_newton.iterations;
+    }
+    assert!(
+        its_full < its_gn,
+        "full {its_full} vs Gauss-Newton {its_gn} iterations"
+    );
+}
+
+/// Fewer compliant joints than task dimensions is its own error (the Jacobian itself has full rank).
+#[test]
+fn too_few_compliant_joints_is_reported_as_such() {
+    use vsa_stiffness::StiffnessError;
+    let chain = robot("ur5", "ur_tool");
+    let j = tool_jacobian(&chain, &[0.3, 0.7, 0.4, 0.2, 0.6, 0.5]);
+    let target = CartesianStiffness::diagonal(&[1500.0, 1000.0, 800.0, 60.0, 40.0, 30.0]).unwrap();
+    let bounds = JointStiffnessBounds::uniform(6, 10.0, 1e4)
+        .unwrap()
+        .with_rigid(2);
+    let err = StiffnessSolver::new()
+        .solve(
+            &j,
+            &target,
+            &WeightMatrix::paper_eq17(),
+            &bounds,
+            &SolveOptions::default(),
+        )
+        .unwrap_err();
+    assert_eq!(
+        err,
+        StiffnessError::TooFewCompliantJoints { compliant: 5, m: 6 }
+    );
+    assert!(err.to_string().contains("only 5 compliant joints"), "{err}");
+}

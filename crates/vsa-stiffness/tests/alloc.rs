@@ -138,3 +138,137 @@ fn cold_solves_do_not_allocate() {
         }
     }
 }
+
+/// A planar (x-y plane, z axes) arm of `n` unit links from a DH table.
+fn planar(n: usize) -> Chain {
+    use vsa_kinematics::{DhConvention, DhRow, JointLimits};
+    let rows: Vec<DhRow> = (0..n)
+        .map(|i| DhRow::revolute(format!("j{i}"), 1.0, 0.0, 0.0, JointLimits::symmetric(3.0)))
+        .collect();
+    Chain::from_dh("planar", &rows, DhConvention::Standard).unwrap()
+}
+
+/// A 3-joint spatial arm (waist, shoulder, elbow) whose translational Jacobian is square.
+fn elbow_arm() -> Chain {
+    use vsa_kinematics::{DhConvention, DhRow, JointLimits};
+    let rows = [
+        DhRow::revolute(
+            "waist",
+            0.0,
+            std::f64::consts::FRAC_PI_2,
+            0.4,
+            JointLimits::symmetric(3.0),
+        ),
+        DhRow::revolute("shoulder", 0.5, 0.0, 0.0, JointLimits::symmetric(3.0)),
+        DhRow::revolute("elbow", 0.4, 0.0, 0.0, JointLimits::symmetric(3.0)),
+    ];
+    Chain::from_dh("elbow", &rows, DhConvention::Standard).unwrap()
+}
+
+/// Every mode (exact for n = m; local, global and warm for n > m) allocates nothing after warm-up for the
+/// task spaces with m < 6 too: the planar x-y (m = 2), planar x-y-yaw (m = 3) and translational (m = 3) tasks.
+#[test]
+fn task_spaces_below_six_do_not_allocate() {
+    use vsa_stiffness::SolveMethod;
+    let lwr = Chain::from_urdf_file(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/robots/lwr4.urdf"
+        ),
+        None,
+        "lwr_flange",
+    )
+    .unwrap();
+    let q7 = vec![0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2];
+    let cases: Vec<(&str, Chain, TaskSpace, Vec<f64>)> = vec![
+        (
+            "planar 2R, x-y",
+            planar(2),
+            TaskSpace::PLANAR_XY,
+            vec![0.4, 1.1],
+        ),
+        (
+            "planar 3R, x-y-yaw",
+            planar(3),
+            TaskSpace::PLANAR_XY_YAW,
+            vec![0.4, 1.1, -0.7],
+        ),
+        (
+            "elbow arm, translation",
+            elbow_arm(),
+            TaskSpace::TRANSLATION,
+            vec![0.3, 0.6, 1.2],
+        ),
+        (
+            "planar 3R, x-y",
+            planar(3),
+            TaskSpace::PLANAR_XY,
+            vec![0.4, 1.1, -0.7],
+        ),
+        ("LWR4, x-y", lwr.clone(), TaskSpace::PLANAR_XY, q7.clone()),
+        (
+            "LWR4, x-y-yaw",
+            lwr.clone(),
+            TaskSpace::PLANAR_XY_YAW,
+            q7.clone(),
+        ),
+        ("LWR4, translation", lwr, TaskSpace::TRANSLATION, q7),
+    ];
+    for (label, chain, space, q0) in cases {
+        let (m, n) = (space.dim(), chain.dof());
+        let diag = [1500.0, 1000.0, 300.0, 60.0, 40.0, 30.0];
+        let target = CartesianStiffness::diagonal(&diag[..m]).unwrap();
+        let g = WeightMatrix::uniform(m);
+        let bounds = JointStiffnessBounds::uniform(n, 10.0, 1e4).unwrap();
+        let mut data = chain.new_data();
+        let mut jt = nalgebra::DMatrix::zeros(m, n);
+        let mut jacobian = |q: &[f64], jt: &mut nalgebra::DMatrix<f64>| {
+            space.select_jacobian(
+                compute_jacobian(&chain, &mut data, q, JacobianFrame::Tool).unwrap(),
+                jt,
+            );
+        };
+        let methods: Vec<Option<SolveMethod>> = if n == m {
+            vec![Some(SolveMethod::ExactLinear)]
+        } else {
+            vec![Some(SolveMethod::Local), Some(SolveMethod::Global), None]
+        };
+        for method in methods {
+            let opts = SolveOptions {
+                method: method.unwrap_or_default(),
+                ..SolveOptions::default()
+            };
+            let mut solver = StiffnessSolver::new();
+            let mut q = q0.clone();
+            jacobian(&q, &mut jt);
+            // Warm-up: buffers sized by the first solve (and, for the warm mode, the first warm re-solve).
+            let mut sol = solver.solve(&jt, &target, &g, &bounds, &opts).unwrap();
+            let mut k = sol.k.clone();
+            if method.is_none() {
+                solver
+                    .solve_warm_into(&jt, &target, &g, &bounds, &k, &opts, &mut sol)
+                    .unwrap();
+            }
+            let before = allocations();
+            for step in 0..10 {
+                q[0] += 0.02;
+                q[n - 1] -= 0.01 * (step % 3) as f64;
+                jacobian(&q, &mut jt);
+                match method {
+                    Some(_) => solver.solve_into(&jt, &target, &g, &bounds, &opts, &mut sol),
+                    None => solver.solve_warm_into(&jt, &target, &g, &bounds, &k, &opts, &mut sol),
+                }
+                .unwrap();
+                k.copy_from_slice(&sol.k);
+            }
+            let after = allocations();
+            assert!(sol.objective.is_finite() && sol.errors.is_none() && sol.k.len() == n);
+            assert_eq!(
+                after - before,
+                0,
+                "{label} (m = {m}, n = {n}) {method:?}: {} allocations in 10 solves",
+                after - before
+            );
+        }
+    }
+}

@@ -1,6 +1,6 @@
 //! Posture-optimisation benchmarks (see docs/PERFORMANCE.md): the full global optimisation with N = 100
 //! representatives, the parallel speedup, the tracking update, and the scaling in N and n. The tasks are
-//! `StiffnessTask::random(chain, 0..)`, the set the method comparison uses.
+//! `bench_support::random_task(chain, 0..)`, the set the method comparison uses.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::hint::black_box;
@@ -9,6 +9,7 @@ use std::time::Duration;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::{Rotation3, Vector3};
 use vsa_kinematics::Chain;
+use vsa_nullspace::bench_support::random_task;
 use vsa_nullspace::{Evaluator, OptimizeOptions, StiffnessTask, optimize, track};
 use vsa_stiffness::CartesianStiffness;
 
@@ -35,9 +36,7 @@ fn global(c: &mut Criterion) {
         ("n10", "lwr4_on_base", "lwr_flange"),
     ] {
         let chain = robot(name, tip);
-        let tasks: Vec<StiffnessTask> = (0..4)
-            .map(|s| StiffnessTask::random(&chain, s).unwrap())
-            .collect();
+        let tasks: Vec<StiffnessTask> = (0..4).map(|s| random_task(&chain, s).unwrap()).collect();
         let opts = OptimizeOptions {
             representatives: 100,
             ..OptimizeOptions::default()
@@ -58,7 +57,7 @@ fn global(c: &mut Criterion) {
 
 fn tracking(c: &mut Criterion) {
     let chain = robot("lwr4_on_base", "lwr_flange");
-    let a = StiffnessTask::random(&chain, 0).unwrap();
+    let a = random_task(&chain, 0).unwrap();
     // The moved task: 1 mm along x, 1 degree about z, 5 % stiffer.
     let mut b = a.clone();
     b.pose.translation.vector += Vector3::new(1e-3, 0.0, 0.0);
@@ -79,7 +78,7 @@ fn tracking(c: &mut Criterion) {
             flip = !flip;
             let (task, q) = if flip { (&b, &qa) } else { (&a, &qb) };
             eval.set_task(task).unwrap();
-            eval.set_warm_stiffness(&start.best.k);
+            eval.set_warm_stiffness(&start.best.k).unwrap();
             black_box(track(&mut eval, q, 3).unwrap())
         })
     });
@@ -90,7 +89,7 @@ fn scaling(c: &mut Criterion) {
     let mut g = c.benchmark_group("scaling");
     g.sample_size(10).measurement_time(Duration::from_secs(4));
     let n10 = robot("lwr4_on_base", "lwr_flange");
-    let task = StiffnessTask::random(&n10, 0).unwrap();
+    let task = random_task(&n10, 0).unwrap();
     for n in [1usize, 10, 50, 100, 200] {
         let opts = OptimizeOptions {
             representatives: n,
@@ -107,7 +106,7 @@ fn scaling(c: &mut Criterion) {
         (14, "lwr4x2", "b_lwr_flange"),
     ] {
         let chain = robot(name, tip);
-        let task = StiffnessTask::random(&chain, 0).unwrap();
+        let task = random_task(&chain, 0).unwrap();
         let opts = OptimizeOptions {
             representatives: 20,
             ..OptimizeOptions::default()

@@ -775,8 +775,8 @@ fn optimize_value(
         seed: args.seed,
         q0: args.q0.clone(),
         screen_iterations: match args.method {
-            vsa_nullspace::SearchMethod::Paper => 0,
-            vsa_nullspace::SearchMethod::Analytic => 5,
+            vsa_nullspace::SearchMethod::Paper(_) => 0,
+            vsa_nullspace::SearchMethod::Analytic(_) => 5,
         },
         ..Default::default()
     };
@@ -826,8 +826,8 @@ fn optimize_value(
 
 fn parse_method(s: &str) -> CliResult<vsa_nullspace::SearchMethod> {
     match s {
-        "paper" => Ok(vsa_nullspace::SearchMethod::Paper),
-        "analytic" => Ok(vsa_nullspace::SearchMethod::Analytic),
+        "paper" => Ok(vsa_nullspace::SearchMethod::paper()),
+        "analytic" => Ok(vsa_nullspace::SearchMethod::default()),
         other => Err(CliError::Input(format!(
             "method '{other}' is not one of paper, analytic"
         ))),

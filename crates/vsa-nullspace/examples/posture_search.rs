@@ -29,15 +29,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         weights: WeightMatrix::paper_eq17(),
         bounds: JointStiffnessBounds::uniform(7, 10.0, 1e4)?,
     };
-    for method in [SearchMethod::Paper, SearchMethod::Analytic] {
+    for method in [SearchMethod::paper(), SearchMethod::default()] {
         for n in [10, 100] {
             let t = std::time::Instant::now();
             let r = optimize(
                 &arm,
                 &task,
                 &match method {
-                    SearchMethod::Paper => OptimizeOptions::paper(n),
-                    SearchMethod::Analytic => OptimizeOptions {
+                    SearchMethod::Paper(_) => OptimizeOptions::paper(n),
+                    SearchMethod::Analytic(_) => OptimizeOptions {
                         representatives: n,
                         ..OptimizeOptions::default()
                     },

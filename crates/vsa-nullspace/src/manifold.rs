@@ -1,5 +1,5 @@
-//! Self-motion manifold tools: nullspace steps with projection, random walks, the 1-D sweep of a 7-DoF arm,
-//! sampling by IK and farthest-point representatives.
+//! Self-motion manifold tools: the nullspace basis, nullspace steps with projection, random walks and the
+//! 1-D sweep of a 7-DoF arm.
 
 use nalgebra::DMatrix;
 use vsa_kinematics::{
@@ -8,6 +8,7 @@ use vsa_kinematics::{
 };
 
 use crate::error::{NullspaceError, Result};
+use crate::rng::normal;
 
 /// Options of the self-motion tools, with documented defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -30,27 +31,44 @@ impl Default for SelfMotionOptions {
     }
 }
 
-/// splitmix64 uniform numbers in [0, 1).
-pub(crate) fn uniform(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 53) as f64
+/// The orthonormal nullspace basis (n x (n - 6)) of the world-aligned spatial Jacobian, with its buffers
+/// sized once: [`NullspaceBasis::compute`] allocates nothing after the first call at a posture of full rank.
+#[derive(Debug)]
+pub(crate) struct NullspaceBasis {
+    svd: SvdWorkspace,
+    jt: DMatrix<f64>,
+    basis: DMatrix<f64>,
 }
 
-/// An orthonormal nullspace basis (n x (n - 6)) of the spatial Jacobian at `q`.
-pub(crate) fn nullspace_basis(
-    chain: &Chain,
-    data: &mut KinematicsData,
-    svd: &mut SvdWorkspace,
-    q: &[f64],
-) -> Result<DMatrix<f64>> {
-    let j = compute_jacobian(chain, data, q, JacobianFrame::WorldAligned)?;
-    let jt = TaskSpace::SPATIAL.jacobian(j);
-    svd.decompose(&jt)?;
-    Ok(svd.nullspace(RankTolerance::Relative(1e-9)))
+impl NullspaceBasis {
+    /// Buffers for an `n`-joint chain.
+    pub(crate) fn new(n: usize) -> Self {
+        NullspaceBasis {
+            svd: SvdWorkspace::new(6, n),
+            jt: DMatrix::zeros(6, n),
+            basis: DMatrix::zeros(n, n.saturating_sub(6)),
+        }
+    }
+
+    /// The basis of the last [`NullspaceBasis::compute`].
+    pub(crate) fn get(&self) -> &DMatrix<f64> {
+        &self.basis
+    }
+
+    /// The basis at `q` (columns orthonormal; fewer than n - 6 at a singular posture).
+    pub(crate) fn compute(
+        &mut self,
+        chain: &Chain,
+        data: &mut KinematicsData,
+        q: &[f64],
+    ) -> Result<&DMatrix<f64>> {
+        let j = compute_jacobian(chain, data, q, JacobianFrame::WorldAligned)?;
+        TaskSpace::SPATIAL.select_jacobian(j, &mut self.jt);
+        self.svd.decompose(&self.jt)?;
+        self.svd
+            .nullspace_into(RankTolerance::Relative(1e-9), &mut self.basis);
+        Ok(&self.basis)
+    }
 }
 
 /// One step `q + step * N d` along the nullspace direction `d` (coordinates in the orthonormal basis `N` at
@@ -64,8 +82,8 @@ pub fn nullspace_step(
     options: &SelfMotionOptions,
 ) -> Result<Vec<f64>> {
     let mut data = chain.new_data();
-    let mut svd = SvdWorkspace::new(6, chain.dof());
-    let n = nullspace_basis(chain, &mut data, &mut svd, q)?;
+    let mut basis = NullspaceBasis::new(chain.dof());
+    let n = basis.compute(chain, &mut data, q)?;
     if direction.len() != n.ncols() {
         return Err(NullspaceError::InvalidOption {
             name: "direction (one entry per nullspace dimension)",
@@ -113,12 +131,7 @@ pub fn random_walk(
         let q = out.last().cloned().unwrap_or_default();
         for _ in 0..10 {
             // Uniform random direction: normalised Gaussian vector (Box-Muller).
-            let d: Vec<f64> = (0..r)
-                .map(|_| {
-                    let (u1, u2) = (uniform(&mut rng).max(1e-300), uniform(&mut rng));
-                    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
-                })
-                .collect();
+            let d: Vec<f64> = (0..r).map(|_| normal(&mut rng)).collect();
             if let Ok(qn) = nullspace_step(chain, target, &q, &d, options) {
                 out.push(qn);
                 continue 'walk;
@@ -148,15 +161,15 @@ pub fn self_motion_sweep(
         });
     }
     let mut data = chain.new_data();
-    let mut svd = SvdWorkspace::new(6, 7);
+    let mut basis = NullspaceBasis::new(7);
     let mut sides: Vec<Vec<Vec<f64>>> = Vec::new();
     for sign in [1.0, -1.0] {
         let mut side = Vec::new();
         let mut q = q0.to_vec();
-        let n0 = nullspace_basis(chain, &mut data, &mut svd, &q)?;
+        let n0 = basis.compute(chain, &mut data, &q)?;
         let mut prev: Vec<f64> = (0..7).map(|i| sign * n0[(i, 0)]).collect();
         for _ in 0..max_samples {
-            let n = nullspace_basis(chain, &mut data, &mut svd, &q)?;
+            let n = basis.compute(chain, &mut data, &q)?;
             if n.ncols() != 1 {
                 break;
             }
@@ -201,50 +214,4 @@ pub fn self_motion_sweep(
     all.push(q0.to_vec());
     all.extend(sides.remove(0));
     Ok((all, index))
-}
-
-/// `count` samples of the self-motion manifold: seeded uniform random configurations inside the joint limits
-/// (capped at +-pi) projected onto the pose by IK; seeds whose IK fails are skipped (up to `10 * count`
-/// attempts). Errors if none succeeds. The same as [`crate::sample_manifold_parallel`] (which draws the IK
-/// attempts in parallel; the result does not depend on the thread count).
-pub fn sample_manifold(
-    chain: &Chain,
-    target: &Pose,
-    count: usize,
-    seed: u64,
-) -> Result<Vec<Vec<f64>>> {
-    crate::optimize::sample_manifold_parallel(chain, target, count, seed)
-}
-
-/// Reduces `samples` to `count` representatives by farthest-point sampling in joint space (deterministic:
-/// starts from the first sample, then repeatedly takes the sample farthest from those chosen; ties by index).
-/// Returns indices into `samples`.
-pub fn farthest_point_representatives(samples: &[Vec<f64>], count: usize) -> Result<Vec<usize>> {
-    if count == 0 || samples.is_empty() {
-        return Err(NullspaceError::InvalidOption {
-            name: "number of representatives",
-            value: count as f64,
-            reason: "need at least one representative and one sample",
-        });
-    }
-    let dist = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>();
-    let mut chosen = vec![0usize];
-    let mut nearest: Vec<f64> = samples.iter().map(|s| dist(s, &samples[0])).collect();
-    while chosen.len() < count.min(samples.len()) {
-        let (best, _) = nearest
-            .iter()
-            .enumerate()
-            .fold(
-                (0usize, -1.0f64),
-                |acc, (i, &d)| if d > acc.1 { (i, d) } else { acc },
-            );
-        if nearest[best] <= 0.0 {
-            break;
-        }
-        chosen.push(best);
-        for (i, s) in samples.iter().enumerate() {
-            nearest[i] = nearest[i].min(dist(s, &samples[best]));
-        }
-    }
-    Ok(chosen)
 }

@@ -1,47 +1,87 @@
-//! The full posture + stiffness optimisation (sample the manifold, pick representatives, local search from each
-//! in parallel, keep the best) and the experiment API of the reproduction suite.
+//! The full posture + stiffness optimisation: sample the manifold, pick representatives, run a local search
+//! from each in parallel, keep the best.
 
 use rayon::prelude::*;
-use vsa_kinematics::{Chain, IkOptions, Pose, solve_ik};
+use vsa_kinematics::Chain;
 use vsa_stiffness::{SolveMethod, StiffnessSolution};
 
 use crate::error::{NullspaceError, Result};
-use crate::manifold::{farthest_point_representatives, uniform};
+use crate::evaluator::Evaluator;
+use crate::report::LocalSearchResult;
+use crate::sampling::{farthest_point_representatives, sample_manifold};
 use crate::search::{
-    LocalSearchOptions, LocalSearchResult, local_search_analytic, local_search_paper,
+    AnalyticSearchOptions, PaperSearchOptions, local_search_analytic, local_search_paper,
 };
-use crate::task::{Evaluator, StiffnessTask};
+use crate::task::StiffnessTask;
 
-/// Which local posture search to run from each representative.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+/// Which local posture search to run from each representative, with its options.
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SearchMethod {
     /// The paper's finite-difference gradient along the nullspace basis ([`local_search_paper`]).
-    Paper,
-    /// The exact envelope-theorem gradient with Barzilai-Borwein steps ([`local_search_analytic`], default).
-    #[default]
-    Analytic,
+    Paper(PaperSearchOptions),
+    /// The exact envelope-theorem gradient with tangent-space BFGS and Armijo backtracking
+    /// ([`local_search_analytic`], the default).
+    Analytic(AnalyticSearchOptions),
 }
 
-impl SearchMethod {
-    /// The method's name as used on the command line and in reports (`paper`, `analytic`).
-    pub fn name(self) -> &'static str {
-        match self {
-            SearchMethod::Paper => "paper",
-            SearchMethod::Analytic => "analytic",
-        }
+impl Default for SearchMethod {
+    fn default() -> Self {
+        SearchMethod::Analytic(AnalyticSearchOptions::default())
     }
 }
 
-/// Runs one local search with `method`.
-pub fn local_search<'a>(
-    method: SearchMethod,
-    eval: &mut Evaluator<'a>,
-    q0: &[f64],
-    options: &LocalSearchOptions,
-) -> Result<LocalSearchResult> {
-    match method {
-        SearchMethod::Paper => local_search_paper(eval, q0, options),
-        SearchMethod::Analytic => local_search_analytic(eval, q0, options),
+impl SearchMethod {
+    /// The paper's search with its default options.
+    pub fn paper() -> Self {
+        SearchMethod::Paper(PaperSearchOptions::default())
+    }
+
+    /// The method's name as used on the command line and in reports (`paper`, `analytic`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            SearchMethod::Paper(_) => "paper",
+            SearchMethod::Analytic(_) => "analytic",
+        }
+    }
+
+    /// The same method with its iteration cap lowered to at most `cap`.
+    fn capped(mut self, cap: usize) -> Self {
+        match &mut self {
+            SearchMethod::Paper(o) => o.max_iterations = o.max_iterations.min(cap),
+            SearchMethod::Analytic(o) => o.max_iterations = o.max_iterations.min(cap),
+        }
+        self
+    }
+
+    /// Runs the search from `q0` with a fresh (cold) inner stiffness solve.
+    fn run(&self, eval: &mut Evaluator<'_>, q0: &[f64]) -> Result<LocalSearchResult> {
+        use crate::search::StiffnessStart::Global;
+        match self {
+            SearchMethod::Paper(o) => local_search_paper(
+                eval,
+                q0,
+                &PaperSearchOptions {
+                    stiffness_start: Global,
+                    ..*o
+                },
+            ),
+            SearchMethod::Analytic(o) => local_search_analytic(
+                eval,
+                q0,
+                &AnalyticSearchOptions {
+                    stiffness_start: Global,
+                    ..*o
+                },
+            ),
+        }
+    }
+
+    /// The projection options of the search.
+    fn projection(&self) -> &vsa_kinematics::IkOptions {
+        match self {
+            SearchMethod::Paper(o) => &o.projection,
+            SearchMethod::Analytic(o) => &o.projection,
+        }
     }
 }
 
@@ -52,13 +92,11 @@ pub struct OptimizeOptions {
     pub representatives: usize,
     /// Samples of the manifold the representatives are chosen from; 0 (default) means `2 N`.
     pub samples: usize,
-    /// The local search (default [`SearchMethod::Analytic`]).
+    /// The local search and its options (default [`SearchMethod::Analytic`] with default options).
     pub method: SearchMethod,
     /// Seed of the manifold sampling (default 0); the result is a deterministic function of the inputs and
     /// the seed, for any thread count.
     pub seed: u64,
-    /// Options of each local search.
-    pub search: LocalSearchOptions,
     /// An optional posture to start from as well (projected onto the pose; it is the first representative).
     pub q0: Option<Vec<f64>>,
     /// Screening: every representative first gets this many search iterations with a cheap inner stiffness
@@ -76,7 +114,7 @@ impl OptimizeOptions {
     pub fn paper(representatives: usize) -> Self {
         OptimizeOptions {
             representatives,
-            method: SearchMethod::Paper,
+            method: SearchMethod::paper(),
             screen_iterations: 0,
             ..OptimizeOptions::default()
         }
@@ -88,9 +126,8 @@ impl Default for OptimizeOptions {
         OptimizeOptions {
             representatives: 20,
             samples: 0,
-            method: SearchMethod::Analytic,
+            method: SearchMethod::default(),
             seed: 0,
-            search: LocalSearchOptions::default(),
             q0: None,
             screen_iterations: 5,
             finalists: 0,
@@ -116,93 +153,6 @@ pub struct OptimizeResult {
     pub samples: usize,
 }
 
-/// The seed of IK attempt `i`: independent streams so that attempts can run in parallel.
-fn attempt_seed(seed: u64, i: usize) -> u64 {
-    let mut s = seed ^ 0x5A3F_1E55_0000_0042 ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-    // Decorrelate neighbouring indices.
-    let _ = uniform(&mut s);
-    s
-}
-
-/// One IK attempt: the converged configuration or the residual (position, rotation).
-type Attempt = std::result::Result<Vec<f64>, (f64, f64)>;
-
-/// `count` samples of the self-motion manifold of `target`, drawn in parallel: attempt `i` starts IK from a
-/// uniform random configuration inside the joint limits (capped at +-pi) seeded by `(seed, i)`. Attempts run
-/// in parallel batches (a third more than the samples still missing) until `count` succeed or `10 count` were made; samples are returned in attempt order,
-/// so the result does not depend on the thread count. Errors with the last IK residual if none succeeds.
-pub fn sample_manifold_parallel(
-    chain: &Chain,
-    target: &Pose,
-    count: usize,
-    seed: u64,
-) -> Result<Vec<Vec<f64>>> {
-    if count == 0 {
-        return Err(NullspaceError::InvalidOption {
-            name: "number of samples",
-            value: 0.0,
-            reason: "must be at least 1",
-        });
-    }
-    // Converging seeds need about 11 steps on the LWR4 (mean over 148 of 200 random seeds, max < 50); failing
-    // seeds would otherwise spend the whole budget, so the cap is 60.
-    let opts = IkOptions {
-        max_iterations: 60,
-        ..IkOptions::default()
-    };
-    let mut out: Vec<Vec<f64>> = Vec::with_capacity(count);
-    let mut last = (f64::INFINITY, f64::INFINITY);
-    let mut tried = 0;
-    while out.len() < count && tried < 10 * count {
-        // About 3 in 4 random seeds converge on the fixtures: ask for a third more than still missing.
-        let batch = ((count - out.len()) * 4 / 3 + 1).min(10 * count - tried);
-        let results: Vec<Result<Attempt>> = (tried..tried + batch)
-            .into_par_iter()
-            .map_init(
-                || chain.new_data(),
-                |data, i| {
-                    let mut rng = attempt_seed(seed, i);
-                    let mut q: Vec<f64> = chain
-                        .lower_limits()
-                        .iter()
-                        .zip(chain.upper_limits())
-                        .map(|(l, u)| {
-                            let (l, u) =
-                                (l.max(-std::f64::consts::PI), u.min(std::f64::consts::PI));
-                            l + (u - l) * uniform(&mut rng)
-                        })
-                        .collect();
-                    match solve_ik(chain, data, target, &mut q, &opts) {
-                        Ok(_) => Ok(Ok(q)),
-                        Err(vsa_kinematics::KinematicsError::IkFailed {
-                            position_error,
-                            rotation_error,
-                            ..
-                        }) => Ok(Err((position_error, rotation_error))),
-                        Err(e) => Err(e.into()),
-                    }
-                },
-            )
-            .collect();
-        tried += batch;
-        for r in results {
-            match r? {
-                Ok(q) if out.len() < count => out.push(q),
-                Ok(_) => {}
-                Err(res) => last = res,
-            }
-        }
-    }
-    if out.is_empty() {
-        return Err(NullspaceError::Unreachable {
-            tries: tried,
-            position_error: last.0,
-            rotation_error: last.1,
-        });
-    }
-    Ok(out)
-}
-
 /// Runs `method` from every start in parallel (rayon, one [`Evaluator`] per worker) and returns the results in
 /// the order of `starts`. Each search is independent (it starts with a fresh global inner solve), so the
 /// results are identical for any thread count.
@@ -210,18 +160,17 @@ pub fn search_from(
     chain: &Chain,
     task: &StiffnessTask,
     starts: &[Vec<f64>],
-    method: SearchMethod,
-    options: &LocalSearchOptions,
+    method: &SearchMethod,
 ) -> Result<Vec<LocalSearchResult>> {
-    search_from_with(chain, task, starts, method, options, SolveMethod::Global)
+    search_with(chain, task, starts, method, SolveMethod::Global)
 }
 
-fn search_from_with(
+/// [`search_from`] with `cold` as the inner solve at each start.
+fn search_with(
     chain: &Chain,
     task: &StiffnessTask,
     starts: &[Vec<f64>],
-    method: SearchMethod,
-    options: &LocalSearchOptions,
+    method: &SearchMethod,
     cold: SolveMethod,
 ) -> Result<Vec<LocalSearchResult>> {
     if starts.is_empty() {
@@ -231,12 +180,8 @@ fn search_from_with(
             reason: "need at least one start",
         });
     }
-    let options = LocalSearchOptions {
-        warm: false,
-        ..*options
-    };
     // Validate once so that workers cannot fail on construction.
-    Evaluator::new(chain, task)?;
+    task.check(chain)?;
     starts
         .par_iter()
         .map_init(
@@ -247,14 +192,17 @@ fn search_from_with(
                 })
             },
             |eval, q0| match eval {
-                Ok(e) => local_search(method, e, q0, &options),
+                Ok(e) => method.run(e, q0),
                 Err(err) => Err(err.clone()),
             },
         )
         .collect()
 }
 
-/// Samples and representatives of [`optimize`]: `(representatives, number of samples)`.
+/// Samples and representatives of [`optimize`]: `(representatives, number of samples)`. The samples are
+/// `options.q0` (projected onto the pose) if given, then [`sample_manifold`] with `options.seed`; the
+/// representatives are their farthest-point reduction, so those of a smaller `N` (same seed and samples)
+/// are a prefix of those of a larger one.
 pub fn representatives(
     chain: &Chain,
     task: &StiffnessTask,
@@ -284,18 +232,51 @@ pub fn representatives(
             ));
         }
         let mut data = chain.new_data();
-        let q = crate::search::start_on_pose(chain, &mut data, &task.pose, q0, &options.search)?;
+        let projection = options.method.projection();
+        let q = crate::search::start_on_pose(chain, &mut data, &task.pose, q0, projection)?;
         samples.push(q);
     }
-    samples.extend(sample_manifold_parallel(
-        chain,
-        &task.pose,
-        want,
-        options.seed,
-    )?);
+    samples.extend(sample_manifold(chain, &task.pose, want, options.seed)?);
     let idx = farthest_point_representatives(&samples, options.representatives)?;
     let count = samples.len();
     Ok((idx.into_iter().map(|i| samples[i].clone()).collect(), count))
+}
+
+/// Screening: a few cheap iterations from every representative, then the `finalists` best to convergence.
+/// Returns one search per representative (the finalists' with the whole path from the representative).
+fn screened_searches(
+    chain: &Chain,
+    task: &StiffnessTask,
+    reps: &[Vec<f64>],
+    options: &OptimizeOptions,
+) -> Result<Vec<LocalSearchResult>> {
+    let n = reps.len();
+    let screen = options.method.capped(options.screen_iterations);
+    let mut screened = search_with(chain, task, reps, &screen, SolveMethod::Local)?;
+    let finalists = if options.finalists == 0 {
+        (n / 10).max(4)
+    } else {
+        options.finalists
+    }
+    .min(n);
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| {
+        screened[a]
+            .objective
+            .total_cmp(&screened[b].objective)
+            .then(a.cmp(&b))
+    });
+    order.truncate(finalists);
+    let starts: Vec<Vec<f64>> = order.iter().map(|&i| screened[i].q.clone()).collect();
+    let finals = search_from(chain, task, &starts, &options.method)?;
+    for (&i, mut r) in order.iter().zip(finals) {
+        // Report the whole path from the representative.
+        r.start_objective = screened[i].start_objective;
+        r.iterations += screened[i].iterations;
+        r.evaluations += screened[i].evaluations;
+        screened[i] = r;
+    }
+    Ok(screened)
 }
 
 /// The full problem of section IV: sample the self-motion manifold of `task.pose` (IK from seeded random
@@ -310,46 +291,10 @@ pub fn optimize(
     options: &OptimizeOptions,
 ) -> Result<OptimizeResult> {
     let (reps, samples) = representatives(chain, task, options)?;
-    let n = reps.len();
     let mut searches = if options.screen_iterations == 0 {
-        search_from(chain, task, &reps, options.method, &options.search)?
+        search_from(chain, task, &reps, &options.method)?
     } else {
-        let screen = LocalSearchOptions {
-            max_iterations: options.screen_iterations.min(options.search.max_iterations),
-            ..options.search
-        };
-        let mut screened = search_from_with(
-            chain,
-            task,
-            &reps,
-            options.method,
-            &screen,
-            SolveMethod::Local,
-        )?;
-        let finalists = if options.finalists == 0 {
-            (n / 10).max(4)
-        } else {
-            options.finalists
-        }
-        .min(n);
-        let mut order: Vec<usize> = (0..n).collect();
-        order.sort_by(|&a, &b| {
-            screened[a]
-                .objective
-                .total_cmp(&screened[b].objective)
-                .then(a.cmp(&b))
-        });
-        order.truncate(finalists);
-        let starts: Vec<Vec<f64>> = order.iter().map(|&i| screened[i].q.clone()).collect();
-        let finals = search_from(chain, task, &starts, options.method, &options.search)?;
-        for (&i, mut r) in order.iter().zip(finals) {
-            // Report the whole path from the representative.
-            r.start_objective = screened[i].start_objective;
-            r.iterations += screened[i].iterations;
-            r.evaluations += screened[i].evaluations;
-            screened[i] = r;
-        }
-        screened
+        screened_searches(chain, task, &reps, options)?
     };
     let (best_index, _) =
         searches
@@ -379,80 +324,4 @@ pub fn optimize(
         representatives: reps,
         samples,
     })
-}
-
-/// `B(q)` (best bounded joint stiffness, global inner solve, posture fixed) at every posture of `path`, in
-/// parallel; for the profiles along a self-motion sweep or a random walk (Fig. 3 and Fig. 5).
-pub fn objective_along(chain: &Chain, task: &StiffnessTask, path: &[Vec<f64>]) -> Result<Vec<f64>> {
-    Evaluator::new(chain, task)?;
-    path.par_iter()
-        .map_init(
-            || Evaluator::new(chain, task),
-            |eval, q| match eval {
-                Ok(e) => {
-                    e.reset_warm_start();
-                    e.objective(q)
-                }
-                Err(err) => Err(err.clone()),
-            },
-        )
-        .collect()
-}
-
-/// Indices of the strict local minima of a sampled profile (interior points below both neighbours; the ends
-/// count when below their one neighbour), for marking Fig. 3.
-pub fn local_minima(values: &[f64]) -> Vec<usize> {
-    let n = values.len();
-    (0..n)
-        .filter(|&i| {
-            let left = i == 0 || values[i] < values[i - 1];
-            let right = i + 1 == n || values[i] < values[i + 1];
-            n > 1 && left && right
-        })
-        .collect()
-}
-
-/// Best `B` versus the number of representatives (Fig. 4): the representatives of a pool of `samples`
-/// manifold samples are taken in farthest-point order, so the first `N` of them are exactly the `N`
-/// representatives of that pool; one local search runs from each of the first `max(ns)`, and the value for `N`
-/// is the best of the first `N` searches. Returns `(N, best B)` for each requested `N` (in the order given).
-pub fn best_versus_representatives(
-    chain: &Chain,
-    task: &StiffnessTask,
-    ns: &[usize],
-    samples: usize,
-    method: SearchMethod,
-    seed: u64,
-    options: &LocalSearchOptions,
-) -> Result<Vec<(usize, f64)>> {
-    let max_n = ns.iter().copied().max().unwrap_or(0);
-    if max_n == 0 || ns.contains(&0) {
-        return Err(NullspaceError::InvalidOption {
-            name: "representatives",
-            value: 0.0,
-            reason: "every N must be at least 1",
-        });
-    }
-    let opts = OptimizeOptions {
-        representatives: max_n,
-        samples: samples.max(max_n),
-        method,
-        seed,
-        search: *options,
-        q0: None,
-        ..OptimizeOptions::default()
-    };
-    let (reps, _) = representatives(chain, task, &opts)?;
-    let searches = search_from(chain, task, &reps, method, options)?;
-    Ok(ns
-        .iter()
-        .map(|&n| {
-            let best = searches
-                .iter()
-                .take(n)
-                .map(|r| r.objective)
-                .fold(f64::INFINITY, f64::min);
-            (n, best)
-        })
-        .collect())
 }

@@ -4,10 +4,11 @@
 use vsa_kinematics::{
     Chain, JacobianFrame, TaskSpace, compute_jacobian, forward_kinematics, pose_error,
 };
+use vsa_nullspace::bench_support::random_task;
 use vsa_nullspace::{
-    Evaluator, LocalSearchOptions, NullspaceError, SelfMotionOptions, StiffnessFrame,
-    StiffnessTask, farthest_point_representatives, local_search_paper, random_walk,
-    sample_manifold, self_motion_sweep,
+    AnalyticSearchOptions, Evaluator, NullspaceError, PaperSearchOptions, SearchMethod,
+    SelfMotionOptions, StiffnessFrame, StiffnessTask, farthest_point_representatives,
+    local_search_paper, random_walk, sample_manifold, self_motion_sweep,
 };
 use vsa_stiffness::{CartesianStiffness, JointStiffnessBounds, WeightMatrix, cartesian_stiffness};
 
@@ -101,7 +102,7 @@ fn paper_search_descends_and_recovers_a_realisable_task() {
     let res = local_search_paper(
         &mut eval,
         &start,
-        &LocalSearchOptions {
+        &PaperSearchOptions {
             max_iterations: 300,
             ..Default::default()
         },
@@ -142,7 +143,7 @@ fn bad_input() {
     let mut outside = Q_STAR;
     outside[1] = 3.0; // beyond +-120 deg
     assert!(matches!(
-        local_search_paper(&mut eval, &outside, &LocalSearchOptions::default()),
+        local_search_paper(&mut eval, &outside, &PaperSearchOptions::default()),
         Err(NullspaceError::OutsideLimits { .. })
     ));
     let bad_bounds = StiffnessTask {
@@ -167,16 +168,16 @@ fn parallel_search_is_identical_for_any_thread_count() {
         .iter()
         .map(|&i| samples[i].clone())
         .collect();
-    let opts = LocalSearchOptions {
+    let opts = SearchMethod::Paper(PaperSearchOptions {
         max_iterations: 20,
         ..Default::default()
-    };
+    });
     let run = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| vsa_nullspace::search_representatives(&chain, &task, &reps, &opts).unwrap())
+            .install(|| vsa_nullspace::search_from(&chain, &task, &reps, &opts).unwrap())
     };
     let one = run(1);
     let two = run(2);
@@ -185,7 +186,7 @@ fn parallel_search_is_identical_for_any_thread_count() {
         assert!(r.objective <= r.start_objective);
         assert!(r.position_error <= 1e-9 && r.rotation_error <= 1e-9);
     }
-    assert!(vsa_nullspace::search_representatives(&chain, &task, &[], &opts).is_err());
+    assert!(vsa_nullspace::search_from(&chain, &task, &[], &opts).is_err());
 }
 
 #[test]
@@ -218,7 +219,8 @@ fn analytic_gradient_matches_finite_differences() {
             bounds: JointStiffnessBounds::uniform(n, 10.0, 1e4).unwrap(),
         };
         let mut eval = Evaluator::new(&chain, &task).unwrap();
-        let (b0, grad) = eval.objective_and_gradient(&q0).unwrap();
+        let mut grad = vec![0.0; n];
+        let b0 = eval.objective_and_gradient(&q0, &mut grad).unwrap();
         // Directional derivative along each nullspace basis vector, by central differences of B on the
         // manifold (projected), warm-started from the optimum at q0.
         let j = TaskSpace::SPATIAL.jacobian(
@@ -270,13 +272,25 @@ fn analytic_search_reaches_the_paper_search_quality() {
     )
     .unwrap();
     let start = sweep[(i0 + 6).min(sweep.len() - 1)].clone();
-    let opts = LocalSearchOptions {
-        max_iterations: 300,
-        ..Default::default()
-    };
     let mut eval = Evaluator::new(&chain, &task).unwrap();
-    let paper = local_search_paper(&mut eval, &start, &opts).unwrap();
-    let analytic = local_search_analytic(&mut eval, &start, &opts).unwrap();
+    let paper = local_search_paper(
+        &mut eval,
+        &start,
+        &PaperSearchOptions {
+            max_iterations: 300,
+            ..Default::default()
+        },
+    )
+    .unwrap();
+    let analytic = local_search_analytic(
+        &mut eval,
+        &start,
+        &AnalyticSearchOptions {
+            max_iterations: 300,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     println!(
         "paper: B {:e} in {} evaluations; analytic: B {:e} in {} evaluations",
         paper.objective / scale,
@@ -395,10 +409,10 @@ fn optimize_bad_input_gives_clear_errors() {
 
 #[test]
 fn optimize_returns_feasible_descending_deterministic_results() {
-    use vsa_nullspace::{OptimizeOptions, SearchMethod, optimize};
+    use vsa_nullspace::{OptimizeOptions, optimize};
     for chain in [lwr4(), lwr4_on_base()] {
-        let task = StiffnessTask::random(&chain, 3).unwrap();
-        for method in [SearchMethod::Paper, SearchMethod::Analytic] {
+        let task = random_task(&chain, 3).unwrap();
+        for method in [SearchMethod::paper(), SearchMethod::default()] {
             let opts = OptimizeOptions {
                 representatives: 8,
                 method,
@@ -454,19 +468,18 @@ fn optimize_returns_feasible_descending_deterministic_results() {
 /// fixtures. The screened default is reported too (printed), it trades a little quality for speed.
 #[test]
 fn analytic_method_is_at_least_as_good_as_the_paper_method_on_random_tasks() {
-    use vsa_nullspace::{OptimizeOptions, SearchMethod, optimize};
+    use vsa_nullspace::{OptimizeOptions, optimize};
     for chain in [lwr4(), lwr4_on_base()] {
         let mut ratios = Vec::new();
         let mut screened = Vec::new();
         for seed in 0..8 {
-            let task = StiffnessTask::random(&chain, seed).unwrap();
+            let task = random_task(&chain, seed).unwrap();
             let paper = optimize(&chain, &task, &OptimizeOptions::paper(10)).unwrap();
             let analytic = optimize(
                 &chain,
                 &task,
                 &OptimizeOptions {
                     representatives: 10,
-                    method: SearchMethod::Analytic,
                     screen_iterations: 0,
                     ..Default::default()
                 },
@@ -506,10 +519,12 @@ fn analytic_method_is_at_least_as_good_as_the_paper_method_on_random_tasks() {
 
 #[test]
 fn experiment_api_profiles_and_representative_study() {
-    use vsa_nullspace::{SearchMethod, best_versus_representatives, local_minima, objective_along};
+    use vsa_nullspace::bench_support::{
+        best_versus_representatives, local_minima, objective_along,
+    };
     let chain = lwr4();
-    let task = StiffnessTask::random(&chain, 1).unwrap();
-    let samples = vsa_nullspace::sample_manifold_parallel(&chain, &task.pose, 1, 0).unwrap();
+    let task = random_task(&chain, 1).unwrap();
+    let samples = sample_manifold(&chain, &task.pose, 1, 0).unwrap();
     let (sweep, _) = self_motion_sweep(
         &chain,
         &task.pose,
@@ -529,16 +544,8 @@ fn experiment_api_profiles_and_representative_study() {
     assert_eq!(local_minima(&[1.0, 2.0, 3.0]), vec![0]);
     assert!(local_minima(&[1.0]).is_empty());
     let ns = [1, 2, 4, 8];
-    let study = best_versus_representatives(
-        &chain,
-        &task,
-        &ns,
-        16,
-        SearchMethod::Analytic,
-        0,
-        &LocalSearchOptions::default(),
-    )
-    .unwrap();
+    let study =
+        best_versus_representatives(&chain, &task, &ns, 16, &SearchMethod::default(), 0).unwrap();
     assert_eq!(study.iter().map(|x| x.0).collect::<Vec<_>>(), ns);
     for w in study.windows(2) {
         assert!(
@@ -547,16 +554,8 @@ fn experiment_api_profiles_and_representative_study() {
         );
     }
     assert!(
-        best_versus_representatives(
-            &chain,
-            &task,
-            &[0, 3],
-            16,
-            SearchMethod::Analytic,
-            0,
-            &LocalSearchOptions::default()
-        )
-        .is_err()
+        best_versus_representatives(&chain, &task, &[0, 3], 16, &SearchMethod::default(), 0,)
+            .is_err()
     );
 }
 
@@ -572,7 +571,7 @@ proptest::proptest! {
     ) {
         let chain = if ten { lwr4_on_base() } else { lwr4() };
         let n = chain.dof();
-        let task = StiffnessTask::random(&chain, seed).unwrap();
+        let task = random_task(&chain, seed).unwrap();
         let q: Vec<f64> = (0..n)
             .map(|i| {
                 let (l, u) = (chain.lower_limits()[i].max(-3.0), chain.upper_limits()[i].min(3.0));
@@ -581,7 +580,8 @@ proptest::proptest! {
             })
             .collect();
         let mut eval = Evaluator::new(&chain, &task).unwrap();
-        let (b0, grad) = eval.objective_and_gradient(&q).unwrap();
+        let mut grad = vec![0.0; n];
+        let b0 = eval.objective_and_gradient(&q, &mut grad).unwrap();
         let k0 = eval.last_stiffness().to_vec();
         let gnorm = grad.iter().map(|g| g * g).sum::<f64>().sqrt();
         let h = 1e-6;
@@ -590,7 +590,7 @@ proptest::proptest! {
             for (s, sign) in [1.0, -1.0].iter().enumerate() {
                 let mut qs = q.clone();
                 qs[l] += sign * h;
-                eval.set_warm_stiffness(&k0);
+                eval.set_warm_stiffness(&k0).unwrap();
                 vals[s] = eval.objective(&qs).unwrap();
             }
             let fd = (vals[0] - vals[1]) / (2.0 * h);

@@ -26,7 +26,7 @@ pub const SKELETON_NOTE: &str = "Link meshes are not drawn: the robot is shown a
 /// use vsa_view::SceneBuilder;
 /// let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/robots/lwr4.urdf");
 /// let chain = Chain::from_urdf_file(urdf, None, "lwr_flange")?;
-/// let task = StiffnessTask::random(&chain, 3)?;
+/// let task: StiffnessTask = vsa_nullspace::bench_support::random_task(&chain, 3)?;
 /// let mut builder = SceneBuilder::new(&chain, &task)?;
 /// let q = vec![0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0];
 /// let at = builder.add_state("a posture", &q, &[500.0; 7])?;

@@ -20,7 +20,7 @@
 //! use vsa_nullspace::{StiffnessTask, Evaluator};
 //! let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/robots/lwr4.urdf");
 //! let chain = Chain::from_urdf_file(urdf, None, "lwr_flange")?;
-//! let task = StiffnessTask::random(&chain, 1)?;
+//! let task: StiffnessTask = vsa_nullspace::bench_support::random_task(&chain, 1)?;
 //! let q = vec![0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0];
 //! let best = Evaluator::new(&chain, &task)?.solve_full(&q)?; // best joint stiffness at q
 //! let scene = vsa_view::posture_scene(&chain, &task, &q, &best.k)?;

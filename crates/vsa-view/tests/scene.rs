@@ -4,9 +4,8 @@ mod common;
 
 use common::{TestResult, close, lwr4, paper_like_task, robot, search};
 use vsa_kinematics::{JacobianFrame, TaskSpace, compute_jacobian, forward_kinematics};
-use vsa_nullspace::{
-    SelfMotionOptions, StiffnessFrame, StiffnessTask, objective_along, self_motion_sweep,
-};
+use vsa_nullspace::bench_support::{objective_along, random_task};
+use vsa_nullspace::{SelfMotionOptions, StiffnessFrame, StiffnessTask, self_motion_sweep};
 use vsa_stiffness::{SolveOptions, StiffnessSolver, principal_axes};
 use vsa_view::{
     OptimizeSceneOptions, Scene, SelfMotion, SliderKind, TaskFrame, ViewError, optimize_scene,
@@ -220,7 +219,7 @@ fn self_motion_slider_follows_the_sweep_and_its_step() -> TestResult {
 #[test]
 fn six_joint_arm_gets_a_note_instead_of_a_self_motion_slider() -> TestResult {
     let chain = robot("ur5.urdf", "ur_tool")?;
-    let task = StiffnessTask::random(&chain, 2)?;
+    let task = random_task(&chain, 2)?;
     let result = search(&chain, &task)?;
     let scene = optimize_scene(&chain, &task, &result, &OptimizeSceneOptions::default())?;
     assert!(

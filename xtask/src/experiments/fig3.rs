@@ -5,9 +5,9 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
+use vsa_nullspace::bench_support::{local_minima, objective_along};
 use vsa_nullspace::{
-    LocalSearchOptions, SearchMethod, SelfMotionOptions, local_minima, objective_along,
-    sample_manifold_parallel, search_from, self_motion_sweep,
+    SearchMethod, SelfMotionOptions, sample_manifold, search_from, self_motion_sweep,
 };
 
 use crate::experiment::{Context, Experiment, Value, bar, val};
@@ -55,7 +55,7 @@ impl Experiment for Fig3 {
     fn compute(ctx: &Context<'_>) -> Result<Fig3Data> {
         let sc = scenario::load(ctx.root, "lwr4_7dof", ctx.mode)?;
         let (chain, task) = (&sc.chain, &sc.task);
-        let start = sample_manifold_parallel(chain, &task.pose, 1, sc.seed)?;
+        let start = sample_manifold(chain, &task.pose, 1, sc.seed)?;
         let step = ctx.mode.pick(0.01, 0.04);
         let opts = SelfMotionOptions {
             step,
@@ -71,16 +71,10 @@ impl Experiment for Fig3 {
         let descended = if starts.is_empty() {
             Vec::new()
         } else {
-            search_from(
-                chain,
-                task,
-                &starts,
-                SearchMethod::Analytic,
-                &LocalSearchOptions::default(),
-            )?
-            .iter()
-            .map(|d| d.objective)
-            .collect()
+            search_from(chain, task, &starts, &SearchMethod::default())?
+                .iter()
+                .map(|d| d.objective)
+                .collect()
         };
         Ok(Fig3Data {
             scale: sc.scale()?,

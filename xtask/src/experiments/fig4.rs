@@ -5,7 +5,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use vsa_nullspace::{LocalSearchOptions, SearchMethod, StiffnessTask, best_versus_representatives};
+use vsa_nullspace::SearchMethod;
+use vsa_nullspace::bench_support::{best_versus_representatives, random_task};
 
 use crate::experiment::{Context, Experiment, Value, bar, val};
 use crate::plot::{self, Chart, Kind, Series};
@@ -90,7 +91,7 @@ impl Experiment for Fig4 {
         );
         let mut tasks = vec![sc.task.clone()];
         for s in 1..ctx.mode.pick(6, 2) {
-            tasks.push(StiffnessTask::random(chain, s as u64)?);
+            tasks.push(random_task(chain, s as u64)?);
         }
         let max_n = *ns.iter().max().unwrap_or(&1);
         let pb = bar(tasks.len() as u64, "fig4: tasks");
@@ -101,9 +102,8 @@ impl Experiment for Fig4 {
                 t,
                 &ns,
                 2 * max_n,
-                SearchMethod::Analytic,
+                &SearchMethod::default(),
                 sc.seed,
-                &LocalSearchOptions::default(),
             )?;
             let best = r.last().map(|x| x.1).unwrap_or(f64::NAN);
             curves.push(r.iter().map(|(_, b)| b / best).collect());

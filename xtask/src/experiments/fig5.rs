@@ -5,10 +5,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use vsa_nullspace::{
-    LocalSearchOptions, SearchMethod, SelfMotionOptions, objective_along, random_walk,
-    sample_manifold_parallel, search_from,
-};
+use vsa_nullspace::bench_support::objective_along;
+use vsa_nullspace::{SearchMethod, SelfMotionOptions, random_walk, sample_manifold, search_from};
 
 use crate::experiment::{Context, Experiment, Value, bar, val};
 use crate::plot::{self, Chart, Kind, Series};
@@ -58,7 +56,7 @@ impl Experiment for Fig5 {
     fn compute(ctx: &Context<'_>) -> Result<Fig5Data> {
         let sc = scenario::load(ctx.root, "lwr4_on_base_10dof", ctx.mode)?;
         let (chain, task) = (&sc.chain, &sc.task);
-        let q0 = sample_manifold_parallel(chain, &task.pose, 1, sc.seed)?;
+        let q0 = sample_manifold(chain, &task.pose, 1, sc.seed)?;
         let opts = SelfMotionOptions {
             step: STEP,
             seed: sc.seed,
@@ -71,13 +69,7 @@ impl Experiment for Fig5 {
         let every = ctx.mode.pick(5, 4);
         let idx: Vec<usize> = (0..walk.len()).step_by(every).collect();
         let starts: Vec<Vec<f64>> = idx.iter().map(|&i| walk[i].clone()).collect();
-        let searched = search_from(
-            chain,
-            task,
-            &starts,
-            SearchMethod::Analytic,
-            &LocalSearchOptions::default(),
-        )?;
+        let searched = search_from(chain, task, &starts, &SearchMethod::default())?;
         pb.finish_and_clear();
         Ok(Fig5Data {
             scale: sc.scale()?,

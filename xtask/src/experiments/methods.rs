@@ -8,7 +8,8 @@ use std::time::Instant;
 
 use anyhow::Result;
 use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian};
-use vsa_nullspace::{OptimizeOptions, StiffnessTask, optimize, sample_manifold_parallel};
+use vsa_nullspace::bench_support::random_task;
+use vsa_nullspace::{OptimizeOptions, StiffnessTask, optimize, sample_manifold};
 use vsa_stiffness::{SolveOptions, StiffnessSolver, cartesian_stiffness, diagonal_baseline};
 
 use crate::experiment::{Context, Experiment, Value, bar, upper_median, val};
@@ -72,7 +73,7 @@ impl Rows {
 /// The fixed-posture methods at an IK solution of the task's pose.
 fn fixed_posture(chain: &Chain, task: &StiffnessTask, seed: u64, rows: &mut Rows) -> Result<()> {
     let s = scale(task)?;
-    let q = sample_manifold_parallel(chain, &task.pose, 1, seed)?.remove(0);
+    let q = sample_manifold(chain, &task.pose, 1, seed)?.remove(0);
     let mut data = chain.new_data();
     let j =
         TaskSpace::SPATIAL.jacobian(compute_jacobian(chain, &mut data, &q, JacobianFrame::Tool)?);
@@ -163,7 +164,7 @@ impl Experiment for Methods {
             let chain = Chain::from_urdf_file(urdf, None, tip)?;
             let mut rows = Rows::default();
             for seed in 0..tasks as u64 {
-                let task = StiffnessTask::random(&chain, seed)?;
+                let task = random_task(&chain, seed)?;
                 fixed_posture(&chain, &task, seed, &mut rows)?;
                 if chain.dof() > 6 {
                     posture_search(&chain, &task, n_reps, &mut rows)?;
@@ -217,7 +218,7 @@ impl Experiment for Methods {
         }
         format!(
             "## Beyond the paper: comparison of methods\n\n\
-             {} seeded random tasks per robot (`StiffnessTask::random`: random pose, random principal axes, \
+             {} seeded random tasks per robot (`bench_support::random_task`: random pose, random principal axes, \
              eigenvalues 300-3000 N/m and 20-200 Nm/rad, G of eq. 17, bounds [10, 1e4]). At a fixed posture (an IK \
              solution): the diagonal of eq. (2) that existing drivers command, the unconstrained linear solve of \
              eq. (12) (n = m only; it often asks for negative springs), and the bounded optimum. With the posture \

@@ -1,0 +1,108 @@
+"""Speed of the Python package beside Pinocchio's Python binding (measurement only, not a test).
+
+    python benches/python/bench_python.py            # from the repository root
+
+Needs the package built in release mode (`pip install ./crates/vsa-py`) and, for the comparison,
+Pinocchio (`pip install pin`). Prints one line per measurement; docs/PERFORMANCE.md (Python section) has the
+numbers of the last run and how they were obtained.
+"""
+
+import argparse
+import json
+import os
+import pathlib
+import subprocess
+import sys
+import time
+import timeit
+
+import numpy as np
+
+import vsa_stiffness as vsa
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+PANDA = ROOT / "fixtures" / "robots" / "panda.urdf"
+
+
+def per_call(stmt, number, repeat=7):
+    """Best-of-`repeat` time per call of `stmt` (seconds)."""
+    return min(timeit.repeat(stmt, number=number, repeat=repeat)) / number
+
+
+def bench_jacobian(n_batch):
+    robot = vsa.Robot.from_urdf(str(PANDA), tip="panda_flange")
+    rng = np.random.default_rng(0)
+    q = rng.uniform(robot.lower, robot.upper)
+    t_vsa = per_call(lambda: robot.jacobian(q), 200_000)
+    print(f"vsa robot.jacobian(q), Panda, world-aligned: {t_vsa * 1e6:.3f} us/call")
+    t_pin = None
+    try:
+        import pinocchio as pin
+    except ImportError:
+        print("pinocchio not installed (pip install pin): no comparison")
+    else:
+        model = pin.buildModelFromUrdf(str(PANDA))
+        data = model.createData()
+        fid = model.getFrameId("panda_flange")
+        frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        j_pin = pin.computeFrameJacobian(model, data, q, fid, frame)
+        np.testing.assert_allclose(robot.jacobian(q), j_pin, atol=1e-12)
+        t_pin = per_call(lambda: pin.computeFrameJacobian(model, data, q, fid, frame), 200_000)
+        print(
+            f"pinocchio {pin.__version__} computeFrameJacobian(LOCAL_WORLD_ALIGNED), Panda: "
+            f"{t_pin * 1e6:.3f} us/call  (vsa / pinocchio = {t_vsa / t_pin:.2f})"
+        )
+    qs = rng.uniform(robot.lower, robot.upper, size=(n_batch, robot.dof))
+    robot.jacobians(qs)  # warm the thread pool
+    for threads in (None, 1):
+        t = per_call(lambda: robot.jacobians(qs, threads=threads), 5, repeat=5)
+        label = "all cores" if threads is None else f"{threads} thread"
+        line = f"vsa robot.jacobians(Q), N = {n_batch}, {label}: {t * 1e3:.2f} ms = {t / n_batch * 1e9:.0f} ns/Jacobian"
+        if t_pin is not None:
+            line += f"  ({t_pin / (t / n_batch):.1f}x faster per Jacobian than the pinocchio call)"
+        print(line)
+
+
+def bench_optimize(repeats):
+    if not hasattr(vsa, "optimize"):
+        print("vsa.optimize not in this build: skipped")
+        return
+    lwr4 = ROOT / "fixtures" / "robots" / "lwr4.urdf"
+    task_file = ROOT / "fixtures" / "tasks" / "lwr4_paper_like.toml"
+    robot = vsa.Robot.from_urdf(str(lwr4), tip="lwr_flange")
+    task = vsa.Task.from_toml(str(task_file))
+    vsa_bin = os.environ.get("VSA_BIN", str(ROOT / "target" / "release" / "vsa"))
+    for n in (20, 100):
+        py = []
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            r = vsa.optimize(robot, task, representatives=n, threads=1)
+            py.append(time.perf_counter() - t0)
+        rust = []
+        if pathlib.Path(vsa_bin).exists():
+            for _ in range(repeats):
+                out = subprocess.run(
+                    [vsa_bin, "optimize", "--urdf", str(lwr4), "--tip", "lwr_flange", "--task", str(task_file),
+                     "--representatives", str(n), "--threads", "1", "--json"],
+                    check=True, capture_output=True, text=True,
+                ).stdout
+                rust.append(json.loads(out)["elapsed_s"])
+        line = f"vsa.optimize LWR4, N = {n}, 1 thread: {min(py) * 1e3:.2f} ms (objective {r.objective:.6f})"
+        if rust:
+            d = min(py) - min(rust)
+            line += f"; Rust search (vsa optimize elapsed_s) {min(rust) * 1e3:.2f} ms; difference {d * 1e6:+.0f} us ({d / min(rust) * 100:+.1f} %)"
+        print(line)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--batch", type=int, default=20_000, help="configurations of the jacobians(Q) run")
+    ap.add_argument("--repeats", type=int, default=5, help="runs of each optimize measurement")
+    args = ap.parse_args()
+    print(f"python {sys.version.split()[0]}, numpy {np.__version__}, vsa_stiffness {vsa.__version__}, {os.cpu_count()} cores")
+    bench_jacobian(args.batch)
+    bench_optimize(args.repeats)
+
+
+if __name__ == "__main__":
+    main()

@@ -43,7 +43,8 @@ pub use error::{NullspaceError, Result};
 pub use evaluator::Evaluator;
 pub use manifold::{SelfMotionOptions, nullspace_step, random_walk, self_motion_sweep};
 pub use optimize::{
-    OptimizeOptions, OptimizeResult, SearchMethod, optimize, representatives, search_from,
+    Confidence, OptimizeOptions, OptimizeResult, SearchMethod, optimize, representatives,
+    search_from,
 };
 pub use report::{LocalSearchResult, SearchStop};
 pub use sampling::{farthest_point_representatives, sample_manifold};

@@ -104,7 +104,11 @@ pub struct OptimizeOptions {
     /// `finalists` best continue to convergence with the global inner solve. 0 disables screening (every
     /// representative is searched to convergence with the global inner solve, as in the paper). Default 5.
     pub screen_iterations: usize,
-    /// Representatives that continue after screening; 0 (default) means `max(4, N / 10)` (capped at `N`).
+    /// Finalists per prefix: a representative continues after screening if it is among the best
+    /// `f(m)` screened values of the first `m` representatives for some `m <= N`, with `f(m)` this value
+    /// (capped at `m`) or, for 0 (the default), `max(4, m / 10)`. The finalists of a smaller `N` (with the
+    /// same representatives as a prefix) are therefore among those of a larger one, so the best `B` never
+    /// gets worse with more representatives.
     pub finalists: usize,
 }
 
@@ -138,6 +142,8 @@ impl Default for OptimizeOptions {
 /// The result of [`optimize`].
 #[derive(Debug, Clone)]
 pub struct OptimizeResult {
+    /// How sure the result is.
+    pub confidence: Confidence,
     /// The best local search (posture, stiffness, `B`, pose error, iterations, why it stopped).
     pub best: LocalSearchResult,
     /// The full stiffness solution at the best posture (global inner solve, with the error vector of eq. 11).
@@ -242,31 +248,73 @@ pub fn representatives(
     Ok((idx.into_iter().map(|i| samples[i].clone()).collect(), count))
 }
 
-/// Screening: a few cheap iterations from every representative, then the `finalists` best to convergence.
-/// Returns one search per representative (the finalists' with the whole path from the representative).
+/// How sure an [`OptimizeResult`] is, from the searches that ran to convergence (the finalists, or every
+/// representative without screening).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Confidence {
+    /// Searches run to convergence from independent starts.
+    pub converged_searches: usize,
+    /// Distinct local optima among them: groups of final `B` values more than [`Confidence::TOLERANCE`]
+    /// (relative) apart.
+    pub distinct_optima: usize,
+    /// Converged searches that ended within [`Confidence::TOLERANCE`] (relative) of the best `B`.
+    pub best_hits: usize,
+}
+
+impl Confidence {
+    /// Relative tolerance under which two final values of `B` count as the same optimum (the searches stop
+    /// when `B` changes by less than 1e-5 relative over 10 iterations).
+    pub const TOLERANCE: f64 = 1e-4;
+
+    /// The confidence of the final values `b` of converged searches.
+    fn of(b: &mut [f64]) -> Self {
+        b.sort_by(f64::total_cmp);
+        let same = |a: f64, c: f64| (c - a).abs() <= Self::TOLERANCE * a.abs().max(c.abs());
+        let distinct =
+            b.windows(2).filter(|w| !same(w[0], w[1])).count() + usize::from(!b.is_empty());
+        let best_hits = b.iter().filter(|&&x| same(b[0], x)).count();
+        Confidence {
+            converged_searches: b.len(),
+            distinct_optima: distinct,
+            best_hits,
+        }
+    }
+}
+
+/// The finalists of [`OptimizeOptions::finalists`]: representative `i` is one if it is among the `f(m)` best
+/// screened values (ties by index) of the first `m` representatives for some `m`. Returns them in
+/// representative order.
+fn nested_finalists(screened: &[f64], per_prefix: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = Vec::with_capacity(screened.len());
+    let mut chosen = vec![false; screened.len()];
+    for m in 0..screened.len() {
+        let at = order.partition_point(|&j| screened[j].total_cmp(&screened[m]).is_le());
+        order.insert(at, m);
+        let f = if per_prefix == 0 {
+            ((m + 1) / 10).max(4)
+        } else {
+            per_prefix
+        };
+        for &j in order.iter().take(f) {
+            chosen[j] = true;
+        }
+    }
+    (0..screened.len()).filter(|&i| chosen[i]).collect()
+}
+
+/// Screening: a few cheap iterations from every representative, then the nested finalists to convergence.
+/// Returns one search per representative (the finalists' with the whole path from the representative) and
+/// the finalists.
 fn screened_searches(
     chain: &Chain,
     task: &StiffnessTask,
     reps: &[Vec<f64>],
     options: &OptimizeOptions,
-) -> Result<Vec<LocalSearchResult>> {
-    let n = reps.len();
+) -> Result<(Vec<LocalSearchResult>, Vec<usize>)> {
     let screen = options.method.capped(options.screen_iterations);
     let mut screened = search_with(chain, task, reps, &screen, SolveMethod::Local)?;
-    let finalists = if options.finalists == 0 {
-        (n / 10).max(4)
-    } else {
-        options.finalists
-    }
-    .min(n);
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&a, &b| {
-        screened[a]
-            .objective
-            .total_cmp(&screened[b].objective)
-            .then(a.cmp(&b))
-    });
-    order.truncate(finalists);
+    let values: Vec<f64> = screened.iter().map(|r| r.objective).collect();
+    let order = nested_finalists(&values, options.finalists);
     let starts: Vec<Vec<f64>> = order.iter().map(|&i| screened[i].q.clone()).collect();
     let finals = search_from(chain, task, &starts, &options.method)?;
     for (&i, mut r) in order.iter().zip(finals) {
@@ -276,7 +324,7 @@ fn screened_searches(
         r.evaluations += screened[i].evaluations;
         screened[i] = r;
     }
-    Ok(screened)
+    Ok((screened, order))
 }
 
 /// The full problem of section IV: sample the self-motion manifold of `task.pose` (IK from seeded random
@@ -291,11 +339,15 @@ pub fn optimize(
     options: &OptimizeOptions,
 ) -> Result<OptimizeResult> {
     let (reps, samples) = representatives(chain, task, options)?;
-    let mut searches = if options.screen_iterations == 0 {
-        search_from(chain, task, &reps, &options.method)?
+    let (mut searches, converged) = if options.screen_iterations == 0 {
+        let all = search_from(chain, task, &reps, &options.method)?;
+        let n = all.len();
+        (all, (0..n).collect())
     } else {
         screened_searches(chain, task, &reps, options)?
     };
+    let mut finals: Vec<f64> = converged.iter().map(|&i| searches[i].objective).collect();
+    let confidence = Confidence::of(&mut finals);
     let (best_index, _) =
         searches
             .iter()
@@ -317,6 +369,7 @@ pub fn optimize(
         searches[best_index] = best.clone();
     }
     Ok(OptimizeResult {
+        confidence,
         best,
         solution,
         best_index,
@@ -324,4 +377,45 @@ pub fn optimize(
         representatives: reps,
         samples,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn finalists_of_a_prefix_are_finalists_of_the_whole() {
+        // A deterministic scramble of values with ties.
+        let values: Vec<f64> = (0..120u64).map(|i| ((i * 7919 + 13) % 37) as f64).collect();
+        for per in [0, 1, 3] {
+            let all = nested_finalists(&values, per);
+            for m in [1, 5, 17, 40, 119] {
+                let part = nested_finalists(&values[..m], per);
+                assert!(part.iter().all(|i| all.contains(i)), "m = {m}, per = {per}");
+            }
+            // The best value is always a finalist, and the set is sorted.
+            let best = (0..values.len())
+                .min_by(|&a, &b| values[a].total_cmp(&values[b]))
+                .unwrap_or(0);
+            assert!(all.contains(&best));
+            assert!(all.windows(2).all(|w| w[0] < w[1]));
+        }
+        // More finalists per prefix, more finalists.
+        assert!(nested_finalists(&values, 1).len() < nested_finalists(&values, 3).len());
+        assert_eq!(nested_finalists(&values[..3], 0), vec![0, 1, 2]);
+    }
+
+    #[test]
+    fn confidence_counts_optima_and_hits() {
+        let mut b = vec![2.0, 1.0, 1.0 + 1e-6, 3.0, 2.0 * (1.0 + 1e-5)];
+        let c = Confidence::of(&mut b);
+        assert_eq!(
+            c,
+            Confidence {
+                converged_searches: 5,
+                distinct_optima: 3,
+                best_hits: 2,
+            }
+        );
+    }
 }

@@ -559,6 +559,56 @@ fn experiment_api_profiles_and_representative_study() {
     );
 }
 
+/// More representatives never give a worse answer when the representative sets are nested (the same pool of
+/// samples, farthest-point order): the finalists of a smaller N are among those of a larger one. The
+/// confidence report counts the converged searches and how many reached the best.
+#[test]
+fn best_objective_is_monotone_in_nested_representatives() {
+    use vsa_nullspace::{OptimizeOptions, optimize};
+    for (chain, seed) in [(lwr4_on_base(), 1), (lwr4_on_base(), 4), (lwr4(), 2)] {
+        let task = random_task(&chain, seed).unwrap();
+        let mut last = f64::INFINITY;
+        let mut converged = 0;
+        for n in [2, 6, 12, 24] {
+            let r = optimize(
+                &chain,
+                &task,
+                &OptimizeOptions {
+                    representatives: n,
+                    samples: 48,
+                    ..Default::default()
+                },
+            )
+            .unwrap();
+            let c = r.confidence;
+            assert!(
+                r.best.objective <= last,
+                "{} DoF, task {seed}, N = {n}: {} > {last}",
+                chain.dof(),
+                r.best.objective
+            );
+            assert!(c.best_hits >= 1 && c.best_hits <= c.converged_searches);
+            assert!(c.distinct_optima >= 1 && c.distinct_optima <= c.converged_searches);
+            assert!(c.converged_searches >= converged && c.converged_searches <= n);
+            last = r.best.objective;
+            converged = c.converged_searches;
+        }
+        // Fewer finalists per prefix: fewer converged searches.
+        let few = optimize(
+            &chain,
+            &task,
+            &OptimizeOptions {
+                representatives: 24,
+                samples: 48,
+                finalists: 1,
+                ..Default::default()
+            },
+        )
+        .unwrap();
+        assert!(few.confidence.converged_searches < converged);
+    }
+}
+
 proptest::proptest! {
     #![proptest_config(proptest::prelude::ProptestConfig { cases: 24, ..Default::default() })]
     /// The envelope-theorem gradient of B equals central differences of B in every joint direction, over

@@ -73,11 +73,17 @@ def bench_optimize(repeats):
     task = vsa.Task.from_toml(str(task_file))
     vsa_bin = os.environ.get("VSA_BIN", str(ROOT / "target" / "release" / "vsa"))
     for n in (20, 100):
-        py = []
+        py, inner = [], []
         for _ in range(repeats):
             t0 = time.perf_counter()
             r = vsa.optimize(robot, task, representatives=n, threads=1)
             py.append(time.perf_counter() - t0)
+            inner.append(r.elapsed_s)  # the Rust search alone, timed inside the call
+        d = min(py) - min(inner)
+        print(
+            f"vsa.optimize LWR4, N = {n}, 1 thread: call {min(py) * 1e3:.2f} ms, Rust search inside it "
+            f"{min(inner) * 1e3:.2f} ms, binding overhead {d * 1e6:.0f} us ({d / min(inner) * 100:.2f} %)"
+        )
         rust = []
         if pathlib.Path(vsa_bin).exists():
             for _ in range(repeats):
@@ -87,11 +93,12 @@ def bench_optimize(repeats):
                     check=True, capture_output=True, text=True,
                 ).stdout
                 rust.append(json.loads(out)["elapsed_s"])
-        line = f"vsa.optimize LWR4, N = {n}, 1 thread: {min(py) * 1e3:.2f} ms (objective {r.objective:.6f})"
         if rust:
             d = min(py) - min(rust)
-            line += f"; Rust search (vsa optimize elapsed_s) {min(rust) * 1e3:.2f} ms; difference {d * 1e6:+.0f} us ({d / min(rust) * 100:+.1f} %)"
-        print(line)
+            print(
+                f"  the same search by the vsa command ({vsa_bin}): {min(rust) * 1e3:.2f} ms; "
+                f"Python call - command search = {d * 1e6:+.0f} us ({d / min(rust) * 100:+.1f} %)"
+            )
 
 
 def main():

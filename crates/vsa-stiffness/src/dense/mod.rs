@@ -52,15 +52,13 @@ pub(crate) fn mirror_lower(mat: &mut Matrix6<f64>, m: usize) {
     }
 }
 
-/// splitmix64 mapped to `[0, 1)`: the tiny deterministic generator of the kernel tests and the global mode's
-/// random starts.
+/// `[0, 1)` numbers of the kernel tests: the workspace's seeded splitmix64.
+#[cfg(test)]
 pub(crate) fn splitmix(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 53) as f64
+    let mut rng = vsa_kinematics::random::SplitMix64::new(*state);
+    let u = rng.uniform();
+    *state = rng.state;
+    u
 }
 
 #[cfg(test)]

@@ -2,11 +2,12 @@
 //! log-uniform random starts), a few iterations from each, the most promising half continued, the best
 //! polished to full convergence (successive halving).
 
+use vsa_kinematics::random::SplitMix64;
+
 use super::fit::FitSpace;
 use super::local::{LAMBDA_WARM, LocalSettings};
 use super::solver::StiffnessSolver;
 use super::{MethodUsed, SolveOptions, StiffnessSolution};
-use crate::dense::splitmix;
 use crate::error::Result;
 
 /// Records of the global mode's starts.
@@ -98,7 +99,7 @@ impl StiffnessSolver {
     /// into the workspace's probe records. Returns the iterations.
     fn probe_starts(&mut self, starts: usize, seed: u64, probe: &LocalSettings) -> Result<usize> {
         let (m, n) = (self.problem.m, self.problem.n);
-        let mut rng = seed ^ 0x5EED_0F57_1FF0_0000;
+        let mut rng = SplitMix64::new(seed ^ 0x5EED_0F57_1FF0_0000);
         let mut total_its = 0;
         for i in 0..n {
             self.global.base[i] = self.problem.log_baseline(i);
@@ -143,7 +144,7 @@ impl StiffnessSolver {
             if !started {
                 let p = &self.problem;
                 for i in 0..n {
-                    let r = splitmix(&mut rng) * 2.0 - 1.0;
+                    let r = rng.uniform() * 2.0 - 1.0;
                     self.u[i] =
                         (self.global.base[i] + r * 30f64.ln() * 1.5).clamp(p.lo[i], p.hi[i]);
                 }

@@ -8,8 +8,8 @@ use std::path::{Path, PathBuf};
 use anyhow::Result;
 use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian, forward_kinematics};
 use vsa_plant::closed_loop::{
-    ControllerKind, ForceLoop, PushOptions, PushResult, PushTrace, Scenario, Staircase,
-    StaircasePoints, loop_experiment, push_experiment, staircase_experiment,
+    AblationRow, ControllerKind, ForceLoop, PushOptions, PushResult, PushTrace, Scenario,
+    Staircase, StaircasePoints, ablation, loop_experiment, push_experiment, staircase_experiment,
 };
 use vsa_stiffness::{JointStiffnessBounds, cartesian_stiffness};
 
@@ -35,6 +35,8 @@ pub struct Fig6Data {
     levels: Vec<f64>,
     /// Per direction (deg), the static equilibria of each controller.
     stairs: Vec<(f64, Vec<StaircasePoints>)>,
+    /// The terms of eq. (16) one by one: a push along the soft direction and the closed force loop.
+    ablation: Vec<AblationRow>,
 }
 
 /// The experiment.
@@ -94,7 +96,7 @@ impl Experiment for Fig6 {
             bounds,
             q_seed: Q0.to_vec(),
         };
-        let pb = bar(2, "fig6: pushes");
+        let pb = bar(3, "fig6: pushes");
         let pushes = push_experiment(&scenario, &opts)?;
         pb.inc(1);
         let turn = ForceLoop {
@@ -115,6 +117,8 @@ impl Experiment for Fig6 {
             let st = staircase_experiment(&scenario, &stairs_at, &opts)?;
             stairs.push((dir, st));
         }
+        pb.inc(1);
+        let ablation = ablation(&scenario, 90.0, &turn, &opts)?;
         pb.finish_and_clear();
         Ok(Fig6Data {
             opts,
@@ -122,6 +126,7 @@ impl Experiment for Fig6 {
             loops,
             levels,
             stairs,
+            ablation,
         })
     }
 
@@ -174,6 +179,16 @@ impl Experiment for Fig6 {
              absorbs a little more than the damping, and that remainder falls in proportion to the speed of the loop \
              (the motor servo lags behind the moving spring equilibrium q_C, which acts as extra damping), so it is \
              conservative in the quasi-static limit (`cargo test -p vsa-plant` checks the scaling).\n\n\
+             Ablation of eq. (16) (the two-layer controller; a push along 90 deg, the soft direction, and the \
+             closed force loop above). Term 1 alone commands the springs to their lowest stiffness (10 Nm/rad); \
+             term 2 is the bounded optimum in the springs about q_C; term 3 is the software stiffness \
+             dq_J^T dJ^T/dq K_C dx_C at the joint rate; the last row realises term 2 as the full J^T K_C J, \
+             its diagonal in the springs and its off-diagonal part in software:\n\n{}\n\
+             Term 1 (the Cartesian loop) is what holds the stiffness at large deflection. Term 1 alone is \
+             conservative; with the springs of term 2 the loop absorbs energy through the motor servo's lag. \
+             Term 3 acts on dq_J = q_C - q, which stays of the order of qd T_C on a slowly pushed arm: on this \
+             plant it changes the remainder by less than 1 % of itself, so it is not what makes the mapping \
+             conservative here (`cargo test -p vsa-plant` checks these three statements).\n\n\
              ![Fig. 6](fig6.png)\n\n",
             d.opts.ramp,
             d.opts.directions,
@@ -184,7 +199,8 @@ impl Experiment for Fig6 {
             100.0 * worst2,
             100.0 * worst13,
             d.opts.ramp,
-            loop_work(d)
+            loop_work(d),
+            ablation_table(d)
         )
     }
 
@@ -195,11 +211,21 @@ impl Experiment for Fig6 {
             .first()
             .map(|t| t.net_work - t.dissipated)
             .unwrap_or(f64::NAN);
-        vec![
+        let mut v = vec![
             val("eq13_worst_error", worst13, ""),
             val("two_layer_worst_error", worst2, ""),
             val("eq13_loop_remainder", remainder, "J"),
-        ]
+        ];
+        for r in &d.ablation {
+            let name = r.variant.name().replace('+', "_");
+            v.push(val(format!("ablation_{name}_peak_error"), r.peak_error, ""));
+            v.push(val(
+                format!("ablation_{name}_loop_remainder_relative"),
+                r.loop_remainder / r.loop_work,
+                "",
+            ));
+        }
+        v
     }
 }
 
@@ -319,4 +345,24 @@ fn loop_work(d: &Fig6Data) -> String {
         })
         .collect();
     lw.join("; ")
+}
+
+/// The ablation of eq. (16): per variant the deflection and error at the peak of the push, and the energy
+/// remainder of the closed force loop.
+fn ablation_table(d: &Fig6Data) -> String {
+    let mut t = String::from(
+        "| terms | deflection (mm) | stiffness error | loop remainder (J) | of the work put in |\n|---|---|---|---|---|\n",
+    );
+    for r in &d.ablation {
+        let _ = writeln!(
+            t,
+            "| {} | {:.1} | {:.3} % | {:+.2e} | {:+.2} % |",
+            r.variant.name(),
+            1e3 * r.deflection,
+            100.0 * r.peak_error,
+            r.loop_remainder,
+            100.0 * r.loop_remainder / r.loop_work
+        );
+    }
+    t
 }

@@ -1,10 +1,13 @@
 //! `cargo xtask reproduce --quick` end to end: every listed file exists and is non-empty, every PNG decodes,
+//! every figure passes the checker of `figures` (axis labels with units, no data in a legend, file sizes),
 //! the report has Table I with both rows, and `--check` fails when an expected value is moved beyond its
 //! tolerance.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::path::PathBuf;
 use std::process::Command;
+
+mod figures;
 
 fn temp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("xtask-test-{}-{name}", std::process::id()));
@@ -84,6 +87,21 @@ fn quick_reproduction_writes_every_file_and_table_one() {
         }
     }
     assert!(pngs >= 10, "only {pngs} PNGs");
+    let mut problems = Vec::new();
+    for f in files
+        .iter()
+        .filter(|f| f.ends_with(".svg") || f.ends_with(".png"))
+    {
+        problems.extend(figures::size_problems(&out.join(f)));
+        if f.ends_with(".svg") {
+            problems.extend(figures::svg_problems(&out.join(f)));
+        }
+    }
+    assert!(
+        problems.is_empty(),
+        "figure problems:\n{}",
+        problems.join("\n")
+    );
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("## Table I"));
     assert!(report.contains("| 7 DoF | paper (Table I) |"));
@@ -129,4 +147,30 @@ fn check_fails_when_an_expected_value_moves_beyond_its_tolerance() {
         "a moved expectation must fail the check"
     );
     assert!(String::from_utf8_lossy(&o.stderr).contains("lwr4.local_rank"));
+}
+
+#[test]
+fn the_figure_checker_finds_data_in_a_legend_and_a_label_without_unit() {
+    let dir = temp("checker");
+    let good = r##"<svg xmlns="http://www.w3.org/2000/svg">
+<text x="1" y="1">x displacement (mm)</text>
+<text x="1" y="1" transform="rotate(270, 1, 1)">y displacement (mm)</text>
+<polyline fill="none" stroke="#1F77B4" points="10,10 50,50 90,90"/>
+<rect x="20" y="200" width="100" height="40" fill="none" stroke="#404040"/>
+<polyline fill="none" stroke="#1F77B4" points="30,220 60,220"/>
+</svg>"##;
+    let path = dir.join("good.svg");
+    std::fs::write(&path, good).unwrap();
+    assert_eq!(figures::svg_problems(&path), Vec::<String>::new());
+    let over = good.replace("90,90", "90,90 50,230");
+    std::fs::write(&path, over).unwrap();
+    let p = figures::svg_problems(&path);
+    assert!(p.iter().any(|m| m.contains("legend")), "{p:?}");
+    let unitless = good.replace("y displacement (mm)", "y displacement");
+    std::fs::write(&path, unitless).unwrap();
+    let p = figures::svg_problems(&path);
+    assert!(p.iter().any(|m| m.contains("no unit")), "{p:?}");
+    let big = dir.join("big.png");
+    std::fs::write(&big, vec![0u8; 1 << 20]).unwrap();
+    assert_eq!(figures::size_problems(&big).len(), 1);
 }

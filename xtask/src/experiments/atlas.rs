@@ -9,7 +9,7 @@ use anyhow::Result;
 use vsa_nullspace::{NullspaceError, OptimizeOptions, optimize};
 
 use crate::experiment::{Context, Experiment, Mode, Value, bar, upper_median, val};
-use crate::plot;
+use crate::plot::{self, Heatmap};
 use crate::scenario::{self, Scenario};
 
 /// The experiment's name.
@@ -144,14 +144,22 @@ impl Experiment for Atlas {
         let mut files = Vec::new();
         for m in &d.maps {
             let dof = m.dof;
+            // Axes in the frame of the CSV: the grid plus the mount's offset.
+            let x: Vec<f64> = d.axis.iter().map(|v| v + m.offset.0).collect();
+            let y: Vec<f64> = d.axis.iter().map(|v| v + m.offset.1).collect();
+            let map = Heatmap {
+                title: format!("Fig. 9, {dof} DoF: best relative B (white: unreachable)"),
+                x: &x,
+                y: &y,
+                values: &m.best,
+                range: (0.0, hi),
+                axes: ("tool x (m)", "tool y (m)"),
+                bar_label: "best B / ||K_CD||_G (1)",
+            };
             files.extend(plot::write_heatmap(
                 out,
                 &format!("fig9_atlas_{dof}dof"),
-                &format!("Fig. 9, {dof} DoF: best relative B, 0 (dark) .. {hi:.2} (yellow); white: unreachable"),
-                &d.axis,
-                &d.axis,
-                &m.best,
-                (0.0, hi),
+                &map,
             )?);
         }
         Ok(files)

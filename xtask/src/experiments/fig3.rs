@@ -111,7 +111,7 @@ impl Experiment for Fig3 {
         let chart = Chart {
             title: "Fig. 3: B along the self-motion of the 7-DoF arm".into(),
             x_label: "arc length along the self-motion (rad)".into(),
-            y_label: "B / ||K_CD||_G".into(),
+            y_label: "B / ||K_CD||_G (1)".into(),
             series: vec![
                 Series::new("B (joint stiffness optimised)", profile, Kind::Line, 0),
                 Series::new("local minima of the profile", marks, Kind::Markers, 1),

@@ -9,7 +9,7 @@ use vsa_nullspace::SearchMethod;
 use vsa_nullspace::bench_support::{best_versus_representatives, random_task};
 
 use crate::experiment::{Context, Experiment, Value, bar, val};
-use crate::plot::{self, Chart, Kind, Series};
+use crate::plot::{self, Chart, Kind, Scale, Series};
 use crate::scenario;
 
 /// The experiment's name.
@@ -140,14 +140,15 @@ impl Experiment for Fig4 {
                 "Fig. 4: best B vs number of representatives (10 DoF, {} tasks)",
                 d.curves.len()
             ),
-            x_label: "representatives N".into(),
-            y_label: format!("best B(N) / best B({})", d.max_n()),
+            x_label: "representatives N (1, log scale)".into(),
+            y_label: format!("best B with N / best B with {} (1)", d.max_n()),
             series: vec![
-                Series::new("median", s.med.clone(), Kind::Line, 0),
-                Series::new("min", s.lo, Kind::Thin, 7),
-                Series::new("max", s.hi, Kind::Thin, 7),
+                Series::new("median over the tasks", s.med.clone(), Kind::Line, 0),
                 Series::new("", s.med, Kind::Markers, 0),
+                Series::new("best task (min)", s.lo, Kind::Dashed, 2),
+                Series::new("worst task (max)", s.hi, Kind::Dashed, 1),
             ],
+            x_scale: Scale::Log,
             ..Chart::default()
         };
         plot::write(out, "fig4", &chart)

@@ -110,8 +110,8 @@ impl Experiment for Fig5 {
             .collect();
         let chart = Chart {
             title: "Fig. 5: B along a random walk through the 10-DoF nullspace".into(),
-            x_label: "walk step (0.05 rad each)".into(),
-            y_label: "B / ||K_CD||_G".into(),
+            x_label: "walk step (steps of 0.05 rad)".into(),
+            y_label: "B / ||K_CD||_G (1)".into(),
             series: vec![
                 Series::new(
                     "joint stiffness optimised at the walk posture",

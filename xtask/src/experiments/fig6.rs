@@ -251,16 +251,20 @@ fn displacement_chart(d: &Fig6Data) -> Chart {
             color(t.controller),
         ));
         if t.controller == ControllerKind::JointStiffness {
-            let label = if i == 0 { "ideal K_C^-1 f" } else { "" };
-            series.push(Series::new(label, mm(&t.ideal), Kind::Thin, 6));
+            let label = if i == 0 {
+                "ideal linear spring K_C^-1 f"
+            } else {
+                ""
+            };
+            series.push(Series::new(label, mm(&t.ideal), Kind::Dashed, 6));
         }
     }
     Chart {
-        title: "Fig. 6: x-y displacement under a 15 N hand force".into(),
+        title: "Fig. 6: tool displacement under a 15 N hand force".into(),
         x_label: "x displacement (mm)".into(),
         y_label: "y displacement (mm)".into(),
         series,
-        equal: true,
+        // Free aspect: the traces run mostly along the soft y direction; equal axes would squeeze them.
         ..Chart::default()
     }
 }
@@ -271,7 +275,7 @@ fn error_chart(d: &Fig6Data) -> Chart {
     for (c, (dir, st)) in d.stairs.iter().enumerate() {
         for (kind, pts) in st {
             let pts: Vec<(f64, f64)> = pts.iter().map(|(d, e)| (1e3 * d, 100.0 * e)).collect();
-            let kind_line = if c == 0 { Kind::Line } else { Kind::Thin };
+            let kind_line = if c == 0 { Kind::Line } else { Kind::Dashed };
             let label = format!("{}, {dir} deg", kind.name());
             series.push(Series::new(label, pts.clone(), kind_line, color(*kind)));
             series.push(Series::new("", pts, Kind::Markers, color(*kind)));
@@ -279,8 +283,8 @@ fn error_chart(d: &Fig6Data) -> Chart {
     }
     Chart {
         title: "stiffness error vs deflection (static equilibria)".into(),
-        x_label: "tool displacement (mm)".into(),
-        y_label: "|dx - dx_ideal| / |dx_ideal| (%)".into(),
+        x_label: "tool deflection |dx| (mm)".into(),
+        y_label: "stiffness error |dx - dx_ideal| / |dx_ideal| (%)".into(),
         series,
         ..Chart::default()
     }

@@ -141,7 +141,31 @@ fn fig1(data: &FingerData) -> Chart {
     }
 }
 
-/// Fig. 2: the reachable eigenvalues versus theta, with the caption case beta = 1 (k1 = k2 = 10).
+/// The reachable range of one eigenvalue versus theta as a band polygon: the largest value per theta bin
+/// (upper edge, left to right), then the smallest (lower edge, right to left).
+fn band(points: &[SurfacePoint], value: impl Fn(&SurfacePoint) -> f64) -> Vec<(f64, f64)> {
+    const BINS: usize = 60;
+    let (lo, hi) = points
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |a, p| {
+            (a.0.min(p.theta_deg), a.1.max(p.theta_deg))
+        });
+    let width = (hi - lo).max(1e-12) / BINS as f64;
+    let mut range = vec![(f64::INFINITY, f64::NEG_INFINITY); BINS];
+    for p in points {
+        let b = (((p.theta_deg - lo) / width) as usize).min(BINS - 1);
+        let v = value(p);
+        range[b] = (range[b].0.min(v), range[b].1.max(v));
+    }
+    let centre = |b: usize| lo + (b as f64 + 0.5) * width;
+    let filled: Vec<usize> = (0..BINS).filter(|&b| range[b].0.is_finite()).collect();
+    let upper = filled.iter().map(|&b| (centre(b), range[b].1));
+    let lower = filled.iter().rev().map(|&b| (centre(b), range[b].0));
+    upper.chain(lower).collect()
+}
+
+/// Fig. 2: the reachable eigenvalues versus theta (bands over k in (0, 10]^2), with the caption case
+/// beta = 1 (k1 = k2 = 10).
 fn fig2(data: &FingerData) -> Chart {
     let s = &data.surface;
     let is_caption = |p: &&SurfacePoint| (p.k1 - 10.0).abs() < 1e-9 && (p.k2 - 10.0).abs() < 1e-9;
@@ -163,19 +187,19 @@ fn fig2(data: &FingerData) -> Chart {
         .unwrap_or_default();
     Chart {
         title: "Fig. 2: reachable eigenvalues vs principal angle, k in (0, 10]^2".into(),
-        x_label: "theta (deg)".into(),
+        x_label: "principal angle theta (deg)".into(),
         y_label: "eigenvalue (N/m)".into(),
         series: vec![
             Series::new(
-                "lambda_1",
-                s.iter().map(|p| (p.theta_deg, p.lambda_1)).collect(),
-                Kind::Points,
+                "lambda_1: reachable range",
+                band(s, |p| p.lambda_1),
+                Kind::Band,
                 0,
             ),
             Series::new(
-                "lambda_2",
-                s.iter().map(|p| (p.theta_deg, p.lambda_2)).collect(),
-                Kind::Points,
+                "lambda_2: reachable range",
+                band(s, |p| p.lambda_2),
+                Kind::Band,
                 1,
             ),
             Series::new(caption_label, caption, Kind::Markers, 6),

@@ -12,7 +12,7 @@ use vsa_nullspace::{OptimizeOptions, OptimizeResult, StiffnessTask, optimize};
 use vsa_stiffness::{CartesianStiffness, ErrorVector, error_vector, principal_axes};
 
 use crate::experiment::{Context, Experiment, Mode, Value, bar, val};
-use crate::plot::{self, Chart, Kind, Series};
+use crate::plot::{self, Aspect, Chart, Kind, Note, Series};
 use crate::scenario::{self, Scenario};
 
 /// The experiment's name.
@@ -133,7 +133,8 @@ fn iso(p: nalgebra::Vector3<f64>) -> (f64, f64) {
     ((p.x - p.y) * c, p.z + (p.x + p.y) * s)
 }
 
-fn frame_series(k: &Matrix3<f64>, label: &str, color: usize) -> Series {
+/// The principal axes of `k`, each scaled by its eigenvalue, as segments through the origin.
+fn frame_series(k: &Matrix3<f64>, label: &str, kind: Kind, color: usize) -> Series {
     let pa = principal_axes(k);
     let mut pts = Vec::new();
     for i in 0..3 {
@@ -141,29 +142,72 @@ fn frame_series(k: &Matrix3<f64>, label: &str, color: usize) -> Series {
         pts.push(iso(-a));
         pts.push(iso(a));
     }
-    Series::new(label, pts, Kind::Segments, color)
+    Series::new(label, pts, kind, color)
+}
+
+/// An x/y/z triad of the task frame in a corner beyond the axes of size `r`, with its labels.
+fn triad(r: f64) -> (Series, Vec<Note>) {
+    let origin = nalgebra::Vector3::new(-0.9 * r, -0.9 * r, -1.2 * r);
+    let len = 0.35 * r;
+    let mut pts = Vec::new();
+    let mut notes = Vec::new();
+    for (i, name) in ["x", "y", "z"].iter().enumerate() {
+        let tip = origin + nalgebra::Vector3::ith(i, len);
+        pts.push(iso(origin));
+        pts.push(iso(tip));
+        let at = iso(origin + nalgebra::Vector3::ith(i, 1.3 * len));
+        notes.push(Note {
+            at,
+            text: name.to_string(),
+        });
+    }
+    (
+        Series::new("tool frame x, y, z", pts, Kind::Segments, 7),
+        notes,
+    )
 }
 
 fn frames_figure(out: &Path, stem: &str, title: &str, run: &ScenarioRun) -> Result<Vec<PathBuf>> {
     let d = run.sc.task.stiffness.matrix();
     let o = &run.ours.solution.cartesian;
     let block = |m: &nalgebra::DMatrix<f64>, r: usize| Matrix3::from_fn(|i, j| m[(r + i, r + j)]);
-    let mk = |r: usize, what: &str| Chart {
-        title: format!("{title}: {what} (isometric view)"),
-        x_label: "".into(),
-        y_label: "".into(),
-        series: vec![
-            frame_series(&block(d, r), "desired", 0),
-            frame_series(&block(o, r), "obtained", 1),
-        ],
-        equal: true,
-        ..Chart::default()
+    let mk = |r: usize, what: &str, unit: &str| {
+        let (kd, ko) = (block(d, r), block(o, r));
+        let size = principal_axes(&kd)
+            .values
+            .iter()
+            .chain(principal_axes(&ko).values.iter())
+            .fold(0.0f64, |a, v| a.max(v.abs()));
+        let (axes, notes) = triad(size);
+        Chart {
+            title: format!("{title}: {what}"),
+            x_label: format!("isometric projection, horizontal ({unit})"),
+            y_label: format!("isometric projection, vertical ({unit})"),
+            series: vec![
+                frame_series(
+                    &kd,
+                    "desired principal axes x eigenvalue",
+                    Kind::Segments,
+                    0,
+                ),
+                frame_series(
+                    &ko,
+                    "obtained principal axes x eigenvalue",
+                    Kind::DashedSegments,
+                    1,
+                ),
+                axes,
+            ],
+            aspect: Aspect::Equal,
+            notes,
+            ..Chart::default()
+        }
     };
     plot::write_pair(
         out,
         stem,
-        &mk(0, "translational axes x eigenvalues"),
-        &mk(3, "rotational axes x eigenvalues"),
+        &mk(0, "translational stiffness", "N/m"),
+        &mk(3, "rotational stiffness", "Nm/rad"),
     )
 }
 
@@ -224,7 +268,7 @@ impl Experiment for Table1 {
              Relative error B / ||K_CD||_G: 7 DoF {b7:.4}, 10 DoF {b10:.4} ({:.1}x better). As in the paper, the \
              mobile 10-DoF system comes much closer to the desired stiffness than the 7-DoF arm; the individual \
              numbers differ from Table I because the scenario does (see docs/REPRODUCTION.md).\n\n\
-             Fig. 7 and 8: desired (blue) and obtained (red) principal axes, each scaled by its eigenvalue.\n\n\
+             Fig. 7 and 8: desired (wide blue) and obtained (dashed red) principal axes, each scaled by its eigenvalue, in an isometric view of the tool frame.\n\n\
              ![Fig. 7](fig7.png)\n\n![Fig. 8](fig8.png)\n\n",
             r7.sc.file,
             r10.sc.file,

@@ -15,6 +15,7 @@
     if (x === null || x === undefined || !Number.isFinite(x)) return "–";
     const a = Math.abs(x);
     if (a !== 0 && (a >= 1e6 || a < 1e-3)) return x.toExponential(digits - 1);
+    if (a >= Math.pow(10, digits)) return x.toFixed(0);
     return x.toPrecision(digits);
   }
   function deg(x) { return x === null ? "undefined" : x.toFixed(2) + "°"; }

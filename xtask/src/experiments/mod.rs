@@ -20,6 +20,7 @@ mod finger;
 mod kinematics;
 mod methods;
 mod table1;
+mod views;
 
 /// The experiments, in the order they run (`conclusions` reads the others' numbers and runs last).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -40,6 +41,8 @@ pub enum ExperimentId {
     Fig6,
     /// Table I and Fig. 7, 8.
     Table1,
+    /// Fig. 7, 8 as live 3-D views (HTML).
+    Views,
     /// Comparison of methods on random tasks.
     Methods,
     /// Fig. 9, the stiffness atlas.
@@ -50,7 +53,7 @@ pub enum ExperimentId {
 
 impl ExperimentId {
     /// Every experiment, in run order.
-    pub const ALL: [ExperimentId; 11] = [
+    pub const ALL: [ExperimentId; 12] = [
         ExperimentId::Kinematics,
         ExperimentId::Finger,
         ExperimentId::Dof,
@@ -59,6 +62,7 @@ impl ExperimentId {
         ExperimentId::Fig5,
         ExperimentId::Fig6,
         ExperimentId::Table1,
+        ExperimentId::Views,
         ExperimentId::Methods,
         ExperimentId::Atlas,
         ExperimentId::Conclusions,
@@ -75,6 +79,7 @@ impl ExperimentId {
             ExperimentId::Fig5 => fig5::NAME,
             ExperimentId::Fig6 => fig6::NAME,
             ExperimentId::Table1 => table1::NAME,
+            ExperimentId::Views => views::NAME,
             ExperimentId::Methods => methods::NAME,
             ExperimentId::Atlas => atlas::NAME,
             ExperimentId::Conclusions => conclusions::NAME,
@@ -100,6 +105,7 @@ impl ExperimentId {
             ExperimentId::Fig5 => run::<fig5::Fig5>(ctx),
             ExperimentId::Fig6 => run::<fig6::Fig6>(ctx),
             ExperimentId::Table1 => run::<table1::Table1>(ctx),
+            ExperimentId::Views => run::<views::Views>(ctx),
             ExperimentId::Methods => run::<methods::Methods>(ctx),
             ExperimentId::Atlas => run::<atlas::Atlas>(ctx),
             ExperimentId::Conclusions => run::<conclusions::Conclusions>(ctx),

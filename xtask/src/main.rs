@@ -11,6 +11,7 @@ mod check;
 mod experiment;
 mod experiments;
 mod plot;
+mod report_html;
 mod reproduce;
 mod scenario;
 mod test_cmd;

@@ -76,7 +76,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<()> {
     let mut report = report_header(mode);
     let mut failures = Vec::new();
     let mut earlier: Vec<Earlier> = Vec::new();
-    let mut files: Vec<PathBuf> = vec![out.join("report.md")];
+    let mut files: Vec<PathBuf> = vec![out.join("report.md"), out.join("report.html")];
     let total = Instant::now();
     let selected = ExperimentId::ALL
         .into_iter()
@@ -139,6 +139,7 @@ fn finish(out: &Path, mode: Mode, report: &str, files: &[PathBuf], total: Instan
         }
     );
     std::fs::write(out.join("report.md"), &report)?;
+    std::fs::write(out.join("report.html"), crate::report_html::render(&report))?;
     let list: Vec<String> = files
         .iter()
         .map(|p| p.strip_prefix(out).unwrap_or(p).display().to_string())

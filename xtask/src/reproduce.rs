@@ -126,7 +126,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<()> {
     Ok(())
 }
 
-/// Writes `report.md` (with its footer) and `files.txt`.
+/// Writes `report.md` (with its footer), the same as `report.html`, and `files.txt`.
 fn finish(out: &Path, mode: Mode, report: &str, files: &[PathBuf], total: Instant) -> Result<()> {
     let mut report = report.to_string();
     let _ = writeln!(

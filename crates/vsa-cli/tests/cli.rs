@@ -525,9 +525,9 @@ fn optimize_bad_input_exits_2() {
         assert_bad_input(&refs, needle);
     };
     run(t(&[&task, "--representatives", "0"]), "representatives");
-    run(t(&[&task, "--method", "newton"]), "method 'newton'");
+    run(t(&[&task, "--method", "newton"]), "'newton' for '--method");
     run(t(&[&task, "--threads", "0"]), "--threads");
-    run(t(&[&task, "--q0", "0,0,0"]), "--q has 3 values");
+    run(t(&[&task, "--q0", "0,0,0"]), "--q0 has 3 values");
     run(
         t(&[&task, "--q0=0,0,0,-2.5,0,0,nan"]),
         "not a finite number",

@@ -1,0 +1,68 @@
+//! Arguments shared by the commands: the chain, joint vectors, and the checks of values that are probably a
+//! mistake.
+
+use std::path::{Path, PathBuf};
+
+use vsa_kinematics::Chain;
+
+use crate::error::{CliError, CliResult};
+
+/// `--urdf F [--base B] --tip T`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct ChainArgs {
+    /// URDF file of the robot.
+    #[arg(long)]
+    pub urdf: PathBuf,
+    /// Base link (default: the URDF's root link).
+    #[arg(long)]
+    pub base: Option<String>,
+    /// Tip link; the chain is the path from the base to it (`vsa info --urdf F` lists the candidates).
+    #[arg(long)]
+    pub tip: String,
+}
+
+impl ChainArgs {
+    /// Loads the chain.
+    pub fn load(&self) -> CliResult<Chain> {
+        load_urdf(&self.urdf, self.base.as_deref(), &self.tip)
+    }
+}
+
+/// Loads the chain; every error names the URDF file (the parser's messages already do, the chain errors
+/// such as an unknown link get it prefixed).
+pub fn load_urdf(path: &Path, base: Option<&str>, tip: &str) -> CliResult<Chain> {
+    Chain::from_urdf_file(path, base, tip).map_err(|e| {
+        let msg = e.to_string();
+        let file = path.display().to_string();
+        if msg.contains(&file) {
+            CliError::Input(msg)
+        } else {
+            CliError::Input(format!("{file}: {msg}"))
+        }
+    })
+}
+
+/// A comma-separated list of finite numbers given as `--{what}`.
+pub fn parse_list(what: &str, s: &str) -> CliResult<Vec<f64>> {
+    s.split(',')
+        .map(str::trim)
+        .enumerate()
+        .map(|(i, t)| {
+            let v: f64 = t.parse().map_err(|_| {
+                CliError::Input(format!("--{what}: entry {i} '{t}' is not a number"))
+            })?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(CliError::Input(format!(
+                    "--{what}: entry {i} is {t}, not a finite number"
+                )))
+            }
+        })
+        .collect()
+}
+
+/// `q` has one value per joint (`what` is the flag, `--q`).
+pub fn check_len(chain: &Chain, q: &[f64], what: &str) -> CliResult<()> {
+    vsa_io::check_q(chain, q, what).map_err(CliError::from)
+}

@@ -1,0 +1,211 @@
+//! `vsa batch`: JSON lines of tasks on stdin, JSON lines of results on stdout, in input order.
+
+use std::io::{BufRead, Write};
+use std::path::PathBuf;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use vsa_io::names::{FkFrame, SearchMethodName};
+use vsa_io::{
+    FkDocument, OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun, TaskFile,
+    to_json_line,
+};
+
+use crate::args::load_urdf;
+use crate::cmd::optimize::{optimize_document, with_threads};
+use crate::error::{CliError, CliResult};
+
+/// Arguments of `vsa batch`.
+#[derive(clap::Args, Debug)]
+pub struct BatchArgs {
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+}
+
+/// The command of a batch line.
+#[derive(Deserialize, Debug, Clone, Copy, Default)]
+#[serde(rename_all = "kebab-case")]
+enum BatchCommand {
+    #[default]
+    Optimize,
+    Stiffness,
+    Fk,
+}
+
+/// One line of `vsa batch` input.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct BatchLine {
+    /// Echoed in the result record.
+    #[serde(default)]
+    id: Value,
+    #[serde(default)]
+    command: BatchCommand,
+    urdf: PathBuf,
+    #[serde(default)]
+    base: Option<String>,
+    tip: String,
+    /// Task file path (relative to the working directory) ...
+    #[serde(default)]
+    task: Option<PathBuf>,
+    /// ... or the task file's TOML text inline.
+    #[serde(default)]
+    task_toml: Option<String>,
+    #[serde(default)]
+    q: Option<Vec<f64>>,
+    #[serde(default)]
+    q0: Option<Vec<f64>>,
+    #[serde(default = "default_representatives")]
+    representatives: usize,
+    #[serde(default)]
+    method: SearchMethodName,
+    #[serde(default)]
+    seed: u64,
+    #[serde(default)]
+    starts: usize,
+    #[serde(default)]
+    frame: FkFrame,
+}
+
+fn default_representatives() -> usize {
+    20
+}
+
+/// The result of one line: the document of its command.
+#[derive(Serialize)]
+#[serde(untagged)]
+enum BatchResult {
+    Fk(FkDocument),
+    Stiffness(Box<StiffnessDocument>),
+    Optimize(Box<OptimizeDocument>),
+}
+
+/// One output record.
+#[derive(Serialize)]
+struct Record {
+    line: usize,
+    id: Value,
+    ok: bool,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    result: Option<BatchResult>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    error: Option<String>,
+}
+
+impl BatchLine {
+    fn task(&self) -> CliResult<TaskFile> {
+        match (&self.task, &self.task_toml) {
+            (Some(p), None) => Ok(TaskFile::load(p)?),
+            (None, Some(text)) => Ok(TaskFile::parse(text, "task_toml")?),
+            (Some(_), Some(_)) => Err(CliError::Input(
+                "give either \"task\" or \"task_toml\", not both".into(),
+            )),
+            (None, None) => Err(CliError::Input(format!(
+                "command '{:?}' needs \"task\" (a file) or \"task_toml\"",
+                self.command
+            ))),
+        }
+    }
+
+    fn q(&self) -> CliResult<&[f64]> {
+        self.q
+            .as_deref()
+            .ok_or_else(|| CliError::Input("this command needs \"q\"".into()))
+    }
+}
+
+fn finite(what: &str, v: &Option<Vec<f64>>) -> CliResult<()> {
+    match v {
+        Some(v) if v.iter().any(|x| !x.is_finite()) => Err(CliError::Input(format!(
+            "\"{what}\" contains a non-finite value"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+fn batch_one(text: &str) -> CliResult<(Value, BatchResult)> {
+    let line: BatchLine = serde_json::from_str(text)
+        .map_err(|e| CliError::Input(format!("not a valid task line: {e}")))?;
+    finite("q", &line.q)?;
+    finite("q0", &line.q0)?;
+    let chain = load_urdf(&line.urdf, line.base.as_deref(), &line.tip)?;
+    let result = match line.command {
+        BatchCommand::Optimize => {
+            let run = OptimizeRun {
+                q0: line.q0.clone(),
+                representatives: line.representatives,
+                method: line.method,
+                seed: line.seed,
+            };
+            let doc = optimize_document(&chain, &line.task()?, &run, false)?;
+            BatchResult::Optimize(Box::new(doc))
+        }
+        BatchCommand::Stiffness => {
+            let task = line.task()?.resolve(&chain)?;
+            let run = StiffnessRun {
+                starts: line.starts,
+                seed: line.seed,
+            };
+            let doc = StiffnessDocument::compute(&chain, line.q()?, &task, run)?;
+            BatchResult::Stiffness(Box::new(doc))
+        }
+        BatchCommand::Fk => BatchResult::Fk(FkDocument::compute(&chain, line.q()?, line.frame)?),
+    };
+    Ok((line.id, result))
+}
+
+fn record(n: usize, text: &str) -> Record {
+    match batch_one(text) {
+        Ok((id, doc)) => Record {
+            line: n,
+            id,
+            ok: true,
+            result: Some(doc),
+            error: None,
+        },
+        Err(e) => Record {
+            line: n,
+            id: line_id(text),
+            ok: false,
+            result: None,
+            error: Some(e.message().replace('\n', " ")),
+        },
+    }
+}
+
+/// The line's `id` (`null` if it has none or is not JSON).
+fn line_id(text: &str) -> Value {
+    serde_json::from_str::<Value>(text)
+        .ok()
+        .and_then(|v| v.get("id").cloned())
+        .unwrap_or(Value::Null)
+}
+
+/// Runs `vsa batch`; returns whether every line succeeded.
+pub fn run(a: &BatchArgs) -> CliResult<bool> {
+    let lines: Vec<String> = std::io::stdin()
+        .lock()
+        .lines()
+        .collect::<Result<_, _>>()
+        .map_err(|e| CliError::Input(format!("cannot read stdin: {e}")))?;
+    let work: Vec<(usize, &String)> = lines
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty())
+        .map(|(i, l)| (i + 1, l))
+        .collect();
+    let records: Vec<Record> = with_threads(a.threads, || {
+        Ok(work.par_iter().map(|(n, t)| record(*n, t)).collect())
+    })?;
+    let mut out = std::io::stdout().lock();
+    let mut all_ok = true;
+    for r in &records {
+        all_ok &= r.ok;
+        let line = to_json_line(r).map_err(|e| CliError::Internal(e.to_string()))?;
+        writeln!(out, "{line}")
+            .map_err(|e| CliError::Internal(format!("cannot write stdout: {e}")))?;
+    }
+    Ok(all_ok)
+}

@@ -1,0 +1,8 @@
+//! One module per subcommand: its arguments, its run function, its text output.
+
+pub mod analyze;
+pub mod batch;
+pub mod finger;
+pub mod fk;
+pub mod optimize;
+pub mod stiffness;

@@ -1,0 +1,121 @@
+//! `vsa optimize`: posture and joint stiffness for the task's pose (nullspace search over representatives).
+
+use std::path::PathBuf;
+
+use vsa_io::names::{SearchMethodName, wire_name};
+use vsa_io::{OptimizeDocument, OptimizeRun, TaskFile};
+use vsa_kinematics::Chain;
+
+use crate::args::{ChainArgs, check_len, parse_list};
+use crate::cmd::stiffness::load_task;
+use crate::error::{CliError, CliResult};
+use crate::text::{print_errors, print_joint_table, print_json};
+
+/// Arguments of `vsa optimize`.
+#[derive(clap::Args, Debug)]
+pub struct OptimizeArgs {
+    #[command(flatten)]
+    chain: ChainArgs,
+    /// Task file with [pose] and [stiffness] (TOML, see docs/TASKS.md).
+    #[arg(long)]
+    task: PathBuf,
+    /// A posture to start from as well (comma-separated; projected onto the pose).
+    #[arg(long, allow_hyphen_values = true)]
+    q0: Option<String>,
+    /// Number of representatives N of the self-motion manifold (local searches).
+    #[arg(long, default_value_t = 20)]
+    representatives: usize,
+    /// Local search.
+    #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic)]
+    method: SearchMethodName,
+    /// Seed of the manifold sampling.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Print JSON.
+    #[arg(long)]
+    json: bool,
+}
+
+/// Optimises with a spinner on stderr when `spinner` is set.
+pub fn optimize_document(
+    chain: &Chain,
+    task: &TaskFile,
+    run: &OptimizeRun,
+    spinner: bool,
+) -> CliResult<OptimizeDocument> {
+    let resolved = task.resolve(chain)?;
+    let pose = task.pose()?;
+    let bar = spinner.then(|| {
+        let pb = indicatif::ProgressBar::new_spinner();
+        pb.set_message(format!(
+            "optimising posture and stiffness: {} representatives, {} search",
+            run.representatives,
+            wire_name(&run.method)
+        ));
+        pb.enable_steady_tick(std::time::Duration::from_millis(100));
+        pb
+    });
+    let doc = OptimizeDocument::compute(chain, &resolved, pose, run);
+    if let Some(pb) = bar {
+        pb.finish_and_clear();
+    }
+    Ok(doc?)
+}
+
+/// Runs `f` in a rayon pool of `threads` threads (default: rayon's global pool).
+pub fn with_threads<T: Send>(
+    threads: Option<usize>,
+    f: impl FnOnce() -> CliResult<T> + Send,
+) -> CliResult<T> {
+    match threads {
+        None => f(),
+        Some(0) => Err(CliError::Input("--threads must be at least 1".into())),
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map_err(|e| CliError::Internal(format!("cannot start {t} threads: {e}")))?
+            .install(f),
+    }
+}
+
+/// Runs `vsa optimize`.
+pub fn run(a: &OptimizeArgs) -> CliResult<()> {
+    let chain = a.chain.load()?;
+    let task = load_task(&a.task)?;
+    let q0 = a.q0.as_deref().map(|s| parse_list("q0", s)).transpose()?;
+    if let Some(q0) = &q0 {
+        check_len(&chain, q0, "--q0")?;
+    }
+    let run = OptimizeRun {
+        q0,
+        representatives: a.representatives,
+        method: a.method,
+        seed: a.seed,
+    };
+    let spinner = !a.json && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let doc = with_threads(a.threads, || {
+        optimize_document(&chain, &task, &run, spinner)
+    })?;
+    if a.json {
+        return print_json(&doc);
+    }
+    println!(
+        "{} search from {} representatives ({} manifold samples) in {:.3} s, stopped: {}",
+        wire_name(&doc.method),
+        doc.representatives,
+        doc.samples,
+        doc.elapsed_s,
+        wire_name(&doc.stopped_because)
+    );
+    println!("objective ||K_C - K_CD||_G = {:.6}", doc.objective);
+    println!(
+        "pose error {:.2e} m / {:.2e} rad",
+        doc.pose_error.position_m, doc.pose_error.rotation_rad
+    );
+    print_joint_table(&doc.joint_names, Some(&doc.q), &doc.k, &doc.active_bounds);
+    print_errors(doc.errors.as_ref());
+    Ok(())
+}

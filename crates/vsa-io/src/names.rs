@@ -1,0 +1,252 @@
+//! The names of every choice on the wire (task files, JSON documents, command-line values). Each enum has
+//! explicit, stable spellings (kebab-case, or an explicit rename): renaming a variant in a library never
+//! changes a document. One spelling per concept: an iteration cap is `max-iterations` everywhere.
+
+use serde::{Deserialize, Serialize};
+use vsa_kinematics::JacobianFrame;
+use vsa_nullspace::{SearchMethod, SearchStop, StiffnessFrame};
+use vsa_stiffness::{AxisDefinition, BoundState, MethodUsed, StopReason};
+
+/// The frame of a Jacobian (`vsa fk --frame`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
+pub enum FkFrame {
+    /// Base axes, base origin (spatial Jacobian).
+    World,
+    /// Base axes, tool origin.
+    #[default]
+    WorldAligned,
+    /// Tool axes, tool origin (body Jacobian).
+    Tool,
+}
+
+impl From<FkFrame> for JacobianFrame {
+    fn from(f: FkFrame) -> Self {
+        match f {
+            FkFrame::World => JacobianFrame::World,
+            FkFrame::WorldAligned => JacobianFrame::WorldAligned,
+            FkFrame::Tool => JacobianFrame::Tool,
+        }
+    }
+}
+
+/// The frame of a desired stiffness (`[stiffness] frame`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum TaskFrame {
+    /// Tool axes at the tool point.
+    #[default]
+    Tool,
+    /// World (base) axes at the tool point.
+    World,
+}
+
+impl TaskFrame {
+    /// The Jacobian frame the stiffness is expressed in.
+    pub fn jacobian_frame(self) -> JacobianFrame {
+        match self {
+            TaskFrame::Tool => JacobianFrame::Tool,
+            TaskFrame::World => JacobianFrame::WorldAligned,
+        }
+    }
+
+    /// The nullspace crate's frame.
+    pub fn stiffness_frame(self) -> StiffnessFrame {
+        match self {
+            TaskFrame::Tool => StiffnessFrame::Tool,
+            TaskFrame::World => StiffnessFrame::World,
+        }
+    }
+
+    /// The name as written in files and documents.
+    pub fn name(self) -> &'static str {
+        match self {
+            TaskFrame::Tool => "tool",
+            TaskFrame::World => "world",
+        }
+    }
+}
+
+/// The posture search of `vsa optimize --method`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
+#[serde(rename_all = "kebab-case")]
+pub enum SearchMethodName {
+    /// Finite-difference search of the paper, every representative to convergence.
+    Paper,
+    /// Exact gradient, screening of the representatives, BFGS.
+    #[default]
+    Analytic,
+}
+
+impl From<SearchMethodName> for SearchMethod {
+    /// The method with its default options.
+    fn from(m: SearchMethodName) -> Self {
+        match m {
+            SearchMethodName::Paper => SearchMethod::paper(),
+            SearchMethodName::Analytic => SearchMethod::default(),
+        }
+    }
+}
+
+impl From<&SearchMethod> for SearchMethodName {
+    fn from(m: &SearchMethod) -> Self {
+        match m {
+            SearchMethod::Paper(_) => SearchMethodName::Paper,
+            SearchMethod::Analytic(_) => SearchMethodName::Analytic,
+        }
+    }
+}
+
+/// The stiffness algorithm that produced a solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum SolverMethod {
+    /// Exact bounded linear least squares (n = m).
+    #[serde(rename = "exact-linear")]
+    ExactLinear,
+    /// Bounded fit in compliance space.
+    #[serde(rename = "compliance-fit")]
+    ComplianceFit,
+    /// One stiffness-space solve.
+    #[serde(rename = "stiffness-space-local")]
+    Local,
+    /// Best of several stiffness-space solves.
+    #[serde(rename = "stiffness-space-global")]
+    Global,
+    /// A warm-started stiffness-space solve.
+    #[serde(rename = "stiffness-space-warm")]
+    Warm,
+}
+
+impl From<MethodUsed> for SolverMethod {
+    fn from(m: MethodUsed) -> Self {
+        match m {
+            MethodUsed::ExactLinear => SolverMethod::ExactLinear,
+            MethodUsed::ComplianceFit => SolverMethod::ComplianceFit,
+            MethodUsed::Local => SolverMethod::Local,
+            MethodUsed::Global => SolverMethod::Global,
+            MethodUsed::Warm => SolverMethod::Warm,
+        }
+    }
+}
+
+/// Why the stiffness solver stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SolverStop {
+    /// A direct method finished.
+    Exact,
+    /// The KKT residual fell below the tolerance.
+    Converged,
+    /// No further decrease was possible at machine precision.
+    Stalled,
+    /// The iteration cap was reached.
+    MaxIterations,
+}
+
+impl From<StopReason> for SolverStop {
+    fn from(s: StopReason) -> Self {
+        match s {
+            StopReason::Exact => SolverStop::Exact,
+            StopReason::Converged => SolverStop::Converged,
+            StopReason::Stalled => SolverStop::Stalled,
+            StopReason::MaxIterations => SolverStop::MaxIterations,
+        }
+    }
+}
+
+/// Why the posture search stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SearchStopName {
+    /// The step became too small to decrease the objective.
+    StepTooSmall,
+    /// The iteration cap was reached.
+    MaxIterations,
+    /// The posture has no self-motion (n = m).
+    NoNullspace,
+    /// The gradient along the manifold vanished.
+    Converged,
+}
+
+impl From<SearchStop> for SearchStopName {
+    fn from(s: SearchStop) -> Self {
+        match s {
+            SearchStop::StepTooSmall => SearchStopName::StepTooSmall,
+            SearchStop::MaxIterations => SearchStopName::MaxIterations,
+            SearchStop::NoNullspace => SearchStopName::NoNullspace,
+            SearchStop::Converged => SearchStopName::Converged,
+        }
+    }
+}
+
+/// Which bound a joint stiffness sits on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum JointBound {
+    /// Strictly inside its bounds.
+    #[serde(rename = "free")]
+    Free,
+    /// At `k_min`.
+    #[serde(rename = "k_min")]
+    Lower,
+    /// At `k_max`.
+    #[serde(rename = "k_max")]
+    Upper,
+    /// Declared rigid.
+    #[serde(rename = "rigid")]
+    Rigid,
+}
+
+impl JointBound {
+    /// The name as written in documents and tables.
+    pub fn name(self) -> &'static str {
+        match self {
+            JointBound::Free => "free",
+            JointBound::Lower => "k_min",
+            JointBound::Upper => "k_max",
+            JointBound::Rigid => "rigid",
+        }
+    }
+}
+
+impl From<BoundState> for JointBound {
+    fn from(b: BoundState) -> Self {
+        match b {
+            BoundState::Free => JointBound::Free,
+            BoundState::Lower => JointBound::Lower,
+            BoundState::Upper => JointBound::Upper,
+            BoundState::Rigid => JointBound::Rigid,
+        }
+    }
+}
+
+/// How well a principal-axis angle is defined.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AxisDefined {
+    /// Three distinct eigenvalues: the full rotation angle.
+    Full,
+    /// Two eigenvalues coincide: the angle between the unique axes.
+    UniqueAxisOnly,
+    /// Isotropic: no axis.
+    Undefined,
+}
+
+impl From<AxisDefinition> for AxisDefined {
+    fn from(a: AxisDefinition) -> Self {
+        match a {
+            AxisDefinition::Full => AxisDefined::Full,
+            AxisDefinition::UniqueAxisOnly => AxisDefined::UniqueAxisOnly,
+            AxisDefinition::Undefined => AxisDefined::Undefined,
+        }
+    }
+}
+
+/// The name of a value as serde writes it (for text tables that print the same words as the JSON).
+pub fn wire_name<T: Serialize>(v: &T) -> String {
+    match serde_json::to_value(v) {
+        Ok(serde_json::Value::String(s)) => s,
+        _ => String::new(),
+    }
+}

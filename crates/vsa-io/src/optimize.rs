@@ -1,0 +1,155 @@
+//! The `optimize` document: posture and joint stiffness for the task's pose.
+
+use serde::Serialize;
+use vsa_kinematics::{Chain, Pose};
+use vsa_nullspace::{OptimizeOptions, OptimizeResult, StiffnessTask, optimize};
+
+use crate::error::{IoError, Result};
+use crate::names::{JointBound, SearchMethodName, SearchStopName, TaskFrame};
+use crate::resolve::Task;
+use crate::stiffness::ErrorsDocument;
+use crate::{check_q, matrix_rows, names_of};
+
+/// Options of [`OptimizeDocument::compute`] (the options of `vsa optimize`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct OptimizeRun {
+    /// A posture to start from as well (projected onto the pose).
+    pub q0: Option<Vec<f64>>,
+    /// Representatives N of the self-motion manifold.
+    pub representatives: usize,
+    /// The local search.
+    pub method: SearchMethodName,
+    /// Seed of the manifold sampling.
+    pub seed: u64,
+}
+
+/// Position and rotation error of the returned posture against the pose.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PoseErrorDocument {
+    /// Position error (m).
+    pub position_m: f64,
+    /// Rotation error (rad).
+    pub rotation_rad: f64,
+}
+
+/// Posture and stiffness for a pose (`vsa optimize --json`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OptimizeDocument {
+    /// The posture found (rad or m).
+    pub q: Vec<f64>,
+    /// The joint stiffness there; `null` for rigid joints.
+    pub k: Vec<f64>,
+    /// The chain's joints, in order.
+    pub joint_names: Vec<String>,
+    /// `B(q) = ||K_C - K_CD||_G`.
+    pub objective: f64,
+    /// Eq. (11), or `null` if it could not be formed.
+    pub errors: Option<ErrorsDocument>,
+    /// The obtained stiffness (6 x 6) in the task frame.
+    pub cartesian_stiffness: Vec<Vec<f64>>,
+    /// Which bound each joint sits on.
+    pub active_bounds: Vec<JointBound>,
+    /// Pose error of the posture.
+    pub pose_error: PoseErrorDocument,
+    /// Why the best search stopped.
+    pub stopped_because: SearchStopName,
+    /// The local search.
+    pub method: SearchMethodName,
+    /// Representatives searched.
+    pub representatives: usize,
+    /// Manifold samples drawn.
+    pub samples: usize,
+    /// Iterations of the best search.
+    pub iterations: usize,
+    /// Objective evaluations of all searches.
+    pub evaluations: usize,
+    /// The seed.
+    pub seed: u64,
+    /// Wall time of the search (s); the one field that differs between identical runs.
+    pub elapsed_s: f64,
+    /// The frame of the stiffness.
+    pub frame: TaskFrame,
+}
+
+impl OptimizeDocument {
+    /// The document of `result`, found for `task` with `run` in `elapsed_s` seconds.
+    pub fn new(
+        chain: &Chain,
+        task: &Task,
+        run: &OptimizeRun,
+        result: &OptimizeResult,
+        elapsed_s: f64,
+    ) -> Self {
+        let (b, s) = (&result.best, &result.solution);
+        let c = &s.cartesian;
+        OptimizeDocument {
+            q: b.q.clone(),
+            k: b.k.clone(),
+            joint_names: names_of(chain),
+            objective: b.objective,
+            errors: s.errors.as_ref().map(ErrorsDocument::from),
+            cartesian_stiffness: matrix_rows(c.nrows(), c.ncols(), |r, k| c[(r, k)]),
+            active_bounds: s.bounds.iter().map(|&x| x.into()).collect(),
+            pose_error: PoseErrorDocument {
+                position_m: b.position_error,
+                rotation_rad: b.rotation_error,
+            },
+            stopped_because: b.stop.into(),
+            method: run.method,
+            representatives: result.representatives.len(),
+            samples: result.samples,
+            iterations: b.iterations,
+            evaluations: result.searches.iter().map(|x| x.evaluations).sum(),
+            seed: run.seed,
+            elapsed_s,
+            frame: task.frame,
+        }
+    }
+
+    /// The library's options for `run` (the paper's method without screening, as `OptimizeOptions::paper`).
+    pub fn options(run: &OptimizeRun) -> OptimizeOptions {
+        let base = match run.method {
+            SearchMethodName::Paper => OptimizeOptions::paper(run.representatives),
+            SearchMethodName::Analytic => OptimizeOptions::default(),
+        };
+        OptimizeOptions {
+            representatives: run.representatives,
+            method: run.method.into(),
+            seed: run.seed,
+            q0: run.q0.clone(),
+            ..base
+        }
+    }
+
+    /// Optimises posture and stiffness of `chain` for `task` at `pose` and builds the document.
+    pub fn compute(chain: &Chain, task: &Task, pose: Pose, run: &OptimizeRun) -> Result<Self> {
+        if task.space.dim() != 6 {
+            return Err(IoError::Robot {
+                file: task.source.clone(),
+                message: format!(
+                    "optimize needs a spatial (6 x 6) task; task_space has dimension {}",
+                    task.space.dim()
+                ),
+            });
+        }
+        if let Some(q0) = &run.q0 {
+            check_q(chain, q0, "q0")?;
+        }
+        let ns_task = StiffnessTask {
+            pose,
+            stiffness: task.desired.clone(),
+            frame: task.frame.stiffness_frame(),
+            weights: task.weights.clone(),
+            bounds: task.bounds.clone(),
+        };
+        let start = std::time::Instant::now();
+        let result = optimize(chain, &ns_task, &Self::options(run))?;
+        Ok(Self::new(
+            chain,
+            task,
+            run,
+            &result,
+            start.elapsed().as_secs_f64(),
+        ))
+    }
+}

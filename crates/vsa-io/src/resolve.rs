@@ -1,0 +1,302 @@
+//! From a parsed [`TaskFile`] to the library's problem: pose, task space, desired stiffness, weights and
+//! joint stiffness bounds for a chain. Every error names the file, the key and the value.
+
+use nalgebra::{DMatrix, Matrix3, Quaternion, Translation3, UnitQuaternion};
+use vsa_kinematics::{Chain, Pose, TaskSpace, rotation_from_rpy};
+use vsa_stiffness::{CartesianStiffness, JointStiffnessBounds, WeightMatrix};
+
+use crate::error::{IoError, Result};
+use crate::names::TaskFrame;
+use crate::task::{TaskFile, WeightPreset};
+
+/// A quaternion whose norm is off 1 by at most this is normalised (with a warning); beyond, it is an error.
+pub const QUATERNION_TOLERANCE: f64 = 1e-6;
+
+/// A task file resolved against a chain: everything a solve needs.
+#[derive(Debug, Clone)]
+pub struct Task {
+    /// The file (or `task_toml`) it came from.
+    pub source: String,
+    /// The desired stiffness (m x m) in the task frame.
+    pub desired: CartesianStiffness,
+    /// The task space (m directions).
+    pub space: TaskSpace,
+    /// The weights of the norm (m x m).
+    pub weights: WeightMatrix,
+    /// The joint stiffness bounds, one per joint of the chain.
+    pub bounds: JointStiffnessBounds,
+    /// The frame of the desired stiffness.
+    pub frame: TaskFrame,
+}
+
+fn degrees(rpy: [f64; 3]) -> [f64; 3] {
+    rpy.map(f64::to_radians)
+}
+
+/// Values that are probably radians written where degrees are expected: all within +-pi, not all zero,
+/// and not all whole degrees.
+pub(crate) fn looks_like_radians(v: &[f64; 3]) -> bool {
+    v.iter().all(|x| x.abs() <= std::f64::consts::PI + 1e-9)
+        && v.iter().any(|x| *x != 0.0)
+        && v.iter().any(|x| x.fract() != 0.0)
+}
+
+impl TaskFile {
+    /// The desired tool pose of `[pose]`: `position` (m) and `rotation_rpy_deg` (URDF roll-pitch-yaw) or
+    /// `quaternion_wxyz` (normalised when its norm is within [`QUATERNION_TOLERANCE`] of 1, else an error
+    /// that prints the norm). Errors if `[pose]` is missing.
+    pub fn pose(&self) -> Result<Pose> {
+        let p = self.pose.as_ref().ok_or_else(|| {
+            self.missing(
+                "[pose]",
+                "[pose] is missing (optimize needs the desired tool pose)",
+            )
+        })?;
+        if p.position.iter().any(|x| !x.is_finite()) {
+            return Err(self.invalid("[pose] position", p.position, "not finite"));
+        }
+        let rot = match (p.rotation_rpy_deg, p.quaternion_wxyz) {
+            (Some(_), Some(_)) => {
+                return Err(self.missing(
+                    "[pose]",
+                    "give either rotation_rpy_deg or quaternion_wxyz, not both",
+                ));
+            }
+            (None, None) => {
+                return Err(
+                    self.missing("[pose]", "rotation_rpy_deg or quaternion_wxyz is required")
+                );
+            }
+            (Some(rpy), None) => {
+                if rpy.iter().any(|x| !x.is_finite()) {
+                    return Err(self.invalid("[pose] rotation_rpy_deg", rpy, "not finite"));
+                }
+                rotation_from_rpy(degrees(rpy))
+            }
+            (None, Some(w)) => {
+                let norm = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+                if !norm.is_finite() || (norm - 1.0).abs() > QUATERNION_TOLERANCE {
+                    return Err(self.invalid(
+                        "[pose] quaternion_wxyz",
+                        w,
+                        format!(
+                            "norm {norm} is off 1 by {:.1e} (more than {QUATERNION_TOLERANCE:e}); give a unit quaternion, with at least 7 digits",
+                            (norm - 1.0).abs()
+                        ),
+                    ));
+                }
+                UnitQuaternion::from_quaternion(Quaternion::new(w[0], w[1], w[2], w[3]))
+                    .to_rotation_matrix()
+            }
+        };
+        Ok(Pose::from_parts(
+            Translation3::new(p.position[0], p.position[1], p.position[2]),
+            rot,
+        ))
+    }
+
+    /// Things in the file that are probably mistakes but not errors, one sentence each (print them on
+    /// stderr): angles in degrees that look like radians, a quaternion that is normalised.
+    pub fn warnings(&self) -> Vec<String> {
+        let mut w = Vec::new();
+        let file = &self.source;
+        let rpy_keys = [
+            (
+                "[pose] rotation_rpy_deg",
+                self.pose.as_ref().and_then(|p| p.rotation_rpy_deg),
+            ),
+            ("[stiffness] axes_rpy_deg", self.stiffness.axes_rpy_deg),
+        ];
+        for (key, v) in rpy_keys {
+            if let Some(v) = v.filter(looks_like_radians) {
+                w.push(format!(
+                    "{file}: {key} = {v:?} looks like radians; the values are degrees"
+                ));
+            }
+        }
+        if let Some(q) = self.pose.as_ref().and_then(|p| p.quaternion_wxyz) {
+            let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
+            if norm != 1.0 && (norm - 1.0).abs() <= QUATERNION_TOLERANCE {
+                w.push(format!(
+                    "{file}: [pose] quaternion_wxyz = {q:?} has norm {norm}; normalised"
+                ));
+            }
+        }
+        w
+    }
+
+    /// The task space of `[stiffness] task_space`.
+    pub fn task_space(&self) -> Result<TaskSpace> {
+        let spec = &self.stiffness.task_space;
+        spec.task_space()
+            .map_err(|reason| self.invalid("[stiffness] task_space", spec, reason))
+    }
+
+    /// The desired stiffness in the task's frame (m x m for the task space).
+    pub fn desired(&self) -> Result<CartesianStiffness> {
+        let s = &self.stiffness;
+        let space = self.task_space()?;
+        let m = space.dim();
+        let k = if let Some(rows) = &s.matrix {
+            if s.translational.is_some() || s.rotational.is_some() || s.axes_rpy_deg.is_some() {
+                return Err(self.missing(
+                    "[stiffness]",
+                    "give either `matrix` or `axes_rpy_deg` with eigenvalues, not both",
+                ));
+            }
+            self.square(rows, m, "[stiffness] matrix")?
+        } else if m == 6 {
+            let axes = rotation_from_rpy(degrees(s.axes_rpy_deg.unwrap_or([0.0; 3])));
+            let t = self.eigenvalues("translational", &s.translational, 3)?;
+            let r = self.eigenvalues("rotational", &s.rotational, 3)?;
+            return CartesianStiffness::from_principal_axes(
+                &axes,
+                [t[0], t[1], t[2]],
+                [r[0], r[1], r[2]],
+            )
+            .map_err(|e| self.invalid("[stiffness]", "eigenvalues", e.to_string()));
+        } else {
+            self.principal_subset(&space)?
+        };
+        CartesianStiffness::new(k).map_err(|e| self.invalid("[stiffness]", "matrix", e.to_string()))
+    }
+
+    fn eigenvalues(&self, key: &str, v: &Option<Vec<f64>>, want: usize) -> Result<Vec<f64>> {
+        let full = format!("[stiffness] {key}");
+        match v {
+            None if want > 0 => Err(self.missing(
+                &full,
+                format!("missing (or give `matrix`): {want} values for this task space"),
+            )),
+            None => Ok(Vec::new()),
+            Some(v) if want == 0 => Err(self.invalid(
+                &full,
+                v,
+                "this task space has no such direction; remove the key",
+            )),
+            Some(v) if v.len() != want => Err(self.invalid(
+                &full,
+                v,
+                format!("needs {want} values (one per direction of the task space)"),
+            )),
+            Some(v) => Ok(v.clone()),
+        }
+    }
+
+    /// `blockdiag(P_T diag(t) P_T^T, P_R diag(r) P_R^T)` where `P` is the rotation of `axes_rpy_deg`
+    /// restricted to the selected directions; that restriction must itself be a rotation.
+    fn principal_subset(&self, space: &TaskSpace) -> Result<DMatrix<f64>> {
+        let s = &self.stiffness;
+        let rpy = s.axes_rpy_deg.unwrap_or([0.0; 3]);
+        let axes = *rotation_from_rpy(degrees(rpy)).matrix();
+        let rows = space.rows();
+        let t_idx: Vec<usize> = rows.iter().copied().filter(|&r| r < 3).collect();
+        let r_idx: Vec<usize> = rows.iter().filter(|&&r| r >= 3).map(|r| r - 3).collect();
+        let t = self.eigenvalues("translational", &s.translational, t_idx.len())?;
+        let r = self.eigenvalues("rotational", &s.rotational, r_idx.len())?;
+        let m = rows.len();
+        let mut k = DMatrix::zeros(m, m);
+        let mut offset = 0;
+        for (idx, lambda) in [(&t_idx, &t), (&r_idx, &r)] {
+            let p = restricted(&axes, idx);
+            if (p.transpose() * &p - DMatrix::identity(idx.len(), idx.len())).amax() > 1e-9 {
+                return Err(self.invalid(
+                    "[stiffness] axes_rpy_deg",
+                    rpy,
+                    "the axes must stay within the task's directions (for a plane: a rotation about its normal only)",
+                ));
+            }
+            let block = &p
+                * DMatrix::from_diagonal(&nalgebra::DVector::from_column_slice(lambda))
+                * p.transpose();
+            k.view_mut((offset, offset), (idx.len(), idx.len()))
+                .copy_from(&block);
+            offset += idx.len();
+        }
+        Ok(k)
+    }
+
+    fn square(&self, rows: &[Vec<f64>], m: usize, key: &str) -> Result<DMatrix<f64>> {
+        if rows.len() != m || rows.iter().any(|r| r.len() != m) {
+            let shape = format!("{} rows", rows.len());
+            return Err(self.invalid(key, shape, format!("must be {m} x {m} for this task space")));
+        }
+        Ok(DMatrix::from_fn(m, m, |r, c| rows[r][c]))
+    }
+
+    /// The weight matrix for task dimension `m`.
+    pub fn weights(&self, m: usize) -> Result<WeightMatrix> {
+        let w = &self.weights;
+        if let Some(rows) = &w.matrix {
+            if w.preset.is_some() {
+                return Err(self.missing("[weights]", "give either `preset` or `matrix`"));
+            }
+            let g = self.square(rows, m, "[weights] matrix")?;
+            return WeightMatrix::new(g)
+                .map_err(|e| self.invalid("[weights] matrix", "", e.to_string()));
+        }
+        let default = if m == 6 {
+            WeightPreset::Paper
+        } else {
+            WeightPreset::Uniform
+        };
+        match w.preset.unwrap_or(default) {
+            WeightPreset::Paper if m == 6 => Ok(WeightMatrix::paper_eq17()),
+            WeightPreset::Paper => Err(self.invalid(
+                "[weights] preset",
+                "paper",
+                "the weights of eq. (17) are 6 x 6; use \"uniform\" or `matrix` for this task space",
+            )),
+            WeightPreset::Uniform => Ok(WeightMatrix::uniform(m)),
+        }
+    }
+
+    /// Joint stiffness bounds for joints named `joint_names` (the chain's order).
+    pub fn bounds(&self, joint_names: &[&str]) -> Result<JointStiffnessBounds> {
+        let j = &self.joints;
+        let mut lo = vec![j.k_min; joint_names.len()];
+        let mut hi = vec![j.k_max; joint_names.len()];
+        let index = |key: &str, name: &str| {
+            joint_names
+                .iter()
+                .position(|n| *n == name)
+                .ok_or_else(|| IoError::Robot {
+                    file: self.source.clone(),
+                    message: format!(
+                        "{key}: unknown joint '{name}' (joints: {})",
+                        joint_names.join(", ")
+                    ),
+                })
+        };
+        for (name, [a, b]) in &j.bounds {
+            let i = index("[joints] bounds", name)?;
+            lo[i] = *a;
+            hi[i] = *b;
+        }
+        let mut bounds = JointStiffnessBounds::new(lo, hi).map_err(|e| {
+            self.invalid("[joints] k_min, k_max", [j.k_min, j.k_max], e.to_string())
+        })?;
+        for name in &j.rigid {
+            bounds = bounds.with_rigid(index("[joints] rigid", name)?);
+        }
+        Ok(bounds)
+    }
+
+    /// Everything a solve on `chain` needs (the pose is separate: only `optimize` needs it).
+    pub fn resolve(&self, chain: &Chain) -> Result<Task> {
+        let desired = self.desired()?;
+        let space = self.task_space()?;
+        Ok(Task {
+            source: self.source.clone(),
+            weights: self.weights(space.dim())?,
+            bounds: self.bounds(&chain.joint_names())?,
+            desired,
+            space,
+            frame: self.stiffness.frame,
+        })
+    }
+}
+
+fn restricted(axes: &Matrix3<f64>, idx: &[usize]) -> DMatrix<f64> {
+    DMatrix::from_fn(idx.len(), idx.len(), |a, b| axes[(idx[a], idx[b])])
+}

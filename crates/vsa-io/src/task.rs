@@ -1,0 +1,175 @@
+//! The task file (TOML): desired stiffness, weights, joint stiffness bounds and an optional pose. Documented
+//! in docs/TASKS.md. Every table refuses unknown keys, so a typo is an error that names the key instead of a
+//! silent default.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+
+use serde::Deserialize;
+
+use crate::error::{IoError, Result};
+use crate::names::TaskFrame;
+use crate::task_space::TaskSpaceSpec;
+
+/// The whole task file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TaskFile {
+    /// Desired tool pose (needed by `optimize`, ignored by `stiffness`).
+    pub pose: Option<PoseSpec>,
+    /// Desired stiffness.
+    pub stiffness: StiffnessSpec,
+    /// Weights of the Frobenius norm.
+    #[serde(default)]
+    pub weights: WeightsSpec,
+    /// Joint stiffness bounds.
+    #[serde(default)]
+    pub joints: JointsSpec,
+    /// The file (or `task_toml`) the task came from, for messages.
+    #[serde(skip)]
+    pub source: String,
+}
+
+/// `[pose]`: the desired tool pose in the base frame.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PoseSpec {
+    /// Position (m).
+    pub position: [f64; 3],
+    /// URDF roll-pitch-yaw (degrees), `R = Rz(yaw) Ry(pitch) Rx(roll)`.
+    pub rotation_rpy_deg: Option<[f64; 3]>,
+    /// Unit quaternion w, x, y, z.
+    pub quaternion_wxyz: Option<[f64; 4]>,
+}
+
+/// `[stiffness]`: the desired Cartesian stiffness.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StiffnessSpec {
+    /// `tool` (default) or `world`.
+    #[serde(default)]
+    pub frame: TaskFrame,
+    /// A preset name (`spatial`, the default; `planar-xy`, `planar-yz-roll`, ...) or a list of twist
+    /// directions (`["vy", "vz", "wx"]`).
+    #[serde(default)]
+    pub task_space: TaskSpaceSpec,
+    /// Principal axes as URDF roll-pitch-yaw in degrees (columns of the rotation are the axes).
+    pub axes_rpy_deg: Option<[f64; 3]>,
+    /// Translational eigenvalues (N/m), one per translational direction of the task space.
+    pub translational: Option<Vec<f64>>,
+    /// Rotational eigenvalues (Nm/rad), one per rotational direction of the task space.
+    pub rotational: Option<Vec<f64>>,
+    /// The full matrix (m x m, rows in the order vx vy vz wx wy wz of the selected directions).
+    pub matrix: Option<Vec<Vec<f64>>>,
+}
+
+/// The weight presets of `[weights] preset`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WeightPreset {
+    /// The 6 x 6 weights of eq. (17) of the paper (spatial tasks only).
+    Paper,
+    /// All weights 1 (the plain Frobenius norm).
+    Uniform,
+}
+
+/// `[weights]`.
+#[derive(Debug, Clone, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct WeightsSpec {
+    /// `paper` (the default for m = 6) or `uniform` (the default otherwise).
+    pub preset: Option<WeightPreset>,
+    /// A full m x m weight matrix.
+    pub matrix: Option<Vec<Vec<f64>>>,
+}
+
+/// `[joints]`: joint stiffness bounds (N/m or Nm/rad).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct JointsSpec {
+    /// Lower stiffness bound for every joint (default 1).
+    #[serde(default = "default_k_min")]
+    pub k_min: f64,
+    /// Upper stiffness bound for every joint (default 1e5).
+    #[serde(default = "default_k_max")]
+    pub k_max: f64,
+    /// Joints without a spring (names).
+    #[serde(default)]
+    pub rigid: Vec<String>,
+    /// Per-joint bounds `name = [k_min, k_max]`.
+    #[serde(default)]
+    pub bounds: BTreeMap<String, [f64; 2]>,
+}
+
+impl Default for JointsSpec {
+    fn default() -> Self {
+        JointsSpec {
+            k_min: default_k_min(),
+            k_max: default_k_max(),
+            rigid: Vec::new(),
+            bounds: BTreeMap::new(),
+        }
+    }
+}
+
+fn default_k_min() -> f64 {
+    1.0
+}
+
+fn default_k_max() -> f64 {
+    1e5
+}
+
+/// The TOML parser's message on one line, prefixed by nothing (the caller adds the file).
+pub(crate) fn one_line(e: &toml::de::Error) -> String {
+    e.to_string()
+        .trim()
+        .lines()
+        .map(str::trim_end)
+        .collect::<Vec<_>>()
+        .join(" ")
+}
+
+impl TaskFile {
+    /// Parses TOML text; `source` names the file in every later message.
+    pub fn parse(text: &str, source: &str) -> Result<Self> {
+        let mut t: TaskFile = toml::from_str(text).map_err(|e| IoError::Parse {
+            file: source.to_string(),
+            message: one_line(&e),
+        })?;
+        t.source = source.to_string();
+        Ok(t)
+    }
+
+    /// Reads and parses a task file.
+    pub fn load(path: &Path) -> Result<Self> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| IoError::Read {
+            file: file.clone(),
+            source,
+        })?;
+        Self::parse(&text, &file)
+    }
+
+    pub(crate) fn invalid(
+        &self,
+        key: &str,
+        value: impl std::fmt::Debug,
+        reason: impl Into<String>,
+    ) -> IoError {
+        IoError::Invalid {
+            file: self.source.clone(),
+            key: key.to_string(),
+            value: format!("{value:?}"),
+            reason: reason.into(),
+        }
+    }
+
+    pub(crate) fn missing(&self, key: &str, reason: impl Into<String>) -> IoError {
+        IoError::Missing {
+            file: self.source.clone(),
+            key: key.to_string(),
+            reason: reason.into(),
+        }
+    }
+}

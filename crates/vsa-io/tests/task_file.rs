@@ -1,0 +1,201 @@
+//! The task-file parser: every key changes the problem, every bad value is an error naming file, key and
+//! value, and probable mistakes are warnings.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use vsa_io::{ScenarioFile, TaskFile};
+
+fn fixture(rel: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures")
+        .join(rel)
+}
+
+fn parse(text: &str) -> TaskFile {
+    TaskFile::parse(text, "t.toml").unwrap()
+}
+
+fn err(text: &str) -> String {
+    match TaskFile::parse(text, "t.toml") {
+        Err(e) => e.to_string(),
+        Ok(t) => match t
+            .desired()
+            .and_then(|_| t.weights(t.task_space()?.dim()))
+            .and_then(|_| t.pose())
+        {
+            Err(e) => e.to_string(),
+            Ok(_) => panic!("no error for {text}"),
+        },
+    }
+}
+
+#[test]
+fn errors_name_the_file_the_key_and_the_value() {
+    let e = err("[stiffness]\ntranslational = [1.0, 2.0]\nrotational = [1.0, 2.0, 3.0]\n");
+    assert!(
+        e.contains("t.toml") && e.contains("translational") && e.contains("[1.0, 2.0]"),
+        "{e}"
+    );
+    assert!(e.contains("3 values"), "{e}");
+    let e = err("[stiffness]\ncolour = 1\n");
+    assert!(e.contains("t.toml") && e.contains("colour"), "{e}");
+    let e = err("[stiffness]\ntask_space = \"planar-ab\"\nmatrix = [[1.0]]\n");
+    assert!(
+        e.contains("task_space") && e.contains("planar-ab") && e.contains("planar-yz"),
+        "{e}"
+    );
+    let e = err("[stiffness]\ntask_space = [\"vz\", \"vy\"]\nmatrix = [[1.0]]\n");
+    assert!(e.contains("out of place"), "{e}");
+    let e = err("[stiffness]\nmatrix = [[1.0]]\n[weights]\npreset = \"heavy\"\n");
+    assert!(e.contains("heavy") && e.contains("paper"), "{e}");
+    let base = "[stiffness]\ntranslational = [1.0, 2.0, 3.0]\nrotational = [1.0, 2.0, 3.0]\n[pose]\nposition = [0.0, 0.0, 0.5]\n";
+    let e = err(&format!(
+        "{base}quaternion_wxyz = [0.7071, 0.0, 0.7071, 0.0]\n"
+    ));
+    assert!(
+        e.contains("quaternion_wxyz") && e.contains("norm 0.99999"),
+        "{e}"
+    );
+}
+
+#[test]
+fn probable_mistakes_are_warnings() {
+    let base = "[stiffness]\ntranslational = [1.0, 2.0, 3.0]\nrotational = [1.0, 2.0, 3.0]\n[pose]\nposition = [0.0, 0.0, 0.5]\n";
+    let t = parse(&format!(
+        "{base}rotation_rpy_deg = [3.14159, 0.0, 1.5708]\n"
+    ));
+    let w = t.warnings();
+    assert!(w.len() == 1 && w[0].contains("looks like radians"), "{w:?}");
+    assert!(
+        parse(&format!("{base}rotation_rpy_deg = [180.0, 0.0, 30.0]\n"))
+            .warnings()
+            .is_empty()
+    );
+    assert!(
+        parse(&format!("{base}rotation_rpy_deg = [0.0, 0.0, 1.0]\n"))
+            .warnings()
+            .is_empty()
+    );
+    // Within 1e-6 of unit norm: normalised, with a warning.
+    let s = std::f64::consts::FRAC_1_SQRT_2;
+    let t = parse(&format!(
+        "{base}quaternion_wxyz = [{}, 0.0, {}, 0.0]\n",
+        s * (1.0 + 5e-7),
+        s * (1.0 + 5e-7)
+    ));
+    let r = t.pose().unwrap();
+    assert!((r.rotation.matrix().determinant() - 1.0).abs() < 1e-12);
+    assert!(t.warnings()[0].contains("normalised"));
+}
+
+#[test]
+fn a_planar_yz_task_turns_its_axes_about_x() {
+    let t = parse(
+        "[stiffness]\ntask_space = \"planar-yz\"\naxes_rpy_deg = [30.0, 0.0, 0.0]\ntranslational = [10.0, 40.0]\n",
+    );
+    let k = t.desired().unwrap();
+    let k = k.matrix();
+    let (s, c) = 30f64.to_radians().sin_cos();
+    // K = P diag(10, 40) P^T with P the rotation by 30 deg in the y-z plane.
+    let want = [
+        [10.0 * c * c + 40.0 * s * s, (10.0 - 40.0) * c * s],
+        [(10.0 - 40.0) * c * s, 10.0 * s * s + 40.0 * c * c],
+    ];
+    for r in 0..2 {
+        for q in 0..2 {
+            assert!((k[(r, q)] - want[r][q]).abs() < 1e-12, "{k}");
+        }
+    }
+    // A rotation that leaves the plane is refused.
+    let t = parse(
+        "[stiffness]\ntask_space = \"planar-yz\"\naxes_rpy_deg = [0.0, 0.0, 30.0]\ntranslational = [10.0, 40.0]\n",
+    );
+    assert!(
+        t.desired()
+            .unwrap_err()
+            .to_string()
+            .contains("axes_rpy_deg")
+    );
+    // Directions by list, with rotation: vy, vz, wx.
+    let t = parse(
+        "[stiffness]\ntask_space = [\"vy\", \"vz\", \"wx\"]\ntranslational = [10.0, 40.0]\nrotational = [3.0]\n",
+    );
+    let k = t.desired().unwrap();
+    assert_eq!(k.dim(), 3);
+    assert_eq!(k.matrix()[(2, 2)], 3.0);
+    assert_eq!(t.weights(3).unwrap().matrix().nrows(), 3);
+}
+
+#[test]
+fn every_key_changes_the_problem() {
+    let chain =
+        vsa_kinematics::Chain::from_urdf_file(fixture("robots/lwr4.urdf"), None, "lwr_flange")
+            .unwrap();
+    let text = std::fs::read_to_string(fixture("tasks/lwr4_paper_like.toml")).unwrap();
+    let base = TaskFile::parse(&text, "a")
+        .unwrap()
+        .resolve(&chain)
+        .unwrap();
+    let changed = |from: &str, to: &str| {
+        assert!(text.contains(from), "{from}");
+        TaskFile::parse(&text.replace(from, to), "b")
+            .unwrap()
+            .resolve(&chain)
+            .unwrap()
+    };
+    assert_ne!(
+        changed("frame = \"tool\"", "frame = \"world\"").frame,
+        base.frame
+    );
+    assert_ne!(
+        changed("[0.0, 0.0, 30.0]", "[0.0, 0.0, 40.0]").desired,
+        base.desired
+    );
+    assert_ne!(
+        changed("[500.0, 1500.0, 3000.0]", "[600.0, 1500.0, 3000.0]").desired,
+        base.desired
+    );
+    assert_ne!(
+        changed("[20.0, 60.0, 150.0]", "[25.0, 60.0, 150.0]").desired,
+        base.desired
+    );
+    assert_ne!(
+        changed("preset = \"paper\"", "preset = \"uniform\"").weights,
+        base.weights
+    );
+    assert_ne!(changed("k_min = 10.0", "k_min = 11.0").bounds, base.bounds);
+    assert_ne!(
+        changed("k_max = 10000.0", "k_max = 9000.0").bounds,
+        base.bounds
+    );
+    let rigid = changed(
+        "k_max = 10000.0",
+        "k_max = 10000.0\nrigid = [\"lwr_joint_7\"]",
+    );
+    assert_ne!(rigid.bounds, base.bounds);
+    let per = changed(
+        "k_max = 10000.0",
+        "k_max = 10000.0\nbounds = { lwr_joint_2 = [20.0, 30.0] }",
+    );
+    assert_ne!(per.bounds, base.bounds);
+    let e = TaskFile::parse(
+        &text.replace("k_max = 10000.0", "k_max = 10000.0\nrigid = [\"elbow\"]"),
+        "c",
+    )
+    .unwrap()
+    .resolve(&chain)
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("c:") && e.contains("elbow") && e.contains("lwr_joint_1"),
+        "{e}"
+    );
+}
+
+#[test]
+fn scenarios_parse_with_the_same_schema() {
+    for name in ["lwr4_7dof", "lwr4_on_base_10dof"] {
+        let s = ScenarioFile::load(&fixture(&format!("scenarios/{name}.toml"))).unwrap();
+        let t = s.task();
+        assert!(t.pose().is_ok() && t.desired().is_ok(), "{name}");
+    }
+}

@@ -2,10 +2,9 @@
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 use vsa_stiffness::{
-    BoundState, CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolution,
-    StiffnessSolver, WeightMatrix,
+    CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolution, StiffnessSolver,
+    WeightMatrix,
 };
 
 use crate::convert::{floats_any, matrix, matrix_out, vector_out};
@@ -18,21 +17,12 @@ use crate::error::{to_py, vsa_err};
 /// desired stiffness; `errors` is the error vector of eq. (11) as a dict (angles in degrees, relative
 /// errors as fractions), or `None` for m < 6.
 #[pyclass(module = "vsa_stiffness", frozen)]
-pub struct StiffnessResult {
+pub struct BestStiffness {
     solution: StiffnessSolution,
 }
 
-fn bound_name(b: &BoundState) -> &'static str {
-    match b {
-        BoundState::Free => "free",
-        BoundState::Lower => "k_min",
-        BoundState::Upper => "k_max",
-        BoundState::Rigid => "rigid",
-    }
-}
-
 #[pymethods]
-impl StiffnessResult {
+impl BestStiffness {
     /// Joint stiffnesses (n,).
     #[getter]
     fn k<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
@@ -54,22 +44,22 @@ impl StiffnessResult {
     /// Per joint: "free", "k_min", "k_max" or "rigid".
     #[getter]
     fn active_bounds(&self) -> Vec<&'static str> {
-        self.solution.bounds.iter().map(bound_name).collect()
+        self.solution
+            .bounds
+            .iter()
+            .map(|&b| vsa_io::names::JointBound::from(b).name())
+            .collect()
     }
 
-    /// The error vector of eq. (11) (6 x 6 tasks), else `None`.
+    /// The error vector of eq. (11) (6 x 6 tasks) with the keys of the `errors` of `vsa stiffness --json`,
+    /// else `None`.
     #[getter]
-    fn errors<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+    fn errors<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
         let Some(e) = &self.solution.errors else {
             return Ok(None);
         };
-        let d = PyDict::new(py);
-        d.set_item("axis_t_deg", e.axis_t.angle_deg)?;
-        d.set_item("axis_r_deg", e.axis_r.angle_deg)?;
-        d.set_item("rel_t", e.rel_t)?;
-        d.set_item("rel_r", e.rel_r)?;
-        d.set_item("coupling", e.coupling)?;
-        Ok(Some(d))
+        let text = vsa_io::to_json(&vsa_io::ErrorsDocument::from(e)).map_err(to_py)?;
+        Ok(Some(crate::documents::json_loads(py, &text)?))
     }
 
     /// Starts of the global search that were run (1 for the direct methods).
@@ -86,7 +76,7 @@ impl StiffnessResult {
 
     fn __repr__(&self) -> String {
         format!(
-            "StiffnessResult(objective={:.6}, k={:?})",
+            "BestStiffness(objective={:.6}, k={:?})",
             self.solution.objective, self.solution.k
         )
     }
@@ -119,7 +109,7 @@ pub fn best_joint_stiffness(
     weights: Option<&Bound<'_, PyAny>>,
     starts: usize,
     seed: u64,
-) -> PyResult<StiffnessResult> {
+) -> PyResult<BestStiffness> {
     let j = matrix(jacobian, "jacobian", None, None)?;
     let (m, n) = j.shape();
     if m == 0 || m > 6 || n == 0 {
@@ -147,5 +137,5 @@ pub fn best_joint_stiffness(
         .py()
         .detach(|| StiffnessSolver::new().solve(&j, &target, &g, &bounds, &opts))
         .map_err(to_py)?;
-    Ok(StiffnessResult { solution })
+    Ok(BestStiffness { solution })
 }

@@ -31,7 +31,11 @@ def test_readme_python_example_runs():
             exec(compile(code, "README.md", "exec"), namespace)
     finally:
         os.chdir(here)
-    best = namespace["best"]
-    assert best.k.shape == (7,) and np.all(best.k >= 10) and np.all(best.k <= 1e4)
-    assert np.isfinite(best.objective) and best.objective > 0
+    result = namespace["result"]
+    assert result.q.shape == (7,) and result.representatives == 20
+    assert np.all(result.k >= 10) and np.all(result.k <= 1e4)  # the task file's bounds
+    assert np.isfinite(result.objective) and result.objective > 0
+    robot = namespace["robot"]
+    assert result.pose_error["position_m"] < 1e-9
+    np.testing.assert_allclose(robot.fk(result.q)[:3, 3], [0.45, 0.1, 0.55], atol=1e-9)
     assert out.getvalue().strip()

@@ -24,7 +24,9 @@ def test_best_joint_stiffness_matches_scipy(ref, case):
     n = len(case["k"])
     assert r.k.shape == (n,) and r.cartesian_stiffness.shape == (6, 6)
     assert len(r.active_bounds) == n and set(r.active_bounds) <= {"free", "k_min", "k_max"}
-    assert set(r.errors) == {"axis_t_deg", "axis_r_deg", "rel_t", "rel_r", "coupling"}
+    assert set(r.errors) == {
+        "axis_t_deg", "axis_r_deg", "axis_t_defined", "axis_r_defined", "rel_t", "rel_r", "coupling"
+    }
 
 
 def test_default_weights_are_eq17():

@@ -7,17 +7,27 @@ message as the ``vsa`` command.
 """
 
 from ._vsa_stiffness import (
+    BestStiffness,
+    OptimizeResult,
     Robot,
     StiffnessResult,
+    Task,
     VsaError,
     __version__,
     best_joint_stiffness,
+    optimize,
+    stiffness,
 )
 
 __all__ = [
+    "BestStiffness",
+    "OptimizeResult",
     "Robot",
     "StiffnessResult",
+    "Task",
     "VsaError",
     "__version__",
     "best_joint_stiffness",
+    "optimize",
+    "stiffness",
 ]

@@ -56,7 +56,7 @@ class Robot:
     ) -> F64:
         """(N, 6, n) Jacobians at the N rows of Q (N, n), in parallel (GIL released)."""
 
-class StiffnessResult:
+class BestStiffness:
     """The best bounded joint stiffness of `best_joint_stiffness`."""
 
     @property
@@ -89,5 +89,75 @@ def best_joint_stiffness(
     weights: Optional[ArrayLike] = None,
     starts: int = 0,
     seed: int = 0,
-) -> StiffnessResult:
+) -> BestStiffness:
     """Best joint stiffness (eq. 12) for J (m, n) and an SPD K_desired (m, m) in the same frame."""
+
+class Task:
+    """Desired stiffness (N/m, Nm/rad; tool frame unless frame="world"), optional pose, weights, bounds."""
+
+    def __init__(
+        self,
+        stiffness: Optional[ArrayLike] = None,
+        *,
+        pose: Optional[ArrayLike] = None,
+        translational: Optional[ArrayLike] = None,
+        rotational: Optional[ArrayLike] = None,
+        axes_rpy_deg: Optional[ArrayLike] = None,
+        frame: Literal["tool", "world"] = "tool",
+        task_space: Union[str, Sequence[str], None] = None,
+        weights: Union[None, Literal["paper", "uniform"], ArrayLike] = None,
+        k_min: float = 1.0,
+        k_max: float = 1e5,
+        bounds: Optional[Dict[str, Sequence[float]]] = None,
+        rigid: Optional[Sequence[str]] = None,
+    ) -> None: ...
+    @staticmethod
+    def from_toml(path: Union[str, PathLike[str]]) -> "Task":
+        """Reads a task file (docs/TASKS.md); unknown keys are errors."""
+    @staticmethod
+    def from_toml_string(text: str, source: str = "<string>") -> "Task":
+        """Parses task-file text; `source` names it in messages."""
+    def to_toml(self) -> str:
+        """The task as task-file text."""
+    @property
+    def source(self) -> str:
+        """The file the task came from, or <string> / <Task>."""
+
+class StiffnessResult:
+    """The document of `vsa stiffness --json`; other keys (errors, method, active_bounds, joint_names,
+    starts, iterations, stopped_because, kkt_residual, frame, task_space) are attributes too."""
+
+    q: F64
+    k: F64
+    objective: float
+    cartesian_stiffness: F64
+    def to_dict(self) -> Dict[str, Any]: ...
+    def __getattr__(self, name: str) -> Any: ...
+
+class OptimizeResult:
+    """The document of `vsa optimize --json`; other keys (errors, pose_error, active_bounds, joint_names,
+    stopped_because, method, representatives, samples, iterations, evaluations, seed, elapsed_s, frame)
+    are attributes too."""
+
+    q: F64
+    k: F64
+    objective: float
+    cartesian_stiffness: F64
+    def to_dict(self) -> Dict[str, Any]: ...
+    def __getattr__(self, name: str) -> Any: ...
+
+def stiffness(
+    robot: Robot, q: ArrayLike, task: Task, starts: Optional[int] = None, seed: int = 0
+) -> StiffnessResult:
+    """Best joint stiffness at posture q for the task (as `vsa stiffness`)."""
+
+def optimize(
+    robot: Robot,
+    task: Task,
+    representatives: int = 100,
+    method: Literal["analytic", "paper"] = "analytic",
+    seed: int = 0,
+    threads: Optional[int] = None,
+    q0: Optional[ArrayLike] = None,
+) -> OptimizeResult:
+    """Posture and joint stiffness for the task's pose (as `vsa optimize`); same result for any threads."""

@@ -1,0 +1,204 @@
+//! `stiffness` and `optimize`: the `vsa stiffness` / `vsa optimize` computations, returning their documents.
+//!
+//! Each result keeps the typed document of `vsa-io` (the struct the CLI serialises); `.to_dict()` parses the
+//! same JSON text the CLI prints, so it equals `json.loads(vsa ... --json)` key for key and number for
+//! number. Attributes: `q`, `k` and `cartesian_stiffness` as numpy arrays (`k` is `+inf` for rigid joints,
+//! `null` in the JSON), every other key of the document as its JSON value.
+
+use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::PyAttributeError;
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::PyDict;
+use serde::Serialize;
+use vsa_io::{OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun};
+
+use crate::convert::{array2_out, floats, vector_out};
+use crate::error::{to_py, vsa_err};
+use crate::robot::Robot;
+use crate::task::Task;
+use crate::threads::with_threads;
+
+/// `json.loads(text)`.
+pub fn json_loads<'py>(py: Python<'py>, text: &str) -> PyResult<Bound<'py, PyAny>> {
+    static LOADS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+    LOADS.import(py, "json", "loads")?.call1((text,))
+}
+
+fn to_dict<'py, T: Serialize>(py: Python<'py>, doc: &T) -> PyResult<Bound<'py, PyDict>> {
+    let text = vsa_io::to_json(doc).map_err(to_py)?;
+    Ok(json_loads(py, &text)?.cast_into::<PyDict>()?)
+}
+
+/// One key of the document as its JSON value, or `AttributeError`.
+fn field<'py, T: Serialize>(py: Python<'py>, doc: &T, name: &str) -> PyResult<Bound<'py, PyAny>> {
+    let d = to_dict(py, doc)?;
+    d.get_item(name)?
+        .ok_or_else(|| PyAttributeError::new_err(format!("result has no attribute '{name}'")))
+}
+
+fn rows_out<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let r = rows.len();
+    let c = rows.first().map_or(0, Vec::len);
+    array2_out(py, r, c, rows.concat())
+}
+
+/// The best joint stiffness at a fixed posture (the document of `vsa stiffness --json`).
+#[pyclass(module = "vsa_stiffness", frozen)]
+pub struct StiffnessResult {
+    doc: StiffnessDocument,
+}
+
+#[pymethods]
+impl StiffnessResult {
+    /// The posture (n,), rad or m.
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vector_out(py, &self.doc.q)
+    }
+    /// Joint stiffnesses (n,), N/m or Nm/rad; `+inf` for rigid joints.
+    #[getter]
+    fn k<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vector_out(py, &self.doc.k)
+    }
+    /// `||K_C - K_CD||_G`.
+    #[getter]
+    fn objective(&self) -> f64 {
+        self.doc.objective
+    }
+    /// The obtained stiffness (m, m) in the task frame.
+    #[getter]
+    fn cartesian_stiffness<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows_out(py, &self.doc.cartesian_stiffness)
+    }
+    /// The document as a dict: the keys and numbers of `vsa stiffness --json`.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        to_dict(py, &self.doc)
+    }
+    /// Any other key of the document (`errors`, `method`, `active_bounds`, `joint_names`, ...).
+    fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        field(py, &self.doc, name)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "StiffnessResult(objective={:.6}, k={:?})",
+            self.doc.objective, self.doc.k
+        )
+    }
+}
+
+/// Posture and joint stiffness for the task's pose (the document of `vsa optimize --json`).
+#[pyclass(module = "vsa_stiffness", frozen)]
+pub struct OptimizeResult {
+    doc: OptimizeDocument,
+}
+
+#[pymethods]
+impl OptimizeResult {
+    /// The posture found (n,), rad or m.
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vector_out(py, &self.doc.q)
+    }
+    /// Joint stiffnesses there (n,); `+inf` for rigid joints.
+    #[getter]
+    fn k<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vector_out(py, &self.doc.k)
+    }
+    /// `B(q) = ||K_C - K_CD||_G`.
+    #[getter]
+    fn objective(&self) -> f64 {
+        self.doc.objective
+    }
+    /// The obtained stiffness (6, 6) in the task frame.
+    #[getter]
+    fn cartesian_stiffness<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        rows_out(py, &self.doc.cartesian_stiffness)
+    }
+    /// The document as a dict: the keys and numbers of `vsa optimize --json` (`elapsed_s` is this run's).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        to_dict(py, &self.doc)
+    }
+    /// Any other key of the document (`errors`, `pose_error`, `representatives`, `elapsed_s`, ...).
+    fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+        field(py, &self.doc, name)
+    }
+    fn __repr__(&self) -> String {
+        format!(
+            "OptimizeResult(objective={:.6}, q={:?})",
+            self.doc.objective, self.doc.q
+        )
+    }
+}
+
+fn joint_vector(robot: &Robot, v: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
+    let f = floats(v, what, 1)?;
+    let q = f.slice()?.to_vec();
+    vsa_io::check_q(&robot.chain, &q, what).map_err(to_py)?;
+    Ok(q)
+}
+
+/// Best joint stiffness of `robot` at posture `q` for `task` (as `vsa stiffness`): the Jacobian in the
+/// task's frame, its task-space rows, eq. (12) within the task's bounds. `starts` (`None`: automatic) and
+/// `seed` drive the multi-start search of redundant arms.
+#[pyfunction]
+#[pyo3(signature = (robot, q, task, starts=None, seed=0))]
+pub fn stiffness(
+    robot: &Bound<'_, Robot>,
+    q: &Bound<'_, PyAny>,
+    task: &Bound<'_, Task>,
+    starts: Option<usize>,
+    seed: u64,
+) -> PyResult<StiffnessResult> {
+    let (r, t) = (robot.get(), task.get());
+    let q = joint_vector(r, q, "q")?;
+    let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
+    let run = StiffnessRun {
+        starts: starts.unwrap_or(0),
+        seed,
+    };
+    let doc = robot
+        .py()
+        .detach(|| StiffnessDocument::compute(&r.chain, &q, &resolved, run))
+        .map_err(to_py)?;
+    Ok(StiffnessResult { doc })
+}
+
+/// Posture and joint stiffness of `robot` for the pose and stiffness of `task` (as `vsa optimize`): a
+/// search over `representatives` postures of the self-motion manifold with `method` (`"analytic"` or
+/// `"paper"`), seeded by `seed`, on `threads` threads (default: all cores; the result does not depend on
+/// it), optionally also from posture `q0`.
+#[pyfunction]
+#[pyo3(signature = (robot, task, representatives=100, method="analytic", seed=0, threads=None, q0=None))]
+pub fn optimize(
+    robot: &Bound<'_, Robot>,
+    task: &Bound<'_, Task>,
+    representatives: usize,
+    method: &str,
+    seed: u64,
+    threads: Option<usize>,
+    q0: Option<&Bound<'_, PyAny>>,
+) -> PyResult<OptimizeResult> {
+    let (r, t) = (robot.get(), task.get());
+    let method = serde_json::from_value(serde_json::Value::String(method.into()))
+        .map_err(|_| vsa_err(format!("method '{method}' is not one of paper, analytic")))?;
+    let q0 = q0.map(|v| joint_vector(r, v, "q0")).transpose()?;
+    let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
+    let pose = t.file.pose().map_err(to_py)?;
+    let run = OptimizeRun {
+        q0,
+        representatives,
+        method,
+        seed,
+    };
+    let doc = robot
+        .py()
+        .detach(|| {
+            with_threads(threads, || {
+                OptimizeDocument::compute(&r.chain, &resolved, pose, &run)
+                    .map_err(|e| e.to_string())
+            })
+        })
+        .map_err(vsa_err)?;
+    Ok(OptimizeResult { doc })
+}

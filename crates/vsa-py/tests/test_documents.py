@@ -1,0 +1,238 @@
+"""Task, stiffness and optimize: the same documents as the `vsa` command, pickling, threads, bad input."""
+
+import json
+import os
+import pathlib
+import pickle
+import subprocess
+
+import numpy as np
+import pytest
+
+import vsa_stiffness as vsa
+from conftest import ROBOTS, ROOT, TASKS
+
+LWR4 = ROBOTS / "lwr4.urdf"
+TASK = TASKS / "lwr4_paper_like.toml"
+Q = [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0]
+
+
+def vsa_bin():
+    path = pathlib.Path(os.environ.get("VSA_BIN", ROOT / "target" / "debug" / "vsa"))
+    if not path.exists():
+        pytest.skip(f"the vsa binary is not built ({path}); cargo xtask test builds it")
+    return str(path)
+
+
+def cli(*args):
+    out = subprocess.run([vsa_bin(), *args], capture_output=True, text=True)
+    return out
+
+
+def cli_json(*args):
+    out = cli(*args, "--json")
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
+
+
+@pytest.fixture(scope="module")
+def task():
+    return vsa.Task.from_toml(str(TASK))
+
+
+def test_stiffness_document_equals_the_cli(lwr4, task):
+    r = vsa.stiffness(lwr4, Q, task)
+    expected = cli_json(
+        "stiffness", "--urdf", str(LWR4), "--tip", "lwr_flange", "--q", ",".join(map(str, Q)), "--task", str(TASK)
+    )
+    assert r.to_dict() == expected
+    np.testing.assert_array_equal(r.q, Q)
+    np.testing.assert_array_equal(r.k, expected["k"])
+    np.testing.assert_array_equal(r.cartesian_stiffness, expected["cartesian_stiffness"])
+    assert r.objective == expected["objective"]
+    assert r.errors == expected["errors"] and r.method == expected["method"]
+    assert r.joint_names == lwr4.joint_names
+    with pytest.raises(AttributeError):
+        r.no_such_key
+
+
+def test_stiffness_options_change_the_result(lwr4, task):
+    a = vsa.stiffness(lwr4, Q, task, starts=1)
+    b = vsa.stiffness(lwr4, Q, task, starts=12, seed=3)
+    assert a.starts == 1 and b.starts == 12
+    expected = cli_json(
+        "stiffness", "--urdf", str(LWR4), "--tip", "lwr_flange", "--q", ",".join(map(str, Q)),
+        "--task", str(TASK), "--starts", "12", "--seed", "3",
+    )
+    assert b.to_dict() == expected
+
+
+def without_time(d):
+    d = dict(d)
+    assert d.pop("elapsed_s") >= 0
+    return d
+
+
+def test_optimize_document_equals_the_cli(lwr4, task):
+    r = vsa.optimize(lwr4, task, representatives=10, seed=2)
+    expected = cli_json(
+        "optimize", "--urdf", str(LWR4), "--tip", "lwr_flange", "--task", str(TASK),
+        "--representatives", "10", "--seed", "2",
+    )
+    assert without_time(r.to_dict()) == without_time(expected)
+    np.testing.assert_allclose(lwr4.fk(r.q), lwr4.fk(expected["q"]), atol=0)
+    assert r.representatives == 10 and r.seed == 2 and r.method == "analytic"
+    pose = task_pose(task)
+    np.testing.assert_allclose(lwr4.fk(r.q), pose, atol=1e-9)
+
+
+def task_pose(task):
+    # The task file's pose: position and roll-pitch-yaw (180, 0, 0) degrees.
+    p = np.eye(4)
+    p[:3, :3] = np.diag([1.0, -1.0, -1.0])
+    p[:3, 3] = [0.45, 0.1, 0.55]
+    return p
+
+
+def test_optimize_is_the_same_for_any_thread_count(lwr4, task):
+    runs = [vsa.optimize(lwr4, task, representatives=8, threads=t) for t in (1, 2)]
+    runs.append(vsa.optimize(lwr4, task, representatives=8))
+    docs = [without_time(r.to_dict()) for r in runs]
+    assert docs[0] == docs[1] == docs[2]
+
+
+def test_optimize_options_are_used(lwr4, task):
+    a = vsa.optimize(lwr4, task, representatives=6, seed=0)
+    b = vsa.optimize(lwr4, task, representatives=6, seed=1)
+    c = vsa.optimize(lwr4, task, representatives=6, method="paper")
+    assert not np.array_equal(a.q, b.q)
+    assert c.method == "paper" and a.method == "analytic"
+    q0 = np.array(a.q)
+    d = vsa.optimize(lwr4, task, representatives=2, q0=q0)
+    assert d.objective <= a.objective + 1e-9  # a start at the best posture cannot end worse
+
+
+def test_task_from_arrays_equals_the_file(lwr4, task):
+    arrays = vsa.Task(
+        pose=task_pose(task),
+        translational=[500.0, 1500.0, 3000.0],
+        rotational=[20.0, 60.0, 150.0],
+        axes_rpy_deg=[0.0, 0.0, 30.0],
+        frame="tool",
+        weights="paper",
+        k_min=10.0,
+        k_max=10000.0,
+    )
+    a = vsa.stiffness(lwr4, Q, arrays).to_dict()
+    b = vsa.stiffness(lwr4, Q, task).to_dict()
+    assert a == b
+    k = vsa.stiffness(lwr4, Q, task).cartesian_stiffness
+    desired = vsa.Task(np.array(b["cartesian_stiffness"]), k_min=10.0, k_max=1e4)
+    assert vsa.stiffness(lwr4, Q, desired).objective < 1e-6 * np.linalg.norm(k)
+    opt_a = vsa.optimize(lwr4, arrays, representatives=4)
+    opt_b = vsa.optimize(lwr4, task, representatives=4)
+    np.testing.assert_allclose(opt_a.q, opt_b.q, atol=1e-9)
+
+
+def test_task_fields_change_the_result(lwr4, task):
+    base = dict(translational=[500.0, 1500.0, 3000.0], rotational=[20.0, 60.0, 150.0], k_min=10.0, k_max=1e4)
+    ref = vsa.stiffness(lwr4, Q, vsa.Task(**base))
+    for change in (
+        dict(frame="world"),
+        dict(axes_rpy_deg=[0.0, 0.0, 30.0]),
+        dict(weights="uniform"),
+        dict(weights=np.full((6, 6), 2.0)),
+        dict(k_max=100.0),
+        dict(k_min=500.0),
+        dict(rigid=["lwr_joint_7"]),
+        dict(bounds={"lwr_joint_1": (10.0, 20.0)}),
+    ):
+        other = vsa.stiffness(lwr4, Q, vsa.Task(**{**base, **change}))
+        assert other.to_dict() != ref.to_dict(), change
+    planar = vsa.Task(translational=[500.0, 1500.0], task_space="planar-xy", k_min=10.0, k_max=1e4)
+    assert vsa.stiffness(lwr4, Q, planar).cartesian_stiffness.shape == (2, 2)
+    listed = vsa.Task(translational=[500.0, 1500.0], task_space=["vx", "vy"], k_min=10.0, k_max=1e4)
+    assert vsa.stiffness(lwr4, Q, listed).to_dict() == vsa.stiffness(lwr4, Q, planar).to_dict()
+
+
+def test_task_pickle_round_trip(lwr4, task):
+    arrays = vsa.Task(np.diag([1000.0, 2000, 3000, 10, 20, 30]), pose=task_pose(task), k_min=5.0)
+    for t in (task, arrays):
+        clone = pickle.loads(pickle.dumps(t))
+        assert clone.source == t.source and clone.to_toml() == t.to_toml()
+        assert vsa.stiffness(lwr4, Q, clone).to_dict() == vsa.stiffness(lwr4, Q, t).to_dict()
+    r = pickle.loads(pickle.dumps(lwr4))
+    assert without_time(vsa.optimize(r, task, representatives=3).to_dict()) == without_time(
+        vsa.optimize(lwr4, task, representatives=3).to_dict()
+    )
+
+
+def message_of_cli(*args):
+    out = cli(*args)
+    assert out.returncode == 2
+    return out.stderr.strip()
+
+
+def test_bad_task_files_raise_the_cli_message(tmp_path, lwr4):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[stiffness]\ntranslational = [1.0, 2.0, 3.0]\nrotational = [1.0, 2.0, 3.0]\ncolour = 1\n")
+    with pytest.raises(vsa.VsaError) as e:
+        vsa.Task.from_toml(str(bad))
+    assert "colour" in str(e.value) and str(bad) in str(e.value)
+    cli_msg = message_of_cli(
+        "stiffness", "--urdf", str(LWR4), "--tip", "lwr_flange", "--q", ",".join(map(str, Q)), "--task", str(bad)
+    )
+    assert cli_msg == f"vsa: {e.value}"
+    with pytest.raises(vsa.VsaError, match="cannot read task file"):
+        vsa.Task.from_toml(str(tmp_path / "missing.toml"))
+    with pytest.raises(vsa.VsaError, match="<string>"):
+        vsa.Task.from_toml_string("[stiffness\n")
+
+
+def test_bad_task_arrays():
+    spd = np.diag([1000.0, 2000, 3000, 10, 20, 30])
+    for kwargs, match in (
+        (dict(stiffness=-spd), "stiffness"),
+        (dict(stiffness=spd + np.triu(np.ones((6, 6)), 1)), "symmetric"),
+        (dict(stiffness=np.full((6, 6), np.nan)), r"stiffness\[0, 0\] is NaN"),
+        (dict(stiffness=spd, k_min=np.nan), "k_min must be a number"),
+        (dict(stiffness=spd, frame="base"), "frame"),
+        (dict(stiffness=spd, task_space="planar-ab"), "task_space"),
+        (dict(stiffness=spd, weights="heavy"), "`heavy`, expected `paper` or `uniform`"),
+        (dict(stiffness=spd, weights=np.ones((3, 3))), "6 x 6"),
+        (dict(stiffness=spd, colour=1), "unknown argument 'colour'"),
+        (dict(stiffness=spd, pose=np.eye(3)), r"pose must have shape \(4, 4\)"),
+        (dict(stiffness=spd, translational=[1.0, 2.0, 3.0]), "not both"),
+        (dict(translational=[1.0, 2.0]), "translational"),
+        (dict(), "translational"),
+    ):
+        with pytest.raises(vsa.VsaError, match=match):
+            vsa.Task(**kwargs)
+
+
+def test_bad_solve_inputs(lwr4, task):
+    spd = np.diag([1000.0, 2000, 3000, 10, 20, 30])
+    for kwargs, match in ((dict(k_min=0.0), "k_min must be positive"), (dict(k_min=10.0, k_max=1.0), "k_min > k_max")):
+        with pytest.raises(vsa.VsaError, match=match):
+            vsa.stiffness(lwr4, Q, vsa.Task(spd, **kwargs))
+    no_pose = vsa.Task(np.diag([1000.0, 2000, 3000, 10, 20, 30]))
+    with pytest.raises(vsa.VsaError, match=r"\[pose\] is missing"):
+        vsa.optimize(lwr4, no_pose)
+    with pytest.raises(vsa.VsaError, match="q has 3 values"):
+        vsa.stiffness(lwr4, [0.0, 0.0, 0.0], task)
+    with pytest.raises(vsa.VsaError, match=r"q\[1\] is NaN"):
+        vsa.stiffness(lwr4, [0.0, np.nan, 0, 0, 0, 0, 0], task)
+    with pytest.raises(vsa.VsaError, match="unknown joint 'elbow'"):
+        vsa.stiffness(lwr4, Q, vsa.Task(np.eye(6) * 100.0, rigid=["elbow"]))
+    with pytest.raises(vsa.VsaError, match="method 'newton' is not one of paper, analytic"):
+        vsa.optimize(lwr4, task, method="newton")
+    with pytest.raises(vsa.VsaError, match="threads must be at least 1"):
+        vsa.optimize(lwr4, task, representatives=2, threads=0)
+    with pytest.raises(vsa.VsaError, match="q0 has 2 values"):
+        vsa.optimize(lwr4, task, representatives=2, q0=[0.0, 0.0])
+    with pytest.raises(vsa.VsaError, match="representatives"):
+        vsa.optimize(lwr4, task, representatives=0)
+    far = task_pose(task)
+    far[:3, 3] = [3.0, 0.0, 0.5]
+    with pytest.raises(vsa.VsaError):
+        vsa.optimize(lwr4, vsa.Task(np.eye(6) * 100.0, pose=far), representatives=2)

@@ -99,9 +99,9 @@ fn zero_length_axis() {
 }
 
 #[test]
-fn revolute_with_zero_range_is_rejected_with_advice() {
+fn prismatic_with_zero_range_is_rejected_with_advice() {
     let xml = r#"<robot name="r"><link name="base"/><link name="a"/>
-      <joint name="zero" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+      <joint name="zero" type="prismatic"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
       <limit lower="0" upper="0" effort="1" velocity="1"/></joint></robot>"#;
     let e = Chain::from_urdf_str(xml, None, "a").unwrap_err();
     let text = e.to_string();

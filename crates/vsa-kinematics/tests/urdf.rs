@@ -63,6 +63,30 @@ fn fk_of_the_pendulum_matches_the_hand_computation() {
 }
 
 #[test]
+fn revolute_with_zero_limits_is_unbounded_like_a_missing_range() {
+    // CAD exporters write `lower="0" upper="0"` when no limit was set; Pinocchio reads it.
+    let xml = |limit: &str| {
+        format!(
+            r#"<robot name="r"><link name="base"/><link name="a"/>
+      <joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="1 0 0"/>
+      {limit}</joint></robot>"#
+        )
+    };
+    for limit in [
+        r#"<limit lower="0" upper="0" effort="0" velocity="0"/>"#,
+        r#"<limit effort="3" velocity="1"/>"#,
+        "",
+    ] {
+        let chain = Chain::from_urdf_str(&xml(limit), None, "a").unwrap();
+        assert!(chain.joints()[0].limits.is_unbounded(), "{limit}");
+    }
+    // A range that is given is kept (one missing side is the URDF default 0).
+    let chain = Chain::from_urdf_str(&xml(r#"<limit upper="1.5"/>"#), None, "a").unwrap();
+    assert_eq!(chain.lower_limits(), [0.0]);
+    assert_eq!(chain.upper_limits(), [1.5]);
+}
+
+#[test]
 fn the_tree_api_lists_links_joints_and_tips() {
     let urdf = UrdfModel::from_urdf_file(pendulum_path()).unwrap();
     assert_eq!(urdf.name(), "pendulum_gripper");

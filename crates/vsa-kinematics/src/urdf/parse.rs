@@ -237,9 +237,10 @@ fn parse_joint(here: &Here<'_>, node: Node<'_, '_>) -> Result<UrdfJoint> {
     })
 }
 
-/// The position limits: `lower` and `upper` both absent means unbounded (as Pinocchio reads it); one of
-/// them absent takes the URDF default 0. Velocity and effort limits that are absent or not positive are
-/// infinite.
+/// The position limits. A revolute joint whose `lower` and `upper` are both absent, or both 0 (the URDF
+/// default, and what CAD exporters write when no limit was set), is unbounded: Pinocchio reads such files
+/// and does not bound the joint for kinematics. One of them absent takes the URDF default 0. Velocity and
+/// effort limits that are absent or not positive are infinite.
 fn parse_limits(
     here: &Here<'_>,
     joint: Node<'_, '_>,
@@ -259,17 +260,19 @@ fn parse_limits(
         (None, None) => (f64::NEG_INFINITY, f64::INFINITY),
         (lo, up) => (lo.unwrap_or(0.0), up.unwrap_or(0.0)),
     };
-    let needs_range = matches!(
-        joint_type,
-        UrdfJointType::Revolute | UrdfJointType::Prismatic
-    );
-    if needs_range && lower == 0.0 && upper == 0.0 {
-        return Err(here.err(
-            l,
-            owner,
-            "limit lower = upper = 0: a joint without range should be type fixed (or leave out `lower` and `upper` for an unbounded joint)".into(),
-        ));
-    }
+    let (lower, upper) = match joint_type {
+        UrdfJointType::Revolute if lower == 0.0 && upper == 0.0 => {
+            (f64::NEG_INFINITY, f64::INFINITY)
+        }
+        UrdfJointType::Prismatic if lower == 0.0 && upper == 0.0 => {
+            return Err(here.err(
+                l,
+                owner,
+                "limit lower = upper = 0: a prismatic joint needs a range (a joint that cannot move should be type fixed)".into(),
+            ));
+        }
+        _ => (lower, upper),
+    };
     Ok(JointLimits {
         lower,
         upper,

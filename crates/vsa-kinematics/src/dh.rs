@@ -2,8 +2,9 @@
 
 use nalgebra::{Rotation3, Translation3, Vector3};
 
+use crate::builder::ChainBuilder;
 use crate::error::Result;
-use crate::model::{Chain, ChainBuilder, JointKind, JointLimits};
+use crate::model::{Chain, JointKind, JointLimits};
 use crate::se3::Pose;
 
 /// Which Denavit-Hartenberg convention a table uses.

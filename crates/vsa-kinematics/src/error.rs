@@ -120,6 +120,16 @@ pub enum KinematicsError {
         /// The valid range or the reason.
         reason: &'static str,
     },
+    /// A name (task space, twist direction) that is not one of the known ones.
+    #[error("unknown {what} '{name}' (expected {expected})")]
+    UnknownName {
+        /// What kind of name.
+        what: &'static str,
+        /// The name given.
+        name: String,
+        /// The names that are known.
+        expected: String,
+    },
     /// Inverse kinematics or projection onto a pose did not converge.
     #[error(
         "inverse kinematics did not converge after {iterations} iterations ({reason}): residual position error {position_error:.3e} m, rotation error {rotation_error:.3e} rad"

@@ -7,7 +7,8 @@
 use nalgebra::{Matrix3, Matrix6xX, MatrixView6xX, Rotation3, Vector3, Vector6};
 
 use crate::error::{Result, check_vector};
-use crate::model::{AxisKind, Chain, RotKind, TransKind};
+use crate::geometry::{AxisKind, RotKind, TransKind};
+use crate::model::Chain;
 use crate::se3::{Pose, skew};
 
 /// The frame a geometric Jacobian (and its derivative) is expressed in. Rows are always `[v; w]`
@@ -30,6 +31,13 @@ pub enum JacobianFrame {
     WorldAligned,
     /// Tool axes, tool origin (body Jacobian).
     Tool,
+}
+
+impl Chain {
+    /// A fresh data/workspace sized for this chain.
+    pub fn new_data(&self) -> KinematicsData {
+        KinematicsData::new(self)
+    }
 }
 
 /// Every buffer the kinematics algorithms write, sized once from a [`Chain`].

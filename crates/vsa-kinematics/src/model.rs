@@ -1,9 +1,9 @@
-//! The immutable chain model and its builder.
+//! The immutable chain model: joints, limits, mass properties and the [`Chain`].
 
 use nalgebra::{Matrix3, Unit, Vector3};
 
-use crate::error::{KinematicsError, Result};
-use crate::kinematics::KinematicsData;
+use crate::error::Result;
+use crate::geometry::JointGeom;
 use crate::se3::Pose;
 
 /// The type of a movable joint.
@@ -168,108 +168,12 @@ pub struct Joint {
     pub mimic: Option<Mimic>,
 }
 
-/// A fixed rotation, with the identity singled out (it costs nothing).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum RotKind {
-    /// No rotation.
-    Identity,
-    /// A rotation about one coordinate axis (`index`) with the given cosine and sine (DH twists, URDF rpy
-    /// with one non-zero angle).
-    Plane { index: usize, cos: f64, sin: f64 },
-    /// Any other rotation.
-    General(Matrix3<f64>),
-}
-
-impl RotKind {
-    fn classify(r: &Matrix3<f64>) -> RotKind {
-        if *r == Matrix3::identity() {
-            return RotKind::Identity;
-        }
-        for index in 0..3 {
-            let (a, b) = ((index + 1) % 3, (index + 2) % 3);
-            let axis_fixed = r[(index, index)] == 1.0
-                && r[(index, a)] == 0.0
-                && r[(index, b)] == 0.0
-                && r[(a, index)] == 0.0
-                && r[(b, index)] == 0.0;
-            // Rotation about e_index: [[c, -s], [s, c]] in the (a, b) plane, exactly.
-            if axis_fixed && r[(a, a)] == r[(b, b)] && r[(b, a)] == -r[(a, b)] {
-                return RotKind::Plane {
-                    index,
-                    cos: r[(a, a)],
-                    sin: r[(b, a)],
-                };
-            }
-        }
-        RotKind::General(*r)
-    }
-}
-
-/// The joint axis in its own frame, classified so that axis-aligned joints cost a plane rotation of two
-/// columns.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum AxisKind {
-    /// `sign * e_index`.
-    Aligned { index: usize, sign: f64 },
-    /// Any other unit axis.
-    General(Vector3<f64>),
-}
-
-impl AxisKind {
-    fn classify(a: &Vector3<f64>) -> AxisKind {
-        let tol = 4.0 * f64::EPSILON;
-        for index in 0..3 {
-            if (a[index].abs() - 1.0).abs() <= tol
-                && (0..3).all(|k| k == index || a[k].abs() <= tol)
-            {
-                return AxisKind::Aligned {
-                    index,
-                    sign: a[index].signum(),
-                };
-            }
-        }
-        AxisKind::General(*a)
-    }
-}
-
-/// A fixed translation, with single-axis offsets singled out (the usual case in URDFs and DH tables).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum TransKind {
-    Zero,
-    /// Offset along one axis of the frame: (axis index, length).
-    Axis(usize, f64),
-    General(Vector3<f64>),
-}
-
-impl TransKind {
-    fn classify(t: &Vector3<f64>) -> TransKind {
-        let nonzero: Vec<usize> = (0..3).filter(|&k| t[k] != 0.0).collect();
-        match nonzero.as_slice() {
-            [] => TransKind::Zero,
-            [k] => TransKind::Axis(*k, t[*k]),
-            _ => TransKind::General(*t),
-        }
-    }
-}
-
-/// Precomputed geometry for the hot path.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct JointGeom {
-    /// Translation of the origin (previous joint frame after motion to this joint frame).
-    pub(crate) origin_t: TransKind,
-    /// +-1 for rotational joints (the sign of an axis-aligned axis, 1 for a general one), 0 for prismatic.
-    pub(crate) angle_sign: f64,
-    /// Rotation of the origin.
-    pub(crate) origin_r: RotKind,
-    pub(crate) axis: AxisKind,
-    pub(crate) rotational: bool,
-}
-
 /// An immutable serial kinematic chain: movable joints in order from base to tip, a fixed tool offset, limits
-/// and mass properties. Algorithms never mutate it; they write into a [`KinematicsData`].
+/// and mass properties. Algorithms never mutate it; they write into a [`crate::KinematicsData`]
+/// ([`Chain::new_data`]).
 ///
 /// Build one from a URDF ([`Chain::from_urdf_file`]), from DH parameters ([`Chain::from_dh`]) or in code
-/// ([`ChainBuilder`]).
+/// ([`crate::ChainBuilder`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Chain {
     name: String,
@@ -347,11 +251,6 @@ impl Chain {
         self.tool_total = self.tip_offset * self.tool_offset;
     }
 
-    /// A fresh data/workspace sized for this chain.
-    pub fn new_data(&self) -> KinematicsData {
-        KinematicsData::new(self)
-    }
-
     /// Whether `q` lies within the position limits (inclusive). Returns an error for a wrong length or NaN.
     pub fn within_limits(&self, q: &[f64]) -> Result<bool> {
         crate::error::check_vector("q", q, self.dof())?;
@@ -385,301 +284,34 @@ impl Chain {
     }
 }
 
-/// One entry of a chain under construction.
-#[derive(Debug, Clone)]
-enum Pending {
-    Fixed(Pose),
-    Joint {
+impl Chain {
+    /// The chain of validated `joints` (the builder checked them), with its hot-path geometry.
+    pub(crate) fn assemble(
         name: String,
-        kind: JointKind,
-        origin: Pose,
-        axis: Vector3<f64>,
-        limits: JointLimits,
-    },
-    /// Inertia expressed in the frame reached so far.
-    Inertia(SpatialInertia),
-    /// Mimic relation of the last joint.
-    Mimic(Mimic),
-}
-
-/// Builds a [`Chain`] in code, joint by joint from base to tip.
-///
-/// Each joint is placed by its `origin` relative to the frame reached so far (the previous joint's frame after
-/// its motion, followed by any `fixed` transforms). Mass properties given with [`ChainBuilder::inertia`] are
-/// expressed in the frame reached so far and belong to the body of the last joint.
-///
-/// ```
-/// use vsa_kinematics::{ChainBuilder, JointLimits, pose_from_xyz_rpy};
-/// use nalgebra::Vector3;
-/// let finger = ChainBuilder::new("finger")
-///     .revolute("j1", pose_from_xyz_rpy([0.0; 3], [0.0; 3]), Vector3::z(), JointLimits::symmetric(3.0))
-///     .revolute("j2", pose_from_xyz_rpy([1.0, 0.0, 0.0], [0.0; 3]), Vector3::z(), JointLimits::symmetric(3.0))
-///     .fixed(pose_from_xyz_rpy([1.0, 0.0, 0.0], [0.0; 3]))
-///     .build()
-///     ?;
-/// assert_eq!(finger.dof(), 2);
-/// # Ok::<(), Box<dyn std::error::Error>>(())
-/// ```
-#[derive(Debug, Clone)]
-pub struct ChainBuilder {
-    name: String,
-    base_link: String,
-    tip_link: String,
-    items: Vec<Pending>,
-}
-
-impl ChainBuilder {
-    /// Starts an empty chain called `name` (base link `"base"`, tip link `"tip"`).
-    pub fn new(name: impl Into<String>) -> Self {
-        ChainBuilder {
-            name: name.into(),
-            base_link: "base".into(),
-            tip_link: "tip".into(),
-            items: Vec::new(),
-        }
-    }
-
-    /// Names the base and tip links (used in messages and by the CLI).
-    pub fn links(mut self, base: impl Into<String>, tip: impl Into<String>) -> Self {
-        self.base_link = base.into();
-        self.tip_link = tip.into();
-        self
-    }
-
-    /// Appends a fixed transform.
-    pub fn fixed(mut self, origin: Pose) -> Self {
-        self.items.push(Pending::Fixed(origin));
-        self
-    }
-
-    /// Appends a revolute joint with limits (rad; infinite limits make it unbounded).
-    pub fn revolute(
-        self,
-        name: impl Into<String>,
-        origin: Pose,
-        axis: Vector3<f64>,
-        limits: JointLimits,
-    ) -> Self {
-        self.joint(name, JointKind::Revolute, origin, axis, limits)
-    }
-
-    /// Appends a continuous (unlimited revolute) joint.
-    pub fn continuous(self, name: impl Into<String>, origin: Pose, axis: Vector3<f64>) -> Self {
-        self.joint(
+        base_link: String,
+        tip_link: String,
+        joints: Vec<Joint>,
+        tip_offset: Pose,
+    ) -> Chain {
+        let geom = joints
+            .iter()
+            .map(|j| JointGeom::new(&j.origin, &j.axis, j.kind.is_rotational()))
+            .collect();
+        let lower = joints.iter().map(|j| j.limits.lower).collect();
+        let upper = joints.iter().map(|j| j.limits.upper).collect();
+        let mut chain = Chain {
             name,
-            JointKind::Continuous,
-            origin,
-            axis,
-            JointLimits::unlimited(),
-        )
-    }
-
-    /// Appends a prismatic joint with finite limits (m).
-    pub fn prismatic(
-        self,
-        name: impl Into<String>,
-        origin: Pose,
-        axis: Vector3<f64>,
-        limits: JointLimits,
-    ) -> Self {
-        self.joint(name, JointKind::Prismatic, origin, axis, limits)
-    }
-
-    /// Appends a joint of any kind.
-    pub fn joint(
-        mut self,
-        name: impl Into<String>,
-        kind: JointKind,
-        origin: Pose,
-        axis: Vector3<f64>,
-        limits: JointLimits,
-    ) -> Self {
-        self.items.push(Pending::Joint {
-            name: name.into(),
-            kind,
-            origin,
-            axis,
-            limits,
-        });
-        self
-    }
-
-    /// Marks the last joint as mimicking another one (see [`Mimic`]; kinematics is unchanged).
-    pub fn mimic(mut self, mimic: Mimic) -> Self {
-        self.items.push(Pending::Mimic(mimic));
-        self
-    }
-
-    /// Adds mass properties, expressed in the frame reached so far, to the body of the last joint (bodies
-    /// before the first joint are fixed to the base and ignored).
-    pub fn inertia(mut self, inertia: SpatialInertia) -> Self {
-        self.items.push(Pending::Inertia(inertia));
-        self
-    }
-
-    /// Validates and builds the chain. Errors name the offending joint and value.
-    pub fn build(self) -> Result<Chain> {
-        let mut joints: Vec<Joint> = Vec::new();
-        let mut pending = Pose::identity();
-        for item in self.items {
-            match item {
-                Pending::Fixed(t) => {
-                    check_pose("fixed transform", &t)?;
-                    pending *= t;
-                }
-                Pending::Mimic(m) => {
-                    if let Some(j) = joints.last_mut() {
-                        j.mimic = Some(m);
-                    }
-                }
-                Pending::Inertia(b) => {
-                    let valid = b.mass.is_finite()
-                        && b.mass >= 0.0
-                        && b.com.iter().all(|x| x.is_finite())
-                        && b.inertia.iter().all(|x| x.is_finite());
-                    if !valid {
-                        let joint = joints.last().map(|j| j.name.clone()).unwrap_or_default();
-                        return Err(KinematicsError::InvalidJoint {
-                            joint,
-                            reason: format!("invalid mass properties (mass {})", b.mass),
-                        });
-                    }
-                    if let Some(j) = joints.last_mut() {
-                        j.inertia = j.inertia.combined(&b.transformed(&pending));
-                    }
-                }
-                Pending::Joint {
-                    name,
-                    kind,
-                    origin,
-                    axis,
-                    limits,
-                } => {
-                    check_pose(&name, &origin).map_err(|_| KinematicsError::InvalidJoint {
-                        joint: name.clone(),
-                        reason: "origin contains a non-finite number".into(),
-                    })?;
-                    let norm = axis.norm();
-                    if !norm.is_finite() || norm < 1e-12 {
-                        return Err(KinematicsError::InvalidJoint {
-                            joint: name,
-                            reason: format!(
-                                "axis [{}, {}, {}] has zero (or non-finite) length",
-                                axis.x, axis.y, axis.z
-                            ),
-                        });
-                    }
-                    check_limits(&name, kind, &limits)?;
-                    joints.push(Joint {
-                        name,
-                        kind,
-                        origin: pending * origin,
-                        axis: Unit::new_normalize(axis),
-                        limits,
-                        inertia: SpatialInertia::zero(),
-                        mimic: None,
-                    });
-                    pending = Pose::identity();
-                }
-            }
-        }
-        if joints.is_empty() {
-            return Err(KinematicsError::EmptyChain {
-                base: self.base_link,
-                tip: self.tip_link,
-            });
-        }
-        Ok(assemble(
-            self.name,
-            self.base_link,
-            self.tip_link,
+            base_link,
+            tip_link,
             joints,
-            pending,
-        ))
+            tip_offset,
+            tool_offset: Pose::identity(),
+            geom,
+            tool_total: Pose::identity(),
+            lower,
+            upper,
+        };
+        chain.refresh_tool();
+        chain
     }
-}
-
-fn check_pose(what: &str, t: &Pose) -> Result<()> {
-    let ok = t.translation.vector.iter().all(|x| x.is_finite())
-        && t.rotation.matrix().iter().all(|x| x.is_finite());
-    if ok {
-        Ok(())
-    } else {
-        Err(KinematicsError::InvalidJoint {
-            joint: what.to_string(),
-            reason: "transform contains a non-finite number".into(),
-        })
-    }
-}
-
-fn check_limits(name: &str, kind: JointKind, l: &JointLimits) -> Result<()> {
-    let bad = |reason: String| {
-        Err(KinematicsError::InvalidJoint {
-            joint: name.to_string(),
-            reason,
-        })
-    };
-    if l.lower.is_nan() || l.upper.is_nan() {
-        return bad(format!(
-            "limit is NaN (lower {}, upper {})",
-            l.lower, l.upper
-        ));
-    }
-    match kind {
-        JointKind::Continuous => {}
-        JointKind::Revolute | JointKind::Prismatic => {
-            if kind == JointKind::Prismatic && (!l.lower.is_finite() || !l.upper.is_finite()) {
-                return bad(format!(
-                    "prismatic joint needs finite limits, got [{}, {}]",
-                    l.lower, l.upper
-                ));
-            }
-            if l.lower >= l.upper {
-                return bad(format!(
-                    "lower limit {} is not below upper limit {} (an empty range: a joint that cannot move should be fixed)",
-                    l.lower, l.upper
-                ));
-            }
-        }
-    }
-    Ok(())
-}
-
-fn assemble(
-    name: String,
-    base_link: String,
-    tip_link: String,
-    joints: Vec<Joint>,
-    tip_offset: Pose,
-) -> Chain {
-    let geom = joints
-        .iter()
-        .map(|j| JointGeom {
-            origin_t: TransKind::classify(&j.origin.translation.vector),
-            angle_sign: match (j.kind.is_rotational(), AxisKind::classify(&j.axis)) {
-                (false, _) => 0.0,
-                (true, AxisKind::Aligned { sign, .. }) => sign,
-                (true, AxisKind::General(_)) => 1.0,
-            },
-            origin_r: RotKind::classify(j.origin.rotation.matrix()),
-            axis: AxisKind::classify(&j.axis),
-            rotational: j.kind.is_rotational(),
-        })
-        .collect();
-    let lower = joints.iter().map(|j| j.limits.lower).collect();
-    let upper = joints.iter().map(|j| j.limits.upper).collect();
-    let mut chain = Chain {
-        name,
-        base_link,
-        tip_link,
-        joints,
-        tip_offset,
-        tool_offset: Pose::identity(),
-        geom,
-        tool_total: Pose::identity(),
-        lower,
-        upper,
-    };
-    chain.refresh_tool();
-    chain
 }

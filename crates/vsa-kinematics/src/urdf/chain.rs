@@ -4,8 +4,9 @@ use std::collections::HashSet;
 use std::path::Path;
 
 use super::{UrdfJointType, UrdfModel};
+use crate::builder::ChainBuilder;
 use crate::error::{KinematicsError, Result};
-use crate::model::{Chain, ChainBuilder, JointKind, SpatialInertia};
+use crate::model::{Chain, JointKind, SpatialInertia};
 
 /// Up to this many links, the unknown-link error lists them all; beyond, the closest names.
 const LIST_ALL_UP_TO: usize = 40;

@@ -142,7 +142,7 @@ pub enum KinematicsError {
         /// Iterations used.
         iterations: usize,
         /// Why the solver stopped.
-        reason: &'static str,
+        reason: IkFailure,
     },
     /// The joint-space mass matrix is not positive definite (a joint that moves no mass).
     #[error("mass matrix not positive definite at joint '{joint}' (does it move any mass?)")]
@@ -153,6 +153,28 @@ pub enum KinematicsError {
     /// The singular value decomposition did not converge.
     #[error("singular value decomposition did not converge")]
     SvdFailed,
+}
+
+/// Why [`crate::solve_ik`] stopped without reaching its tolerances (carried by [`KinematicsError::IkFailed`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum IkFailure {
+    /// `IkOptions::max_iterations` steps were taken.
+    IterationLimit,
+    /// The damping grew beyond 1e12: a singular posture or an unreachable target.
+    DampingSaturated,
+    /// The step became negligible (below 1e-15) without improving: a local minimum or the joint limits.
+    NoProgress,
+}
+
+impl std::fmt::Display for IkFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            IkFailure::IterationLimit => "iteration limit reached",
+            IkFailure::DampingSaturated => "damping saturated (singular or unreachable target)",
+            IkFailure::NoProgress => "no further progress (local minimum or joint limits)",
+        })
+    }
 }
 
 /// Shorthand for `Result<T, KinematicsError>`.

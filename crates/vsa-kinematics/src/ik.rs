@@ -1,9 +1,9 @@
 //! Inverse kinematics to a tool pose (Levenberg-Marquardt with joint limits) and the projection of a
 //! configuration back onto `f(q) = x_d` with minimal joint motion.
 
-use nalgebra::{Matrix6, Vector6};
+use nalgebra::{Matrix6, Matrix6xX, Vector6};
 
-use crate::error::{KinematicsError, Result, check_finite, check_vector};
+use crate::error::{IkFailure, KinematicsError, Result, check_finite, check_vector};
 use crate::kinematics::{JacobianFrame, KinematicsData, compute_jacobian, forward_kinematics};
 use crate::model::Chain;
 use crate::se3::{Pose, pose_error};
@@ -118,13 +118,48 @@ fn split_error(task: &TaskSpace, e: &Vector6<f64>) -> (f64, f64) {
     (p.sqrt(), r.sqrt())
 }
 
+/// What does not change during one solve.
+struct Problem<'a> {
+    chain: &'a Chain,
+    target: &'a Pose,
+    options: &'a IkOptions,
+    enforce: bool,
+}
+
+/// The buffers one solve writes, taken from [`KinematicsData`] for its duration.
+struct Buffers {
+    /// The damped least-squares step (n).
+    dq: Vec<f64>,
+    /// The trial configuration `q + scale * dq` (n).
+    trial: Vec<f64>,
+    /// Joints frozen by the active set in the current step (n).
+    frozen: Vec<bool>,
+}
+
+/// The Levenberg-Marquardt iterate.
+struct LmState {
+    /// Selected error twist at the accepted configuration (first `m` entries).
+    e: Vector6<f64>,
+    /// `|e|^2`.
+    cost: f64,
+    /// Damping factor.
+    mu: f64,
+    iterations: usize,
+    evaluations: usize,
+    need_jacobian: bool,
+}
+
+/// How the iteration ended: converged, or failed with the residual (position, rotation) and the reason.
+type Outcome = std::result::Result<(f64, f64), (f64, f64, IkFailure)>;
+
 /// Solves `f(q) = target` for the components in `options.task`, starting from the seed in `q` and writing the
 /// solution back into `q`.
 ///
 /// Levenberg-Marquardt on the world-aligned error twist `[p_d - p; log(R_d R^T)]` with error-dependent
 /// damping; each step is `dq = J^T (J J^T + lambda I)^-1 e` (the damped minimum-norm step), so the
 /// iteration becomes Gauss-Newton near the solution and converges quadratically. On failure `q` holds the
-/// best configuration found and the error carries its residual.
+/// best configuration found and the error ([`KinematicsError::IkFailed`]) carries its residual and an
+/// [`IkFailure`].
 ///
 /// Uses `data` for FK and Jacobians; allocates nothing.
 pub fn solve_ik(
@@ -145,165 +180,211 @@ pub fn solve_ik(
             got: data.dof(),
         });
     }
-    let n = chain.dof();
-    let task = options.task;
-    let m = task.dim();
-    let enforce = options.limits == LimitHandling::Enforce;
-    if enforce {
+    let problem = Problem {
+        chain,
+        target,
+        options,
+        enforce: options.limits == LimitHandling::Enforce,
+    };
+    if problem.enforce {
         chain.clamp_to_limits(q)?;
     }
-    let lower = chain.lower_limits();
-    let upper = chain.upper_limits();
-
-    let mut dq = std::mem::take(&mut data.scratch_dq);
-    let mut trial = std::mem::take(&mut data.scratch_q);
-
-    let mut evaluations = 1;
-    let pose = *forward_kinematics(chain, data, q)?;
-    let mut e = task.select_vector(&pose_error(target, &pose));
-    let mut cost = e.norm_squared();
-    let mut mu = options.damping;
-    let mut iterations = 0;
-    let mut reason = "iteration limit reached";
-    let mut need_jacobian = true;
-
-    let result = loop {
-        let full = pose_error(target, data.tool_pose());
-        let (pe, re) = split_error(&task, &full);
-        if pe <= options.position_tolerance && re <= options.rotation_tolerance {
-            break Ok(IkReport {
-                iterations,
-                evaluations,
-                position_error: pe,
-                rotation_error: re,
-            });
-        }
-        if iterations >= options.max_iterations {
-            break Err((pe, re));
-        }
-        if need_jacobian {
-            compute_jacobian(chain, data, q, JacobianFrame::WorldAligned)?;
-            need_jacobian = false;
-        }
-        iterations += 1;
-        let jac = data.jacobian();
-        let lambda = mu * cost + 1e-14;
-
-        // Active set: freeze joints on a limit that the step pushes outwards, then re-solve.
-        let mut frozen: u64 = 0;
-        let mut solved = false;
-        for _ in 0..=n.min(63) {
-            let mut a = Matrix6::<f64>::identity();
-            for r in 0..m {
-                for c in 0..=r {
-                    let mut s = 0.0;
-                    for j in 0..n {
-                        if j < 64 && frozen & (1 << j) != 0 {
-                            continue;
-                        }
-                        s += jac[(task.rows()[r], j)] * jac[(task.rows()[c], j)];
-                    }
-                    if r == c {
-                        s += lambda;
-                    }
-                    a[(r, c)] = s;
-                    a[(c, r)] = s;
-                }
-            }
-            let Some(chol) = a.cholesky() else {
-                break;
-            };
-            let y = chol.solve(&e);
-            let mut newly = false;
-            for j in 0..n {
-                let fj = j < 64 && frozen & (1 << j) != 0;
-                let mut s = 0.0;
-                if !fj {
-                    for r in 0..m {
-                        s += jac[(task.rows()[r], j)] * y[r];
-                    }
-                }
-                dq[j] = s;
-                if enforce
-                    && !fj
-                    && j < 64
-                    && ((q[j] <= lower[j] && s < 0.0) || (q[j] >= upper[j] && s > 0.0))
-                {
-                    frozen |= 1 << j;
-                    newly = true;
-                }
-            }
-            if !newly {
-                solved = true;
-                break;
-            }
-        }
-        if !solved {
-            mu *= 10.0;
-            if mu > 1e12 {
-                reason = "damping saturated (singular or unreachable target)";
-                let (pe, re) = split_error(&task, &full);
-                break Err((pe, re));
-            }
-            continue;
-        }
-        let step_inf = dq.iter().fold(0.0f64, |a, x| a.max(x.abs()));
-        let scale = if step_inf > options.max_step {
-            options.max_step / step_inf
-        } else {
-            1.0
-        };
-        for j in 0..n {
-            let mut v = q[j] + scale * dq[j];
-            if enforce {
-                v = v.clamp(lower[j], upper[j]);
-            }
-            trial[j] = v;
-        }
-        evaluations += 1;
-        let tpose = *forward_kinematics(chain, data, &trial)?;
-        let te = task.select_vector(&pose_error(target, &tpose));
-        let tcost = te.norm_squared();
-        if tcost < cost {
-            q.copy_from_slice(&trial);
-            e = te;
-            cost = tcost;
-            mu = (mu * 0.1).max(1e-12);
-            need_jacobian = true;
-        } else {
-            // Restore the data to the accepted configuration.
-            evaluations += 1;
-            forward_kinematics(chain, data, q)?;
-            mu *= 10.0;
-            if mu > 1e12 || step_inf * scale < 1e-15 {
-                reason = if step_inf * scale < 1e-15 {
-                    "no further progress (local minimum or joint limits)"
-                } else {
-                    "damping saturated (singular or unreachable target)"
-                };
-                let (pe, re) = split_error(&task, &full);
-                break Err((pe, re));
-            }
-        }
+    let mut bufs = Buffers {
+        dq: std::mem::take(&mut data.scratch_dq),
+        trial: std::mem::take(&mut data.scratch_q),
+        frozen: std::mem::take(&mut data.scratch_frozen),
     };
-    data.scratch_dq = dq;
-    data.scratch_q = trial;
-    match result {
-        Ok(r) => Ok(r),
-        Err((position_error, rotation_error)) => Err(KinematicsError::IkFailed {
+    let result = run(&problem, data, q, &mut bufs);
+    data.scratch_dq = bufs.dq;
+    data.scratch_q = bufs.trial;
+    data.scratch_frozen = bufs.frozen;
+    let (outcome, state) = result?;
+    match outcome {
+        Ok((position_error, rotation_error)) => Ok(IkReport {
+            iterations: state.iterations,
+            evaluations: state.evaluations,
             position_error,
             rotation_error,
-            iterations,
+        }),
+        Err((position_error, rotation_error, reason)) => Err(KinematicsError::IkFailed {
+            position_error,
+            rotation_error,
+            iterations: state.iterations,
             reason,
         }),
     }
+}
+
+/// The iteration from the seed `q` until it converges or fails.
+fn run(
+    p: &Problem<'_>,
+    data: &mut KinematicsData,
+    q: &mut [f64],
+    bufs: &mut Buffers,
+) -> Result<(Outcome, LmState)> {
+    let pose = *forward_kinematics(p.chain, data, q)?;
+    let e = p.options.task.select_vector(&pose_error(p.target, &pose));
+    let mut state = LmState {
+        e,
+        cost: e.norm_squared(),
+        mu: p.options.damping,
+        iterations: 0,
+        evaluations: 1,
+        need_jacobian: true,
+    };
+    loop {
+        if let Some(outcome) = iterate(p, data, q, bufs, &mut state)? {
+            return Ok((outcome, state));
+        }
+    }
+}
+
+/// One linearised step: `Some` when the iteration ends here.
+fn iterate(
+    p: &Problem<'_>,
+    data: &mut KinematicsData,
+    q: &mut [f64],
+    bufs: &mut Buffers,
+    s: &mut LmState,
+) -> Result<Option<Outcome>> {
+    let o = p.options;
+    let (pe, re) = split_error(&o.task, &pose_error(p.target, data.tool_pose()));
+    if pe <= o.position_tolerance && re <= o.rotation_tolerance {
+        return Ok(Some(Ok((pe, re))));
+    }
+    if s.iterations >= o.max_iterations {
+        return Ok(Some(Err((pe, re, IkFailure::IterationLimit))));
+    }
+    if s.need_jacobian {
+        compute_jacobian(p.chain, data, q, JacobianFrame::WorldAligned)?;
+        s.need_jacobian = false;
+    }
+    s.iterations += 1;
+    let lambda = s.mu * s.cost + 1e-14;
+    if !damped_step(p, data.jacobian(), &s.e, lambda, q, bufs) {
+        s.mu *= 10.0;
+        if s.mu > 1e12 {
+            return Ok(Some(Err((pe, re, IkFailure::DampingSaturated))));
+        }
+        return Ok(None);
+    }
+    let stalled = try_step(p, data, q, bufs, s)?;
+    if s.mu > 1e12 || stalled {
+        let reason = if stalled {
+            IkFailure::NoProgress
+        } else {
+            IkFailure::DampingSaturated
+        };
+        return Ok(Some(Err((pe, re, reason))));
+    }
+    Ok(None)
+}
+
+/// The damped minimum-norm step `dq = J^T (J J^T + lambda I)^-1 e` into `bufs.dq`, with an active set:
+/// joints on a limit that the step pushes outwards are frozen and the step is solved again. `false` if the
+/// system could not be solved (Cholesky failed, or the active set did not settle).
+fn damped_step(
+    p: &Problem<'_>,
+    jac: &Matrix6xX<f64>,
+    e: &Vector6<f64>,
+    lambda: f64,
+    q: &[f64],
+    bufs: &mut Buffers,
+) -> bool {
+    let (lower, upper) = (p.chain.lower_limits(), p.chain.upper_limits());
+    let rows = p.options.task.rows();
+    let (n, m) = (p.chain.dof(), rows.len());
+    bufs.frozen.fill(false);
+    for _ in 0..=n {
+        let mut a = Matrix6::<f64>::identity();
+        for r in 0..m {
+            for c in 0..=r {
+                let mut s = 0.0;
+                for j in (0..n).filter(|&j| !bufs.frozen[j]) {
+                    s += jac[(rows[r], j)] * jac[(rows[c], j)];
+                }
+                if r == c {
+                    s += lambda;
+                }
+                a[(r, c)] = s;
+                a[(c, r)] = s;
+            }
+        }
+        let Some(chol) = a.cholesky() else {
+            return false;
+        };
+        let y = chol.solve(e);
+        let mut newly = false;
+        for j in 0..n {
+            let fj = bufs.frozen[j];
+            let mut s = 0.0;
+            if !fj {
+                for r in 0..m {
+                    s += jac[(rows[r], j)] * y[r];
+                }
+            }
+            bufs.dq[j] = s;
+            if p.enforce && !fj && ((q[j] <= lower[j] && s < 0.0) || (q[j] >= upper[j] && s > 0.0))
+            {
+                bufs.frozen[j] = true;
+                newly = true;
+            }
+        }
+        if !newly {
+            return true;
+        }
+    }
+    false
+}
+
+/// Takes the step `bufs.dq` (scaled to `max_step`, clamped into the limits) if it lowers the cost, and
+/// adapts the damping. Returns whether the step was negligible (below 1e-15) and rejected.
+fn try_step(
+    p: &Problem<'_>,
+    data: &mut KinematicsData,
+    q: &mut [f64],
+    bufs: &mut Buffers,
+    s: &mut LmState,
+) -> Result<bool> {
+    let (lower, upper) = (p.chain.lower_limits(), p.chain.upper_limits());
+    let step_inf = bufs.dq.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    let scale = if step_inf > p.options.max_step {
+        p.options.max_step / step_inf
+    } else {
+        1.0
+    };
+    for j in 0..q.len() {
+        let mut v = q[j] + scale * bufs.dq[j];
+        if p.enforce {
+            v = v.clamp(lower[j], upper[j]);
+        }
+        bufs.trial[j] = v;
+    }
+    s.evaluations += 1;
+    let tpose = *forward_kinematics(p.chain, data, &bufs.trial)?;
+    let te = p.options.task.select_vector(&pose_error(p.target, &tpose));
+    let tcost = te.norm_squared();
+    if tcost < s.cost {
+        q.copy_from_slice(&bufs.trial);
+        s.e = te;
+        s.cost = tcost;
+        s.mu = (s.mu * 0.1).max(1e-12);
+        s.need_jacobian = true;
+        return Ok(false);
+    }
+    // Restore the data to the accepted configuration.
+    s.evaluations += 1;
+    forward_kinematics(p.chain, data, q)?;
+    s.mu *= 10.0;
+    Ok(step_inf * scale < 1e-15)
 }
 
 /// Moves `q` back onto `f(q) = target` with (to first order) minimal joint motion: Gauss-Newton with
 /// minimum-norm steps, within the joint limits. This is what a nullspace walk calls after each step along
 /// the nullspace basis (which changes the pose at second order).
 ///
-/// Equivalent to [`solve_ik`] with [`IkOptions::projection`]; `options` may override those settings.
+/// The same iteration as [`solve_ik`] with the caller's `options`; pass [`IkOptions::projection`] (tiny
+/// damping, small steps) for the minimal-motion behaviour described here.
 pub fn project_to_pose(
     chain: &Chain,
     data: &mut KinematicsData,

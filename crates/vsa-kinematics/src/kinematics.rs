@@ -61,9 +61,12 @@ pub struct KinematicsData {
     pub(crate) jacobian_frame: JacobianFrame,
     /// 6 x n^2: column `k * n + j` is dJ[:, j]/dq_k.
     pub(crate) djdq: Matrix6xX<f64>,
-    /// Scratch for IK (joint step, trial configuration).
+    /// Scratch for IK: joint step (n).
     pub(crate) scratch_dq: Vec<f64>,
+    /// Scratch for IK: trial configuration (n).
     pub(crate) scratch_q: Vec<f64>,
+    /// Scratch for IK: joints frozen by the active set (n).
+    pub(crate) scratch_frozen: Vec<bool>,
 }
 
 impl KinematicsData {
@@ -83,6 +86,7 @@ impl KinematicsData {
             djdq: Matrix6xX::zeros(n * n),
             scratch_dq: vec![0.0; n],
             scratch_q: vec![0.0; n],
+            scratch_frozen: vec![false; n],
         }
     }
 

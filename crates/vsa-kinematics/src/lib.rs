@@ -22,7 +22,7 @@ pub use dynamics::{
     DynamicsData, coriolis_matrix, crba, forward_dynamics, forward_dynamics_with_tool_wrench,
     gravity_torques, kinetic_energy, nonlinear_effects, potential_energy, rnea,
 };
-pub use error::{KinematicsError, Result};
+pub use error::{IkFailure, KinematicsError, Result};
 pub use ik::{IkOptions, IkReport, LimitHandling, project_to_pose, solve_ik};
 pub use kinematics::{
     JacobianFrame, KinematicsData, compute_jacobian, compute_jacobian_derivative,

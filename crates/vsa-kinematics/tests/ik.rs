@@ -6,8 +6,9 @@ mod common;
 use nalgebra::DVector;
 use proptest::prelude::*;
 use vsa_kinematics::{
-    IkOptions, JacobianFrame, KinematicsError, LimitHandling, RankTolerance, SvdWorkspace,
-    TaskSpace, compute_jacobian, forward_kinematics, pose_error, project_to_pose, solve_ik,
+    IkFailure, IkOptions, JacobianFrame, KinematicsError, LimitHandling, RankTolerance,
+    SvdWorkspace, TaskSpace, compute_jacobian, forward_kinematics, pose_error, project_to_pose,
+    solve_ik,
 };
 
 proptest! {
@@ -110,6 +111,42 @@ fn unreachable_pose_reports_residual() {
     }
     assert!(q.iter().all(|x| x.is_finite()));
     assert!(chain.within_limits(&q).unwrap());
+}
+
+#[test]
+fn failures_say_why_the_solver_stopped() {
+    let chain = common::robot("lwr4");
+    let mut data = chain.new_data();
+    let q_goal = [0.1, 0.2, 0.3, -0.4, 0.5, 0.6, 0.7];
+    let target = *forward_kinematics(&chain, &mut data, &q_goal).unwrap();
+    // Reachable, but one step is not enough.
+    let opts = IkOptions {
+        max_iterations: 1,
+        ..IkOptions::default()
+    };
+    let mut q = vec![-0.5; 7];
+    match solve_ik(&chain, &mut data, &target, &mut q, &opts).unwrap_err() {
+        KinematicsError::IkFailed {
+            reason, iterations, ..
+        } => {
+            assert_eq!(reason, IkFailure::IterationLimit);
+            assert_eq!(iterations, 1);
+        }
+        other => panic!("unexpected error {other}"),
+    }
+    // Unreachable: the damping saturates or the steps vanish, and the message says which.
+    let mut far = target;
+    far.translation.vector *= 3.0;
+    let mut q = vec![0.1; 7];
+    let e = solve_ik(&chain, &mut data, &far, &mut q, &IkOptions::default()).unwrap_err();
+    let KinematicsError::IkFailed { reason, .. } = e else {
+        panic!("unexpected error {e}");
+    };
+    assert!(
+        matches!(reason, IkFailure::DampingSaturated | IkFailure::NoProgress),
+        "{reason:?}"
+    );
+    assert!(e.to_string().contains(&reason.to_string()), "{e}");
 }
 
 #[test]

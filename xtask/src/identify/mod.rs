@@ -1,0 +1,127 @@
+//! `cargo xtask identify`: which scenario gives the paper's Table I?
+//!
+//! The paper gives neither the pose nor the desired stiffness of Table I. This task searches the plausible
+//! scenario space ([`space`]) for the pose, `K_CD`, joint stiffness range and platform mount whose optimised
+//! Table I (both systems with the same pose and `K_CD`) is closest ([`distance`]) to the paper's ten numbers,
+//! for each stiffness map the paper could have optimised ([`maps`]). Not part of `cargo xtask reproduce`:
+//! its result is committed as `fixtures/identify/table1_identify.json` (and the closest scenario as
+//! `fixtures/scenarios/table1_identified_{7,10}dof.toml`), which the reproduction report cites.
+
+use std::path::Path;
+use std::time::Instant;
+
+use anyhow::Result;
+use clap::Args;
+
+pub mod boxqp;
+pub mod distance;
+pub mod evaluate;
+pub mod maps;
+mod output;
+pub mod search;
+pub mod space;
+
+use evaluate::{Effort, Systems};
+use maps::StiffnessMap;
+use search::SearchOptions;
+
+/// Options of `cargo xtask identify`.
+#[derive(Args, Debug, Clone)]
+pub struct Options {
+    /// Random scenarios screened per stiffness map.
+    #[arg(long, default_value_t = 400)]
+    pub screen: usize,
+    /// Nelder-Mead runs per stiffness map (from the best screened scenarios).
+    #[arg(long, default_value_t = 6)]
+    pub starts: usize,
+    /// Iteration cap of each Nelder-Mead run.
+    #[arg(long, default_value_t = 250)]
+    pub iterations: u64,
+    /// Seed of the screening and of the posture searches.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Only these stiffness maps (default: all), by name: exact, compliance-fit, pseudoinverse-reported,
+    /// pseudoinverse-actual.
+    #[arg(long, value_delimiter = ',')]
+    pub maps: Vec<String>,
+    /// Write the result here instead of fixtures/identify/table1_identify.json (and no scenario files).
+    #[arg(long)]
+    pub out: Option<std::path::PathBuf>,
+}
+
+/// The posture-search effort inside the search and when confirming its results.
+const SEARCH_EFFORT: Effort = Effort {
+    dof7: 8,
+    dof10: 16,
+    seed: 1,
+};
+const CONFIRM_EFFORT: Effort = Effort {
+    dof7: 100,
+    dof10: 100,
+    seed: 1,
+};
+
+/// Runs the identification and writes its documents.
+pub fn run(root: &Path, opts: &Options) -> Result<()> {
+    let systems = Systems::load(root)?;
+    let maps = selected_maps(&opts.maps)?;
+    let t = Instant::now();
+    let search = SearchOptions {
+        screen: opts.screen,
+        starts: opts.starts,
+        iterations: opts.iterations,
+        simplex: 0.15,
+        effort: Effort {
+            seed: opts.seed,
+            ..SEARCH_EFFORT
+        },
+        seed: opts.seed,
+    };
+    let mut results = Vec::new();
+    for map in maps {
+        eprintln!("identify: {} ...", map.name());
+        let found = search::search(&systems, map, &search)?;
+        let r = output::confirm(&systems, map, &found, &search, &CONFIRM_EFFORT)?;
+        eprintln!(
+            "identify: {} best distance {:.3} ({}), {:.0} s so far",
+            map.name(),
+            r.best.first().map_or(f64::NAN, |b| b.distance),
+            r.best.first().map_or("none", |b| b.verdict),
+            t.elapsed().as_secs_f64()
+        );
+        results.push(r);
+    }
+    let default = output::default_scenario(&systems, &CONFIRM_EFFORT)?;
+    let doc = output::Document::new(opts, &search, results, default, t.elapsed().as_secs_f64());
+    let path = opts
+        .out
+        .clone()
+        .unwrap_or_else(|| root.join("fixtures/identify/table1_identify.json"));
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    std::fs::write(&path, serde_json::to_string_pretty(&doc)? + "\n")?;
+    eprintln!("identify: wrote {}", path.display());
+    if opts.out.is_none() {
+        output::write_scenarios(root, &systems, &doc)?;
+    }
+    Ok(())
+}
+
+fn selected_maps(names: &[String]) -> Result<Vec<StiffnessMap>> {
+    if names.is_empty() {
+        return Ok(StiffnessMap::ALL.to_vec());
+    }
+    names
+        .iter()
+        .map(|n| {
+            StiffnessMap::ALL
+                .into_iter()
+                .find(|m| m.name() == n)
+                .ok_or_else(|| {
+                    let all: Vec<&str> = StiffnessMap::ALL.iter().map(|m| m.name()).collect();
+                    anyhow::anyhow!("unknown stiffness map '{n}' (one of: {})", all.join(", "))
+                })
+        })
+        .collect()
+}

@@ -17,6 +17,7 @@ mod fig4;
 mod fig5;
 mod fig6;
 mod finger;
+mod identified;
 mod kinematics;
 mod methods;
 mod table1;
@@ -43,6 +44,8 @@ pub enum ExperimentId {
     Table1,
     /// Fig. 7, 8 as live 3-D views (HTML).
     Views,
+    /// Which scenario gives Table I (the committed result of `cargo xtask identify`).
+    Identify,
     /// Comparison of methods on random tasks.
     Methods,
     /// Fig. 9, the stiffness atlas.
@@ -53,7 +56,7 @@ pub enum ExperimentId {
 
 impl ExperimentId {
     /// Every experiment, in run order.
-    pub const ALL: [ExperimentId; 12] = [
+    pub const ALL: [ExperimentId; 13] = [
         ExperimentId::Kinematics,
         ExperimentId::Finger,
         ExperimentId::Dof,
@@ -63,6 +66,7 @@ impl ExperimentId {
         ExperimentId::Fig6,
         ExperimentId::Table1,
         ExperimentId::Views,
+        ExperimentId::Identify,
         ExperimentId::Methods,
         ExperimentId::Atlas,
         ExperimentId::Conclusions,
@@ -80,6 +84,7 @@ impl ExperimentId {
             ExperimentId::Fig6 => fig6::NAME,
             ExperimentId::Table1 => table1::NAME,
             ExperimentId::Views => views::NAME,
+            ExperimentId::Identify => identified::NAME,
             ExperimentId::Methods => methods::NAME,
             ExperimentId::Atlas => atlas::NAME,
             ExperimentId::Conclusions => conclusions::NAME,
@@ -106,6 +111,7 @@ impl ExperimentId {
             ExperimentId::Fig6 => run::<fig6::Fig6>(ctx),
             ExperimentId::Table1 => run::<table1::Table1>(ctx),
             ExperimentId::Views => run::<views::Views>(ctx),
+            ExperimentId::Identify => run::<identified::Identified>(ctx),
             ExperimentId::Methods => run::<methods::Methods>(ctx),
             ExperimentId::Atlas => run::<atlas::Atlas>(ctx),
             ExperimentId::Conclusions => run::<conclusions::Conclusions>(ctx),

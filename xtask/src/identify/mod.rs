@@ -17,7 +17,7 @@ pub mod boxqp;
 pub mod distance;
 pub mod evaluate;
 pub mod maps;
-mod output;
+pub mod output;
 pub mod search;
 pub mod space;
 
@@ -29,13 +29,13 @@ use search::SearchOptions;
 #[derive(Args, Debug, Clone)]
 pub struct Options {
     /// Random scenarios screened per stiffness map.
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = 1200)]
     pub screen: usize,
     /// Nelder-Mead runs per stiffness map (from the best screened scenarios).
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = 10)]
     pub starts: usize,
     /// Iteration cap of each Nelder-Mead run.
-    #[arg(long, default_value_t = 250)]
+    #[arg(long, default_value_t = 200)]
     pub iterations: u64,
     /// Seed of the screening and of the posture searches.
     #[arg(long, default_value_t = 1)]
@@ -48,6 +48,9 @@ pub struct Options {
     #[arg(long)]
     pub out: Option<std::path::PathBuf>,
 }
+
+/// Where the result is committed (relative to the repository root).
+pub const DOCUMENT: &str = "fixtures/identify/table1_identify.json";
 
 /// The posture-search effort inside the search and when confirming its results.
 const SEARCH_EFFORT: Effort = Effort {
@@ -86,17 +89,14 @@ pub fn run(root: &Path, opts: &Options) -> Result<()> {
             "identify: {} best distance {:.3} ({}), {:.0} s so far",
             map.name(),
             r.best.first().map_or(f64::NAN, |b| b.distance),
-            r.best.first().map_or("none", |b| b.verdict),
+            r.best.first().map_or("none", |b| b.verdict.as_str()),
             t.elapsed().as_secs_f64()
         );
         results.push(r);
     }
     let default = output::default_scenario(&systems, &CONFIRM_EFFORT)?;
     let doc = output::Document::new(opts, &search, results, default, t.elapsed().as_secs_f64());
-    let path = opts
-        .out
-        .clone()
-        .unwrap_or_else(|| root.join("fixtures/identify/table1_identify.json"));
+    let path = opts.out.clone().unwrap_or_else(|| root.join(DOCUMENT));
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
     }

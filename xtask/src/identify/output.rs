@@ -90,7 +90,7 @@ pub struct Candidate {
     /// Distance evaluations of the Nelder-Mead run that found it.
     pub evaluations: u64,
     /// Verdict: "reproduced", "close" or "not reproduced".
-    pub verdict: &'static str,
+    pub verdict: String,
     /// The ten normalised entry errors (7 DoF row first).
     pub entry_errors: [f64; 10],
     /// Box coordinates.
@@ -104,12 +104,12 @@ pub struct Candidate {
 }
 
 /// One map's result.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct MapResult {
     /// Map name.
-    pub map: &'static str,
+    pub map: String,
     /// What it is.
-    pub description: &'static str,
+    pub description: String,
     /// The best distinct scenarios, by distance.
     pub best: Vec<Candidate>,
     /// Around the best: per coordinate, the largest search distance after moving it by +-0.02 of its range
@@ -124,7 +124,7 @@ fn candidate(f: &Found, o: &Outcome) -> Candidate {
         distance: distance(&rows),
         search_distance,
         evaluations: f.evaluations,
-        verdict: verdict(&rows).name(),
+        verdict: verdict(&rows).name().to_string(),
         entry_errors: entry_errors(&rows),
         x: x.to_vec(),
         scenario: ScenarioDoc::from(&decode(x)),
@@ -179,18 +179,18 @@ pub fn confirm(
         None => Vec::new(),
     };
     Ok(MapResult {
-        map: map.name(),
-        description: map.describe(),
+        map: map.name().to_string(),
+        description: map.describe().to_string(),
         best,
         sensitivity,
     })
 }
 
 /// Our default scenario (fixtures/scenarios/lwr4_7dof.toml and lwr4_on_base_10dof.toml) for every map.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct DefaultRow {
     /// Map name.
-    pub map: &'static str,
+    pub map: String,
     /// Distance to the paper's Table I.
     pub distance: f64,
     /// 7-DoF row.
@@ -215,7 +215,7 @@ pub fn default_scenario(systems: &Systems, effort: &Effort) -> Result<Vec<Defaul
         let o = run(systems, &sc, map, effort)?;
         let opt = |r: [f64; 5]| r.map(|v| v.is_finite().then_some(v));
         rows.push(DefaultRow {
-            map: map.name(),
+            map: map.name().to_string(),
             distance: distance(&[o.dof7.row, o.dof10.row]),
             dof7: opt(o.dof7.row),
             dof10: opt(o.dof10.row),
@@ -225,10 +225,10 @@ pub fn default_scenario(systems: &Systems, effort: &Effort) -> Result<Vec<Defaul
 }
 
 /// The whole document.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct Document {
     /// What made it.
-    pub generated_by: &'static str,
+    pub generated_by: String,
     /// The paper's Table I (rows 7, 10 DoF).
     pub paper: [[f64; 5]; 2],
     /// Search settings.
@@ -261,7 +261,7 @@ impl Document {
         elapsed_s: f64,
     ) -> Self {
         Document {
-            generated_by: "cargo xtask identify",
+            generated_by: "cargo xtask identify".to_string(),
             paper: PAPER,
             screen: opts.screen,
             starts: opts.starts,

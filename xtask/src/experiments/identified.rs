@@ -1,0 +1,253 @@
+//! "Which scenario gives Table I?": the result of `cargo xtask identify` (committed as
+//! `fixtures/identify/table1_identify.json`, not recomputed here: the search takes minutes), and our
+//! optimiser run on the identified scenario files beside the default scenario's and the paper's rows.
+
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context as _, Result};
+
+use crate::experiment::{Context, Experiment, Value, val};
+use crate::identify::distance::{PAPER, distance};
+use crate::identify::evaluate::{SystemResult, system};
+use crate::identify::maps::StiffnessMap;
+use crate::identify::output::{Candidate, Document};
+use crate::identify::{DOCUMENT, space};
+use crate::scenario;
+
+/// The experiment's name.
+pub const NAME: &str = "identify";
+
+/// The committed identification and this run's Table I rows of the identified scenario.
+pub struct IdentifiedData {
+    doc: Document,
+    /// Our optimiser on `table1_identified_{7,10}dof.toml` (if the files exist).
+    rows: Option<[SystemResult; 2]>,
+}
+
+/// The experiment.
+pub struct Identified;
+
+fn identified_rows(ctx: &Context<'_>) -> Result<Option<[SystemResult; 2]>> {
+    let mut rows = Vec::new();
+    for dof in [7, 10] {
+        let file = format!("table1_identified_{dof}dof");
+        if !ctx.root.join(format!("fixtures/scenarios/{file}.toml")).exists() {
+            return Ok(None);
+        }
+        let sc = scenario::load(ctx.root, &file, ctx.mode)?;
+        rows.push(system(&sc.chain, &sc.task, StiffnessMap::Exact, sc.representatives, sc.seed)?);
+    }
+    let [a, b]: [SystemResult; 2] = rows.try_into().map_err(|_| anyhow::anyhow!("two rows"))?;
+    Ok(Some([a, b]))
+}
+
+fn cell(v: Option<f64>, unit: &str) -> String {
+    match v {
+        Some(x) if unit == "deg" => format!("{x:.2} deg"),
+        Some(x) if unit == "%" => format!("{x:.3} %"),
+        Some(x) => format!("{x:.3}"),
+        None => "undefined".into(),
+    }
+}
+
+fn row_cells(r: &[Option<f64>; 5]) -> String {
+    let units = ["deg", "deg", "%", "%", ""];
+    r.iter().zip(units).map(|(v, u)| cell(*v, u)).collect::<Vec<_>>().join(" | ")
+}
+
+fn opt(r: [f64; 5]) -> [Option<f64>; 5] {
+    r.map(|v| v.is_finite().then_some(v))
+}
+
+impl Experiment for Identified {
+    type Data = IdentifiedData;
+
+    fn compute(ctx: &Context<'_>) -> Result<IdentifiedData> {
+        let path = ctx.root.join(DOCUMENT);
+        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+        let doc: Document =
+            serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+        Ok(IdentifiedData { doc, rows: identified_rows(ctx)? })
+    }
+
+    fn write_data(_: &IdentifiedData, _: &Path) -> Result<Vec<PathBuf>> {
+        Ok(Vec::new())
+    }
+
+    fn plot(_: &IdentifiedData, _: &Path) -> Result<Vec<PathBuf>> {
+        Ok(Vec::new())
+    }
+
+    fn prose(d: &IdentifiedData) -> String {
+        prose(d)
+    }
+
+    fn values(d: &IdentifiedData) -> Vec<Value> {
+        let mut v = Vec::new();
+        if let Some(b) = best(&d.doc) {
+            v.push(val("best_distance", b.distance, ""));
+        }
+        if let Some([r7, r10]) = &d.rows {
+            v.push(val("identified.dof7.relative_B", r7.relative_objective, ""));
+            v.push(val("identified.dof10.relative_B", r10.relative_objective, ""));
+            v.push(val("identified.distance", distance(&[r7.row, r10.row]), ""));
+        }
+        v
+    }
+}
+
+/// The closest scenario over every map.
+fn best(doc: &Document) -> Option<&Candidate> {
+    doc.maps
+        .iter()
+        .filter_map(|m| m.best.first())
+        .min_by(|a, b| a.distance.total_cmp(&b.distance))
+}
+
+fn prose(d: &IdentifiedData) -> String {
+    let doc = &d.doc;
+    let mut s = String::from("## Which scenario gives Table I?\n\n");
+    let _ = writeln!(
+        s,
+        "The paper gives neither the pose nor the desired stiffness of Table I. `cargo xtask identify` searched the \
+         plausible scenario space for the set-up whose optimised Table I is closest to the paper's ten numbers, \
+         with the same pose, `K_CD` (one principal frame and one eigenvalue triple for the translational and the \
+         rotational part), G of eq. (17) and joint stiffness range for both systems. The space ({} coordinates, \
+         defined in `xtask/src/identify/space.rs`): the tool position over the arm's workspace and the tool \
+         orientation; the principal frame; the eigenvalues over four decades; the joint stiffness range relative to \
+         them; the platform's mount offset from its yaw axis (0 .. 0.3 m); and four stiffness maps the paper could \
+         have optimised. Distance: each entry's error in units of 1 deg (axes) or 10 % of the paper's value \
+         (eigenvalue errors, coupling), root mean square over the ten; *reproduced* means every entry within one \
+         unit, *close* within three. Search: {} random scenarios per map, then Nelder-Mead (argmin) from the best \
+         {} (at most {} iterations), posture searches with {} / {} representatives (7 / 10 DoF), the best three \
+         re-evaluated with {} / {}; {:.0} s on this machine. The result is `{DOCUMENT}`.\n",
+        space::DIM,
+        doc.screen,
+        doc.starts,
+        doc.iterations,
+        doc.search_effort[0],
+        doc.search_effort[1],
+        doc.confirm_effort[0],
+        doc.confirm_effort[1],
+        doc.elapsed_s
+    );
+    s.push_str("| map | best distance | verdict | 2nd | 3rd | default scenario |\n|---|---|---|---|---|---|\n");
+    for m in &doc.maps {
+        let at = |i: usize| m.best.get(i).map_or("-".to_string(), |b| format!("{:.2}", b.distance));
+        let def = doc.default_scenario.iter().find(|r| r.map == m.map).map_or(f64::NAN, |r| r.distance);
+        let _ = writeln!(
+            s,
+            "| {} ({}) | {} | {} | {} | {} | {def:.1} |",
+            m.map,
+            m.description,
+            at(0),
+            m.best.first().map_or("-", |b| b.verdict.as_str()),
+            at(1),
+            at(2)
+        );
+    }
+    s.push('\n');
+    s.push_str(&table(d));
+    s.push_str(&conclusion(d));
+    s
+}
+
+fn table(d: &IdentifiedData) -> String {
+    let mut s = String::from(
+        "| | row | D_T^Rot | D_R^Rot | D_T^Rel | D_R^Rel | D_K |\n|---|---|---|---|---|---|---|\n",
+    );
+    for (i, label) in ["7 DoF", "10 DoF"].iter().enumerate() {
+        let _ = writeln!(s, "| {label} | paper (Table I) | {} |", row_cells(&PAPER[i].map(Some)));
+        if let Some(def) = d.doc.default_scenario.iter().find(|r| r.map == StiffnessMap::Exact.name()) {
+            let r = if i == 0 { &def.dof7 } else { &def.dof10 };
+            let _ = writeln!(s, "| {label} | our default scenario | {} |", row_cells(r));
+        }
+        for m in &d.doc.maps {
+            if let Some(b) = m.best.first() {
+                let r = if i == 0 { &b.dof7.row } else { &b.dof10.row };
+                let _ = writeln!(s, "| {label} | closest found, map {} | {} |", m.map, row_cells(r));
+            }
+        }
+        if let Some(rows) = &d.rows {
+            let _ = writeln!(
+                s,
+                "| {label} | identified scenario file, this run | {} |",
+                row_cells(&opt(rows[i].row))
+            );
+        }
+    }
+    s.push('\n');
+    s
+}
+
+fn conclusion(d: &IdentifiedData) -> String {
+    let Some(b) = best(&d.doc) else {
+        return "No scenario could be evaluated.\n\n".into();
+    };
+    let map = d.doc.maps.iter().find(|m| m.best.first().is_some_and(|c| std::ptr::eq(c, b)));
+    let worst = b.entry_errors.iter().fold(0.0f64, |m, &x| m.max(x));
+    let sens = map.map_or(String::new(), |m| {
+        let lo = m.sensitivity.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = m.sensitivity.iter().copied().fold(0.0f64, f64::max);
+        format!(
+            " Around it the search distance is rough: moving one coordinate by 2 % of its range gives {lo:.2} to \
+             {hi:.2} against its {:.2}.",
+            b.search_distance
+        )
+    });
+    let implication = match b.verdict.as_str() {
+        "reproduced" => "Every entry of Table I is within 1 deg or 10 % of the paper's: this space contains a set-up \
+             that gives the paper's numbers with our optimiser."
+            .to_string(),
+        "close" => "Every entry is within 3 deg or 30 % of the paper's, not all within 1 deg or 10 %.".to_string(),
+        _ => "No scenario found in this space reproduces the paper's ten numbers together: the nearly exact \
+             translational fit of the 10-DoF system (0.055 %, 0.61 deg) does not come with the paper's other nine. \
+             This suggests that the paper's set-up lies outside the space (another robot model or platform \
+             geometry, another weighting, or a posture search that stopped elsewhere), or that its numbers came \
+             from a different computation than the one its text describes; a longer search could still find a \
+             closer point (the landscape is rough)."
+            .to_string(),
+    };
+    format!(
+        "**Conclusion: {}.** The closest scenario found (map `{}`) is at distance {:.2}, its worst entry {:.1} units \
+         off.{sens} {implication} The identified scenario (the closest of the exact map) is kept as `fixtures/scenarios/table1_identified_{{7,10}}dof.toml`, \
+         labelled as identified; the report's Table I keeps our own default scenario.\n\n",
+        b.verdict, map.map_or("?", |m| m.map.as_str()), b.distance, worst
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::identify::distance::entry_errors;
+
+    /// The committed identification is self-consistent: every candidate's distance, entry errors and verdict
+    /// follow from its ten numbers, candidates are sorted, and the scenario decodes from its box coordinates.
+    #[test]
+    fn the_committed_identification_is_consistent_with_its_numbers() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let text = std::fs::read_to_string(root.join(DOCUMENT)).expect("committed document");
+        let doc: Document = serde_json::from_str(&text).expect("parses");
+        assert_eq!(doc.maps.len(), StiffnessMap::ALL.len());
+        for m in &doc.maps {
+            assert!(!m.best.is_empty(), "{}: no candidate", m.map);
+            for w in m.best.windows(2) {
+                assert!(w[0].distance <= w[1].distance);
+            }
+            for c in &m.best {
+                let rows = [
+                    c.dof7.row.map(|v| v.unwrap_or(f64::NAN)),
+                    c.dof10.row.map(|v| v.unwrap_or(f64::NAN)),
+                ];
+                assert!((distance(&rows) - c.distance).abs() <= 1e-9 * c.distance.max(1.0));
+                assert_eq!(entry_errors(&rows), c.entry_errors);
+                assert_eq!(crate::identify::distance::verdict(&rows).name(), c.verdict);
+                let sc = crate::identify::output::ScenarioDoc::from(&space::decode(&c.x));
+                assert!((sc.mount_offset - c.scenario.mount_offset).abs() < 1e-12);
+                assert_eq!(c.dof7.q.len(), 7);
+                assert_eq!(c.dof10.k.len(), 10);
+            }
+        }
+    }
+}

@@ -125,3 +125,18 @@ fn selected_maps(names: &[String]) -> Result<Vec<StiffnessMap>> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn maps_are_selected_by_name_and_unknown_names_are_refused() {
+        assert_eq!(selected_maps(&[]).expect("all"), StiffnessMap::ALL.to_vec());
+        let two = selected_maps(&["compliance-fit".into(), "exact".into()]).expect("two");
+        assert_eq!(two, vec![StiffnessMap::ComplianceFit, StiffnessMap::Exact]);
+        let err = selected_maps(&["eq4".into()]).expect_err("unknown");
+        assert!(err.to_string().contains("unknown stiffness map 'eq4'"), "{err}");
+        assert!(err.to_string().contains("pseudoinverse-actual"), "{err}");
+    }
+}

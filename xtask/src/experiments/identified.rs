@@ -32,11 +32,21 @@ fn identified_rows(ctx: &Context<'_>) -> Result<Option<[SystemResult; 2]>> {
     let mut rows = Vec::new();
     for dof in [7, 10] {
         let file = format!("table1_identified_{dof}dof");
-        if !ctx.root.join(format!("fixtures/scenarios/{file}.toml")).exists() {
+        if !ctx
+            .root
+            .join(format!("fixtures/scenarios/{file}.toml"))
+            .exists()
+        {
             return Ok(None);
         }
         let sc = scenario::load(ctx.root, &file, ctx.mode)?;
-        rows.push(system(&sc.chain, &sc.task, StiffnessMap::Exact, sc.representatives, sc.seed)?);
+        rows.push(system(
+            &sc.chain,
+            &sc.task,
+            StiffnessMap::Exact,
+            sc.representatives,
+            sc.seed,
+        )?);
     }
     let [a, b]: [SystemResult; 2] = rows.try_into().map_err(|_| anyhow::anyhow!("two rows"))?;
     Ok(Some([a, b]))
@@ -53,7 +63,11 @@ fn cell(v: Option<f64>, unit: &str) -> String {
 
 fn row_cells(r: &[Option<f64>; 5]) -> String {
     let units = ["deg", "deg", "%", "%", ""];
-    r.iter().zip(units).map(|(v, u)| cell(*v, u)).collect::<Vec<_>>().join(" | ")
+    r.iter()
+        .zip(units)
+        .map(|(v, u)| cell(*v, u))
+        .collect::<Vec<_>>()
+        .join(" | ")
 }
 
 fn opt(r: [f64; 5]) -> [Option<f64>; 5] {
@@ -65,10 +79,14 @@ impl Experiment for Identified {
 
     fn compute(ctx: &Context<'_>) -> Result<IdentifiedData> {
         let path = ctx.root.join(DOCUMENT);
-        let text = std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+        let text = std::fs::read_to_string(&path)
+            .with_context(|| format!("reading {}", path.display()))?;
         let doc: Document =
             serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
-        Ok(IdentifiedData { doc, rows: identified_rows(ctx)? })
+        Ok(IdentifiedData {
+            doc,
+            rows: identified_rows(ctx)?,
+        })
     }
 
     fn write_data(_: &IdentifiedData, _: &Path) -> Result<Vec<PathBuf>> {
@@ -90,7 +108,11 @@ impl Experiment for Identified {
         }
         if let Some([r7, r10]) = &d.rows {
             v.push(val("identified.dof7.relative_B", r7.relative_objective, ""));
-            v.push(val("identified.dof10.relative_B", r10.relative_objective, ""));
+            v.push(val(
+                "identified.dof10.relative_B",
+                r10.relative_objective,
+                "",
+            ));
             v.push(val("identified.distance", distance(&[r7.row, r10.row]), ""));
         }
         v
@@ -134,8 +156,16 @@ fn prose(d: &IdentifiedData) -> String {
     );
     s.push_str("| map | best distance | verdict | 2nd | 3rd | default scenario |\n|---|---|---|---|---|---|\n");
     for m in &doc.maps {
-        let at = |i: usize| m.best.get(i).map_or("-".to_string(), |b| format!("{:.2}", b.distance));
-        let def = doc.default_scenario.iter().find(|r| r.map == m.map).map_or(f64::NAN, |r| r.distance);
+        let at = |i: usize| {
+            m.best
+                .get(i)
+                .map_or("-".to_string(), |b| format!("{:.2}", b.distance))
+        };
+        let def = doc
+            .default_scenario
+            .iter()
+            .find(|r| r.map == m.map)
+            .map_or(f64::NAN, |r| r.distance);
         let _ = writeln!(
             s,
             "| {} ({}) | {} | {} | {} | {} | {def:.1} |",
@@ -158,15 +188,29 @@ fn table(d: &IdentifiedData) -> String {
         "| | row | D_T^Rot | D_R^Rot | D_T^Rel | D_R^Rel | D_K |\n|---|---|---|---|---|---|---|\n",
     );
     for (i, label) in ["7 DoF", "10 DoF"].iter().enumerate() {
-        let _ = writeln!(s, "| {label} | paper (Table I) | {} |", row_cells(&PAPER[i].map(Some)));
-        if let Some(def) = d.doc.default_scenario.iter().find(|r| r.map == StiffnessMap::Exact.name()) {
+        let _ = writeln!(
+            s,
+            "| {label} | paper (Table I) | {} |",
+            row_cells(&PAPER[i].map(Some))
+        );
+        if let Some(def) = d
+            .doc
+            .default_scenario
+            .iter()
+            .find(|r| r.map == StiffnessMap::Exact.name())
+        {
             let r = if i == 0 { &def.dof7 } else { &def.dof10 };
             let _ = writeln!(s, "| {label} | our default scenario | {} |", row_cells(r));
         }
         for m in &d.doc.maps {
             if let Some(b) = m.best.first() {
                 let r = if i == 0 { &b.dof7.row } else { &b.dof10.row };
-                let _ = writeln!(s, "| {label} | closest found, map {} | {} |", m.map, row_cells(r));
+                let _ = writeln!(
+                    s,
+                    "| {label} | closest found, map {} | {} |",
+                    m.map,
+                    row_cells(r)
+                );
             }
         }
         if let Some(rows) = &d.rows {
@@ -185,7 +229,11 @@ fn conclusion(d: &IdentifiedData) -> String {
     let Some(b) = best(&d.doc) else {
         return "No scenario could be evaluated.\n\n".into();
     };
-    let map = d.doc.maps.iter().find(|m| m.best.first().is_some_and(|c| std::ptr::eq(c, b)));
+    let map = d
+        .doc
+        .maps
+        .iter()
+        .find(|m| m.best.first().is_some_and(|c| std::ptr::eq(c, b)));
     let worst = b.entry_errors.iter().fold(0.0f64, |m, &x| m.max(x));
     let sens = map.map_or(String::new(), |m| {
         let lo = m.sensitivity.iter().copied().fold(f64::INFINITY, f64::min);
@@ -213,7 +261,10 @@ fn conclusion(d: &IdentifiedData) -> String {
         "**Conclusion: {}.** The closest scenario found (map `{}`) is at distance {:.2}, its worst entry {:.1} units \
          off.{sens} {implication} The identified scenario (the closest of the exact map) is kept as `fixtures/scenarios/table1_identified_{{7,10}}dof.toml`, \
          labelled as identified; the report's Table I keeps our own default scenario.\n\n",
-        b.verdict, map.map_or("?", |m| m.map.as_str()), b.distance, worst
+        b.verdict,
+        map.map_or("?", |m| m.map.as_str()),
+        b.distance,
+        worst
     )
 }
 

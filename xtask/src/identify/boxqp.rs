@@ -60,7 +60,9 @@ mod tests {
                 c /= 3;
             }
             let free: Vec<usize> = (0..n).filter(|&i| state[i] == 2).collect();
-            let mut x: Vec<f64> = (0..n).map(|i| if state[i] == 0 { lo[i] } else { hi[i] }).collect();
+            let mut x: Vec<f64> = (0..n)
+                .map(|i| if state[i] == 0 { lo[i] } else { hi[i] })
+                .collect();
             if !free.is_empty() {
                 let mut rhs = t.clone();
                 for i in 0..n {
@@ -69,11 +71,16 @@ mod tests {
                     }
                 }
                 let af = DMatrix::from_fn(a.nrows(), free.len(), |r, c| a[(r, free[c])]);
-                let Ok(sol) = af.clone().svd(true, true).solve(&rhs, 1e-14) else { continue };
+                let Ok(sol) = af.clone().svd(true, true).solve(&rhs, 1e-14) else {
+                    continue;
+                };
                 for (c, &i) in free.iter().enumerate() {
                     x[i] = sol[c];
                 }
-                if free.iter().any(|&i| x[i] < lo[i] - 1e-12 || x[i] > hi[i] + 1e-12) {
+                if free
+                    .iter()
+                    .any(|&i| x[i] < lo[i] - 1e-12 || x[i] > hi[i] + 1e-12)
+                {
                     continue;
                 }
             }
@@ -87,7 +94,9 @@ mod tests {
     fn matches_brute_force_on_seeded_problems() {
         let mut s = 7u64;
         let mut u = || {
-            s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
             (s >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         };
         for _ in 0..40 {
@@ -98,7 +107,11 @@ mod tests {
             let (x, r) = solve(&a, &t, &lo, &hi);
             let want = brute_force(&a, &t, &lo, &hi);
             assert!((r - want).abs() <= 1e-9 * want.max(1.0), "{r} vs {want}");
-            assert!(x.iter().zip(lo.iter().zip(&hi)).all(|(v, (l, h))| l <= v && v <= h));
+            assert!(
+                x.iter()
+                    .zip(lo.iter().zip(&hi))
+                    .all(|(v, (l, h))| l <= v && v <= h)
+            );
         }
     }
 }

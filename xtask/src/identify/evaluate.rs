@@ -31,10 +31,11 @@ pub struct Systems {
 impl Systems {
     /// Loads both fixtures from the repository root.
     pub fn load(root: &Path) -> Result<Self> {
-        let arm = Chain::from_urdf_file(root.join("fixtures/robots/lwr4.urdf"), None, "lwr_flange")?;
+        let arm =
+            Chain::from_urdf_file(root.join("fixtures/robots/lwr4.urdf"), None, "lwr_flange")?;
         let path = root.join("fixtures/robots/lwr4_on_base.urdf");
-        let platform_urdf =
-            std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+        let platform_urdf = std::fs::read_to_string(&path)
+            .with_context(|| format!("reading {}", path.display()))?;
         anyhow::ensure!(
             platform_urdf.contains(MOUNT_ORIGIN),
             "{}: the arm_mount origin is not `{MOUNT_ORIGIN}`",
@@ -45,13 +46,18 @@ impl Systems {
 
     /// The platform URDF with the arm mounted `offset` m from the yaw axis.
     pub fn platform_urdf(&self, offset: f64) -> String {
-        let origin = format!("<origin xyz=\"{offset:.6} 0.0 {MOUNT_HEIGHT}\" rpy=\"0.0 0.0 0.0\"/>");
+        let origin =
+            format!("<origin xyz=\"{offset:.6} 0.0 {MOUNT_HEIGHT}\" rpy=\"0.0 0.0 0.0\"/>");
         self.platform_urdf.replacen(MOUNT_ORIGIN, &origin, 1)
     }
 
     /// The 10-DoF chain with the arm mounted `offset` m from the yaw axis.
     pub fn platform(&self, offset: f64) -> Result<Chain> {
-        Ok(Chain::from_urdf_str(&self.platform_urdf(offset), None, "lwr_flange")?)
+        Ok(Chain::from_urdf_str(
+            &self.platform_urdf(offset),
+            None,
+            "lwr_flange",
+        )?)
     }
 }
 
@@ -106,11 +112,19 @@ pub fn tasks(sc: &Scenario, platform_dof: usize) -> Result<(StiffnessTask, Stiff
         })
     };
     let mount = Vector3::new(sc.mount_offset, 0.0, MOUNT_HEIGHT);
-    Ok((task(sc.position, 7)?, task(sc.position + mount, platform_dof)?))
+    Ok((
+        task(sc.position, 7)?,
+        task(sc.position + mount, platform_dof)?,
+    ))
 }
 
 /// Both systems for `sc` and `map`.
-pub fn run(systems: &Systems, sc: &Scenario, map: StiffnessMap, effort: &Effort) -> Result<Outcome> {
+pub fn run(
+    systems: &Systems,
+    sc: &Scenario,
+    map: StiffnessMap,
+    effort: &Effort,
+) -> Result<Outcome> {
     let platform = systems.platform(sc.mount_offset)?;
     let (t7, t10) = tasks(sc, platform.dof())?;
     Ok(Outcome {
@@ -194,7 +208,8 @@ fn derivative_free(
             }
         }
     }
-    let (mut q, mut cur) = best.ok_or_else(|| anyhow::anyhow!("no manifold sample could be evaluated"))?;
+    let (mut q, mut cur) =
+        best.ok_or_else(|| anyhow::anyhow!("no manifold sample could be evaluated"))?;
     let dim = chain.dof().saturating_sub(6);
     let mut state = seed ^ 0xD1B5_4A32_D192_ED03;
     let mut step = 0.2;

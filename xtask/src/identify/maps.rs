@@ -57,7 +57,9 @@ impl StiffnessMap {
     pub fn describe(self) -> &'static str {
         match self {
             StiffnessMap::Exact => "eq. (4) exactly (our optimiser)",
-            StiffnessMap::ComplianceFit => "bounded fit in compliance space, real stiffness (eq. 4)",
+            StiffnessMap::ComplianceFit => {
+                "bounded fit in compliance space, real stiffness (eq. 4)"
+            }
             StiffnessMap::PseudoinverseReported => {
                 "eq. (12) as written (Moore-Penrose map, linear in k), errors of that map"
             }

@@ -136,7 +136,10 @@ mod tests {
         let two = selected_maps(&["compliance-fit".into(), "exact".into()]).expect("two");
         assert_eq!(two, vec![StiffnessMap::ComplianceFit, StiffnessMap::Exact]);
         let err = selected_maps(&["eq4".into()]).expect_err("unknown");
-        assert!(err.to_string().contains("unknown stiffness map 'eq4'"), "{err}");
+        assert!(
+            err.to_string().contains("unknown stiffness map 'eq4'"),
+            "{err}"
+        );
         assert!(err.to_string().contains("pseudoinverse-actual"), "{err}");
     }
 }

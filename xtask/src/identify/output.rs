@@ -8,12 +8,12 @@ use anyhow::Result;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
+use super::Options;
 use super::distance::{PAPER, distance, entry_errors, verdict};
 use super::evaluate::{Effort, Outcome, SystemResult, Systems, run};
 use super::maps::StiffnessMap;
 use super::search::{Found, Objective, SearchOptions};
 use super::space::{DIM, Scenario, decode};
-use super::Options;
 
 /// Distinct results kept per map.
 const KEEP: usize = 3;
@@ -204,7 +204,11 @@ pub fn default_scenario(systems: &Systems, effort: &Effort) -> Result<Vec<Defaul
     let sc = Scenario {
         position: Vector3::new(0.45, 0.15, 0.45),
         tool_rpy: [180f64.to_radians(), 0.0, 30f64.to_radians()],
-        axes_rpy: [20f64.to_radians(), (-30f64).to_radians(), 45f64.to_radians()],
+        axes_rpy: [
+            20f64.to_radians(),
+            (-30f64).to_radians(),
+            45f64.to_radians(),
+        ],
         eigenvalues: [2.0, 5.0, 10.0],
         k_min: 0.01,
         k_max: 100.0,
@@ -294,11 +298,25 @@ pub fn write_scenarios(root: &Path, systems: &Systems, doc: &Document) -> Result
          from the yaw axis (the mount offset of the scenario closest to the paper's Table I). -->\n",
         s.mount_offset
     );
-    std::fs::write(root.join(urdf), header + &systems.platform_urdf(s.mount_offset))?;
+    let text = systems.platform_urdf(s.mount_offset);
+    // The comment goes after the XML declaration, which must come first.
+    let text = match text.split_once('\n') {
+        Some((decl, rest)) if decl.starts_with("<?xml") => format!("{decl}\n{header}{rest}"),
+        _ => header + &text,
+    };
+    std::fs::write(root.join(urdf), text)?;
     let mount = [s.mount_offset, 0.0, 0.4];
     for (dof, robot, pos) in [
         (7, "fixtures/robots/lwr4.urdf", s.position),
-        (10, urdf, [s.position[0] + mount[0], s.position[1], s.position[2] + mount[2]]),
+        (
+            10,
+            urdf,
+            [
+                s.position[0] + mount[0],
+                s.position[1],
+                s.position[2] + mount[2],
+            ],
+        ),
     ] {
         let mut t = String::new();
         let _ = writeln!(
@@ -309,16 +327,29 @@ pub fn write_scenarios(root: &Path, systems: &Systems, doc: &Document) -> Result
         );
         let _ = writeln!(t, "name = \"{dof} DoF, identified scenario\"");
         let _ = writeln!(t, "robot = \"{robot}\"\ntip = \"lwr_flange\"\n");
-        let _ = writeln!(t, "[pose]\nposition = {pos:?}\nrotation_rpy_deg = {:?}\n", s.tool_rpy_deg);
+        let _ = writeln!(
+            t,
+            "[pose]\nposition = {pos:?}\nrotation_rpy_deg = {:?}\n",
+            s.tool_rpy_deg
+        );
         let _ = writeln!(
             t,
             "[stiffness]\nframe = \"tool\"\naxes_rpy_deg = {:?}\ntranslational = {:?}\nrotational = {:?}\n",
             s.axes_rpy_deg, s.eigenvalues, s.eigenvalues
         );
-        let _ = writeln!(t, "[joints]\nk_min = {:?}\nk_max = {:?}\n", s.k_min, s.k_max);
-        let _ = writeln!(t, "[search]\nrepresentatives = 100\nquick_representatives = 20\nseed = 1");
+        let _ = writeln!(
+            t,
+            "[joints]\nk_min = {:?}\nk_max = {:?}\n",
+            s.k_min, s.k_max
+        );
+        let _ = writeln!(
+            t,
+            "[search]\nrepresentatives = 100\nquick_representatives = 20\nseed = 1"
+        );
         std::fs::write(
-            root.join(format!("fixtures/scenarios/table1_identified_{dof}dof.toml")),
+            root.join(format!(
+                "fixtures/scenarios/table1_identified_{dof}dof.toml"
+            )),
             t,
         )?;
     }

@@ -121,7 +121,11 @@ fn refine(objective: &Objective<'_>, x0: Vec<f64>, opts: &SearchOptions) -> Resu
     let mut simplex = vec![x0.clone()];
     for i in 0..DIM {
         let mut v = x0.clone();
-        v[i] += if v[i] + opts.simplex <= 1.0 { opts.simplex } else { -opts.simplex };
+        v[i] += if v[i] + opts.simplex <= 1.0 {
+            opts.simplex
+        } else {
+            -opts.simplex
+        };
         simplex.push(v);
     }
     let solver = NelderMead::new(simplex).with_sd_tolerance(1e-4)?;
@@ -162,7 +166,11 @@ mod tests {
     fn a_small_search_improves_on_its_start_and_is_deterministic() {
         let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let systems = Systems::load(&root).expect("fixtures load");
-        let effort = Effort { dof7: 4, dof10: 6, seed: 1 };
+        let effort = Effort {
+            dof7: 4,
+            dof10: 6,
+            seed: 1,
+        };
         let count = AtomicU64::new(0);
         let objective = Objective {
             systems: &systems,
@@ -174,7 +182,14 @@ mod tests {
         let d0 = objective.value(&x0);
         assert!(d0.is_finite() && d0 < FAILED, "{d0}");
         assert_eq!(d0, objective.value(&x0));
-        let opts = SearchOptions { screen: 0, starts: 1, iterations: 4, simplex: 0.15, effort, seed: 1 };
+        let opts = SearchOptions {
+            screen: 0,
+            starts: 1,
+            iterations: 4,
+            simplex: 0.15,
+            effort,
+            seed: 1,
+        };
         let f = refine(&objective, x0, &opts).expect("runs");
         assert!(f.distance <= d0, "{} > {d0}", f.distance);
         assert!(f.evaluations > DIM as u64);

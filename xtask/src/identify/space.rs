@@ -87,7 +87,9 @@ mod tests {
     fn corners_of_the_box_give_the_documented_ranges() {
         let lo = decode(&[0.0; DIM]);
         let hi = decode(&[1.0; DIM]);
-        assert!((lo.eigenvalues[0] - 0.1).abs() < 1e-12 && (hi.eigenvalues[0] - 1000.0).abs() < 1e-9);
+        assert!(
+            (lo.eigenvalues[0] - 0.1).abs() < 1e-12 && (hi.eigenvalues[0] - 1000.0).abs() < 1e-9
+        );
         assert!((lo.mount_offset - 0.0).abs() < 1e-15 && (hi.mount_offset - 0.3).abs() < 1e-15);
         // k_max = lambda_1 10^a, k_min = k_max / 10^b.
         assert!((lo.k_max - 0.01).abs() < 1e-12 && (lo.k_min - 0.001).abs() < 1e-12);

@@ -202,10 +202,10 @@ fn derivative_free(
     let qs = sample_manifold(chain, &task.pose, samples, seed)?;
     let mut best: Option<(Vec<f64>, Inner)> = None;
     for q in qs {
-        if let Ok(v) = at(chain, task, map, &q) {
-            if best.as_ref().is_none_or(|(_, b)| v.objective < b.objective) {
-                best = Some((q, v));
-            }
+        if let Ok(v) = at(chain, task, map, &q)
+            && best.as_ref().is_none_or(|(_, b)| v.objective < b.objective)
+        {
+            best = Some((q, v));
         }
     }
     let (mut q, mut cur) =

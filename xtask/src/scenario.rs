@@ -61,6 +61,10 @@ pub struct Scenario {
     pub name: String,
     /// The file it came from, relative to the workspace root.
     pub file: String,
+    /// The robot's URDF, relative to the workspace root.
+    pub robot: String,
+    /// The tip link of the chain (the base is the URDF's root).
+    pub tip: String,
     /// The robot.
     pub chain: Chain,
     /// Pose, desired stiffness, weights and joint bounds.
@@ -113,6 +117,8 @@ pub fn load(root: &Path, file: &str, mode: Mode) -> Result<Scenario> {
     Ok(Scenario {
         name: s.name,
         file: format!("fixtures/scenarios/{file}.toml"),
+        robot: s.robot.clone(),
+        tip: s.tip.clone(),
         task: StiffnessTask {
             pose,
             stiffness,

@@ -53,6 +53,7 @@ fn quick_reproduction_writes_every_file_and_table_one() {
         "table1.csv",
         "methods.csv",
         "fig6.csv",
+        "table1_rows.json",
     ] {
         assert!(
             files.contains(&expected),
@@ -109,6 +110,68 @@ fn quick_reproduction_writes_every_file_and_table_one() {
     assert!(report.contains("| 7 DoF | ours (analytic, screened) |"));
     assert!(report.contains("| 10 DoF | ours (analytic, screened) |"));
     assert!(report.contains("four conclusions"));
+    assert!(report.contains("## Which scenario gives Table I?"));
+    table1_rows_recompute_from_the_urdf(&out);
+}
+
+/// Every row of `table1_rows.json` recomputed from its URDF, posture and joint stiffness through the
+/// library alone: the obtained stiffness (eq. 4) and the error vector (eq. 11).
+fn table1_rows_recompute_from_the_urdf(out: &std::path::Path) {
+    use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian};
+    use vsa_stiffness::{CartesianStiffness, cartesian_stiffness, error_vector};
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
+    let text = std::fs::read_to_string(out.join("table1_rows.json")).unwrap();
+    let rows: Vec<serde_json::Value> = serde_json::from_str(&text).unwrap();
+    assert_eq!(rows.len(), 4, "two systems x two methods");
+    let matrix = |v: &serde_json::Value| {
+        let r: Vec<Vec<f64>> = serde_json::from_value(v.clone()).unwrap();
+        nalgebra::DMatrix::from_fn(6, 6, |i, j| r[i][j])
+    };
+    for row in &rows {
+        let robot = root.join(row["robot"].as_str().unwrap());
+        let base = row["base"].as_str();
+        let chain = Chain::from_urdf_file(&robot, base, row["tip"].as_str().unwrap()).unwrap();
+        let q: Vec<f64> = serde_json::from_value(row["q"].clone()).unwrap();
+        let k: Vec<f64> = serde_json::from_value(row["k"].clone()).unwrap();
+        let frame = match row["frame"].as_str().unwrap() {
+            "tool" => JacobianFrame::Tool,
+            "world" => JacobianFrame::WorldAligned,
+            other => panic!("frame {other}"),
+        };
+        let mut data = chain.new_data();
+        let j =
+            TaskSpace::SPATIAL.jacobian(compute_jacobian(&chain, &mut data, &q, frame).unwrap());
+        let obtained = cartesian_stiffness(&j, &k).unwrap();
+        let listed = matrix(&row["obtained_stiffness"]);
+        let scale = listed.abs().max();
+        assert!(
+            (obtained.matrix() - &listed).abs().max() <= 1e-9 * scale,
+            "{}: obtained stiffness differs",
+            row["system"]
+        );
+        let desired = CartesianStiffness::new(matrix(&row["desired_stiffness"])).unwrap();
+        let e = error_vector(&desired, &obtained).unwrap();
+        let errs = &row["errors"];
+        let near = |a: f64, key: &str| {
+            let b = errs[key].as_f64().unwrap();
+            assert!(
+                (a - b).abs() <= 1e-7 * b.abs().max(1.0),
+                "{key}: {a} vs {b}"
+            );
+        };
+        near(e.rel_t, "rel_t");
+        near(e.rel_r, "rel_r");
+        near(e.coupling, "coupling");
+        for (a, key) in [
+            (e.axis_t.angle_deg, "axis_t_deg"),
+            (e.axis_r.angle_deg, "axis_r_deg"),
+        ] {
+            match a {
+                Some(a) => near(a, key),
+                None => assert!(errs[key].is_null(), "{key} should be undefined"),
+            }
+        }
+    }
 }
 
 #[test]

@@ -80,7 +80,7 @@ fn run_scenario(root: &Path, file: &str, mode: Mode) -> Result<ScenarioRun> {
 
 impl ScenarioRun {
     /// The two methods: (label, result, errors, wall time).
-    fn methods(&self) -> [(&'static str, &OptimizeResult, &ErrorVector, f64); 2] {
+    pub fn methods(&self) -> [(&'static str, &OptimizeResult, &ErrorVector, f64); 2] {
         [
             (
                 "ours (analytic, screened)",
@@ -95,6 +95,11 @@ impl ScenarioRun {
                 self.paper_time,
             ),
         ]
+    }
+
+    /// The scenario searched.
+    pub fn scenario(&self) -> &Scenario {
+        &self.sc
     }
 
     fn relative_b(&self) -> f64 {
@@ -246,7 +251,7 @@ impl Experiment for Table1 {
         }
         let path = out.join("table1.csv");
         std::fs::write(&path, csv)?;
-        Ok(vec![path])
+        Ok(vec![path, super::table1_rows::write(&d.runs, out)?])
     }
 
     fn plot(d: &Table1Data, out: &Path) -> Result<Vec<PathBuf>> {

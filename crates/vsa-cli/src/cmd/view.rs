@@ -1,0 +1,157 @@
+//! `vsa view`: one self-contained HTML page with the robot and the desired and obtained stiffness in 3-D, at a
+//! given posture (`--q`) or at the best posture of the nullspace search (the options of `vsa optimize`), with
+//! sliders over the searches' local optima and, for 7-joint arms, along the self-motion.
+
+use std::path::PathBuf;
+
+use vsa_io::names::SearchMethodName;
+use vsa_io::{OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun, Task, TaskFile};
+use vsa_kinematics::{Chain, Pose, forward_kinematics};
+use vsa_nullspace::StiffnessTask;
+use vsa_view::{OptimizeSceneOptions, Scene, SelfMotion, ViewError};
+
+use crate::args::{ChainArgs, check_len, parse_list};
+use crate::cmd::optimize::with_threads;
+use crate::cmd::stiffness::load_task;
+use crate::error::{CliError, CliResult};
+
+/// Arguments of `vsa view`.
+#[derive(clap::Args, Debug)]
+pub struct ViewArgs {
+    #[command(flatten)]
+    chain: ChainArgs,
+    /// Task file (TOML, see docs/TASKS.md); without --q it needs [pose] too.
+    #[arg(long)]
+    task: PathBuf,
+    /// Show this posture (comma-separated) with its best joint stiffness instead of searching for one.
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "q0")]
+    q: Option<String>,
+    /// With --q: starts of the global stiffness search for redundant robots (0 = automatic).
+    #[arg(long, default_value_t = 0)]
+    starts: usize,
+    /// Search: a posture to start from as well (comma-separated; projected onto the pose).
+    #[arg(long, allow_hyphen_values = true)]
+    q0: Option<String>,
+    /// Search: number of representatives N of the self-motion manifold.
+    #[arg(long, default_value_t = 20)]
+    representatives: usize,
+    /// Search: local search method.
+    #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic)]
+    method: SearchMethodName,
+    /// Seed of the manifold sampling (search) or of the random starts (--q).
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Worker threads (default: all cores).
+    #[arg(long)]
+    threads: Option<usize>,
+    /// Search, 7-joint arms: self-motion samples on each side of the best posture (0: no self-motion slider).
+    #[arg(long, default_value_t = 120)]
+    sweep_samples: usize,
+    /// Search, 7-joint arms: joint-space step between self-motion samples (rad).
+    #[arg(long, default_value_t = 0.05)]
+    sweep_step: f64,
+    /// The page to write.
+    #[arg(long, default_value = "view.html")]
+    out: PathBuf,
+}
+
+fn view_error(e: ViewError) -> CliError {
+    match e {
+        ViewError::Json(_) | ViewError::Vendor { .. } => CliError::Internal(e.to_string()),
+        // Everything else is traceable to the input (posture, task, options).
+        _ => CliError::Input(e.to_string()),
+    }
+}
+
+/// The library's task for `vsa-view` (the pose is the task's, or the tool pose at `--q`).
+fn stiffness_task(task: &Task, pose: Pose) -> StiffnessTask {
+    StiffnessTask {
+        pose,
+        stiffness: task.desired.clone(),
+        frame: task.frame.stiffness_frame(),
+        weights: task.weights.clone(),
+        bounds: task.bounds.clone(),
+    }
+}
+
+/// The scene of `--q`: the posture with the joint stiffness of `vsa stiffness`.
+fn posture(a: &ViewArgs, chain: &Chain, task: &Task, q: &str) -> CliResult<Scene> {
+    let q = parse_list("q", q)?;
+    check_len(chain, &q, "--q")?;
+    let run = StiffnessRun {
+        starts: a.starts,
+        seed: a.seed,
+    };
+    let doc = StiffnessDocument::compute(chain, &q, task, run)?;
+    let mut data = chain.new_data();
+    let pose = *forward_kinematics(chain, &mut data, &q).map_err(crate::error::input)?;
+    vsa_view::posture_scene(chain, &stiffness_task(task, pose), &q, &doc.k).map_err(view_error)
+}
+
+/// The scene of the search: the result of `vsa optimize` with the same options.
+fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResult<Scene> {
+    let q0 = a.q0.as_deref().map(|s| parse_list("q0", s)).transpose()?;
+    if let Some(q0) = &q0 {
+        check_len(chain, q0, "--q0")?;
+    }
+    let run = OptimizeRun {
+        q0,
+        representatives: a.representatives,
+        method: a.method,
+        seed: a.seed,
+    };
+    let ns_task = stiffness_task(task, file.pose()?);
+    let self_motion = match a.sweep_samples {
+        0 => SelfMotion::Skip,
+        n => SelfMotion::Sweep {
+            step: a.sweep_step,
+            max_samples_per_side: n,
+        },
+    };
+    with_threads(a.threads, || {
+        let result = vsa_nullspace::optimize(chain, &ns_task, &OptimizeDocument::options(&run))
+            .map_err(crate::error::input)?;
+        vsa_view::optimize_scene(chain, &ns_task, &result, &OptimizeSceneOptions { self_motion })
+            .map_err(view_error)
+    })
+}
+
+/// Runs `vsa view`.
+pub fn run(a: &ViewArgs) -> CliResult<()> {
+    let chain = a.chain.load()?;
+    let file = load_task(&a.task)?;
+    let task = file.resolve(&chain)?;
+    if task.space.dim() != 6 {
+        return Err(CliError::Input(format!(
+            "{}: view needs a spatial (6 x 6) task; task_space has dimension {}",
+            task.source,
+            task.space.dim()
+        )));
+    }
+    let scene = match &a.q {
+        Some(q) => posture(a, &chain, &task, q)?,
+        None => search(a, &chain, &file, &task)?,
+    };
+    let html = vsa_view::render_html(&scene).map_err(view_error)?;
+    std::fs::write(&a.out, html)
+        .map_err(|e| CliError::Input(format!("cannot write {}: {e}", a.out.display())))?;
+    let best = &scene.states[scene.initial];
+    let sliders: Vec<String> = scene
+        .sliders
+        .iter()
+        .map(|s| format!("{} ({} positions)", s.label, s.states.len()))
+        .collect();
+    println!(
+        "wrote {}: B = {:.6} (B / ||K_CD||_G = {:.4}), {} postures{}",
+        a.out.display(),
+        best.b,
+        best.b_relative,
+        scene.states.len(),
+        if sliders.is_empty() {
+            String::new()
+        } else {
+            format!("; sliders: {}", sliders.join(", "))
+        }
+    );
+    Ok(())
+}

@@ -68,6 +68,11 @@ enum Command {
     ///
     /// Example: vsa analyze --urdf robot.urdf --tip tool0 --q 0,-1.2,1.4,0,0.5,0
     Analyze(cmd::analyze::AnalyzeArgs),
+    /// One self-contained HTML page: the robot and the desired and obtained stiffness in 3-D, at --q or at
+    /// the best posture of the search (with sliders over its local optima).
+    ///
+    /// Example: vsa view --urdf robot.urdf --tip tool0 --task task.toml --out view.html
+    View(cmd::view::ViewArgs),
 }
 
 fn run(cli: &Cli) -> CliResult<()> {
@@ -77,6 +82,7 @@ fn run(cli: &Cli) -> CliResult<()> {
         Command::Optimize(a) => cmd::optimize::run(a),
         Command::Finger(a) => cmd::finger::run(a),
         Command::Analyze(a) => cmd::analyze::run(a),
+        Command::View(a) => cmd::view::run(a),
         Command::Batch(a) => {
             if cmd::batch::run(a)? {
                 Ok(())

@@ -6,3 +6,4 @@ pub mod finger;
 pub mod fk;
 pub mod optimize;
 pub mod stiffness;
+pub mod view;

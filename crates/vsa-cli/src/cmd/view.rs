@@ -111,8 +111,13 @@ fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResul
     with_threads(a.threads, || {
         let result = vsa_nullspace::optimize(chain, &ns_task, &OptimizeDocument::options(&run))
             .map_err(crate::error::input)?;
-        vsa_view::optimize_scene(chain, &ns_task, &result, &OptimizeSceneOptions { self_motion })
-            .map_err(view_error)
+        vsa_view::optimize_scene(
+            chain,
+            &ns_task,
+            &result,
+            &OptimizeSceneOptions { self_motion },
+        )
+        .map_err(view_error)
     })
 }
 

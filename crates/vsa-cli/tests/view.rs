@@ -1,0 +1,165 @@
+//! `vsa view` end to end: the page's scene carries the numbers of `vsa stiffness --json` (at `--q`) and of
+//! `vsa optimize --json` (the search), the page is self-contained, and bad input exits 2.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::process::Output;
+
+fn vsa(args: &[&str]) -> Output {
+    assert_cmd::Command::cargo_bin("vsa")
+        .unwrap()
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn fixture(rel: &str) -> String {
+    format!("{}/../../fixtures/{rel}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn json(args: &[&str]) -> serde_json::Value {
+    let mut a = args.to_vec();
+    a.push("--json");
+    let out = vsa(&a);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// Writes the page and returns its HTML and scene.
+fn view(args: &[&str], name: &str) -> (String, serde_json::Value) {
+    let path = std::env::temp_dir().join(format!("vsa-view-{}-{name}.html", std::process::id()));
+    let p = path.to_string_lossy().to_string();
+    let mut a = args.to_vec();
+    a.extend(["--out", &p]);
+    let out = vsa(&a);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let html = std::fs::read_to_string(&path).unwrap();
+    let start = html
+        .find(r#"<script type="application/json" id="vsa-scene">"#)
+        .expect("scene")
+        + 47;
+    let end = start + html[start..].find("</script>").unwrap();
+    (
+        html.clone(),
+        serde_json::from_str(&html[start..end]).unwrap(),
+    )
+}
+
+fn close(a: f64, b: f64, tol: f64) -> bool {
+    (a - b).abs() <= tol * b.abs().max(1.0)
+}
+
+const Q: &str = "0.1,0.5,-0.2,-1.2,0.3,0.8,0.0";
+
+#[test]
+fn posture_page_carries_the_numbers_of_vsa_stiffness() {
+    let (urdf, task) = (
+        fixture("robots/lwr4.urdf"),
+        fixture("tasks/lwr4_paper_like.toml"),
+    );
+    let base = [
+        "--urdf",
+        &urdf,
+        "--tip",
+        "lwr_flange",
+        "--task",
+        &task,
+        "--q",
+        Q,
+    ];
+    let mut v = vec!["view"];
+    v.extend(base);
+    let (html, scene) = view(&v, "posture");
+    let mut s = vec!["stiffness"];
+    s.extend(base);
+    let doc = json(&s);
+    let state = &scene["states"][scene["initial"].as_u64().unwrap() as usize];
+    assert!(close(
+        state["b"].as_f64().unwrap(),
+        doc["objective"].as_f64().unwrap(),
+        1e-12
+    ));
+    let (k, kd) = (state["k"].as_array().unwrap(), doc["k"].as_array().unwrap());
+    assert_eq!(k.len(), 7);
+    for (a, b) in k.iter().zip(kd) {
+        assert!(close(a.as_f64().unwrap(), b.as_f64().unwrap(), 1e-12));
+    }
+    for attr in ["src=\"http", "href=\"http", "src='http", "href='http"] {
+        assert!(
+            !html.contains(attr),
+            "the page refers to the network ({attr})"
+        );
+    }
+    assert!(html.contains("vsaReady"));
+}
+
+#[test]
+fn search_page_carries_the_result_of_vsa_optimize_and_its_sliders() {
+    let (urdf, task) = (
+        fixture("robots/lwr4.urdf"),
+        fixture("tasks/lwr4_paper_like.toml"),
+    );
+    let base = [
+        "--urdf",
+        &urdf,
+        "--tip",
+        "lwr_flange",
+        "--task",
+        &task,
+        "--representatives",
+        "4",
+    ];
+    let mut v = vec!["view", "--sweep-samples", "5"];
+    v.extend(base);
+    let (_, scene) = view(&v, "search");
+    let mut o = vec!["optimize"];
+    o.extend(base);
+    let doc = json(&o);
+    let state = &scene["states"][scene["initial"].as_u64().unwrap() as usize];
+    assert!(close(
+        state["b"].as_f64().unwrap(),
+        doc["objective"].as_f64().unwrap(),
+        1e-9
+    ));
+    assert_eq!(
+        scene["sliders"].as_array().unwrap().len(),
+        2,
+        "local optima and self-motion"
+    );
+    // Without the self-motion sweep only the slider over the local optima remains.
+    let mut v = vec!["view", "--sweep-samples", "0"];
+    v.extend(base);
+    let (_, scene) = view(&v, "nosweep");
+    assert_eq!(scene["sliders"].as_array().unwrap().len(), 1);
+}
+
+#[test]
+fn bad_posture_length_exits_2_with_a_message() {
+    let (urdf, task) = (
+        fixture("robots/lwr4.urdf"),
+        fixture("tasks/lwr4_paper_like.toml"),
+    );
+    let out = vsa(&[
+        "view",
+        "--urdf",
+        &urdf,
+        "--tip",
+        "lwr_flange",
+        "--task",
+        &task,
+        "--q",
+        "0,0",
+        "--out",
+        "/tmp/x.html",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--q"));
+}

@@ -73,6 +73,11 @@ enum Command {
     ///
     /// Example: vsa view --urdf robot.urdf --tip tool0 --task task.toml --out view.html
     View(cmd::view::ViewArgs),
+    /// What a URDF holds: the link tree, the movable joints (type, axis, limits, mimic), the candidate tips,
+    /// and with --tip the chain's joints in order.
+    ///
+    /// Example: vsa info --urdf robot.urdf --tip tool0
+    Info(cmd::info::InfoArgs),
 }
 
 fn run(cli: &Cli) -> CliResult<()> {
@@ -83,6 +88,7 @@ fn run(cli: &Cli) -> CliResult<()> {
         Command::Finger(a) => cmd::finger::run(a),
         Command::Analyze(a) => cmd::analyze::run(a),
         Command::View(a) => cmd::view::run(a),
+        Command::Info(a) => cmd::info::run(a),
         Command::Batch(a) => {
             if cmd::batch::run(a)? {
                 Ok(())

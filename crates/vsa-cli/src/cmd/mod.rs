@@ -4,6 +4,7 @@ pub mod analyze;
 pub mod batch;
 pub mod finger;
 pub mod fk;
+pub mod info;
 pub mod optimize;
 pub mod stiffness;
 pub mod view;

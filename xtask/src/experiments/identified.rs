@@ -203,12 +203,18 @@ fn table(d: &IdentifiedData) -> String {
             let _ = writeln!(s, "| {label} | our default scenario | {} |", row_cells(r));
         }
         for m in &d.doc.maps {
-            if let Some(b) = m.best.first() {
+            for (rank, b) in m.best.iter().enumerate() {
+                // The runners-up only for the map with the closest scenario.
+                if rank > 0 && !best(&d.doc).is_some_and(|o| std::ptr::eq(o, &m.best[0])) {
+                    break;
+                }
                 let r = if i == 0 { &b.dof7.row } else { &b.dof10.row };
+                let what = ["closest found", "2nd closest", "3rd closest"][rank.min(2)];
                 let _ = writeln!(
                     s,
-                    "| {label} | closest found, map {} | {} |",
+                    "| {label} | {what}, map {} (distance {:.2}) | {} |",
                     m.map,
+                    b.distance,
                     row_cells(r)
                 );
             }

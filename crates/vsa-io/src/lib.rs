@@ -19,10 +19,11 @@
 //! task_space = "planar-xy"
 //! translational = [20.0, 60.0]
 //! "#;
-//! let task = vsa_io::TaskFile::parse(text, "example.toml").unwrap();
-//! assert_eq!(task.desired().unwrap().dim(), 2);
+//! let task = vsa_io::TaskFile::parse(text, "example.toml")?;
+//! assert_eq!(task.desired()?.dim(), 2);
 //! let bad = vsa_io::TaskFile::parse("[stiffness]\ncolour = 1\n", "bad.toml").unwrap_err();
 //! assert!(bad.to_string().contains("bad.toml") && bad.to_string().contains("colour"));
+//! # Ok::<(), vsa_io::IoError>(())
 //! ```
 
 pub mod analysis;

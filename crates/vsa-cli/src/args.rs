@@ -3,6 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
+use vsa_io::LimitPolicy;
 use vsa_kinematics::Chain;
 
 use crate::error::{CliError, CliResult};
@@ -62,7 +63,32 @@ pub fn parse_list(what: &str, s: &str) -> CliResult<Vec<f64>> {
         .collect()
 }
 
-/// `q` has one value per joint (`what` is the flag, `--q`).
-pub fn check_len(chain: &Chain, q: &[f64], what: &str) -> CliResult<()> {
-    vsa_io::check_q(chain, q, what).map_err(CliError::from)
+/// `--allow-outside-limits`, for the commands that take joint values.
+#[derive(clap::Args, Debug, Clone, Copy)]
+pub struct LimitArgs {
+    /// Accept joint values outside the URDF's limits (with a warning on stderr) instead of refusing them.
+    #[arg(long)]
+    pub allow_outside_limits: bool,
+}
+
+impl LimitArgs {
+    fn policy(self) -> LimitPolicy {
+        if self.allow_outside_limits {
+            LimitPolicy::Allow
+        } else {
+            LimitPolicy::Refuse
+        }
+    }
+}
+
+/// The joint vector of `--{flag}`: parsed, one value per joint, plausible (see
+/// [`vsa_io::check_joint_values`]) and inside the limits unless `--allow-outside-limits`; warnings go to
+/// stderr.
+pub fn joint_values(chain: &Chain, s: &str, flag: &str, limits: LimitArgs) -> CliResult<Vec<f64>> {
+    let q = parse_list(flag, s)?;
+    let warnings = vsa_io::check_joint_values(chain, &q, &format!("--{flag}"), limits.policy())?;
+    for w in warnings {
+        eprintln!("vsa: warning: {w}");
+    }
+    Ok(q)
 }

@@ -55,8 +55,9 @@ enum Command {
     /// JSON lines of tasks on stdin, JSON lines of results on stdout (input order, parallel inside).
     ///
     /// Each line is an object {"id", "command": optimize|stiffness|fk, "urdf", "base", "tip", "task" or
-    /// "task_toml", "q", "q0", "representatives", "method", "seed", "starts", "frame"}; each output line is
-    /// {"line", "id", "ok", "result"} or {"line", "id", "ok": false, "error"}. Exit code 2 if any line failed.
+    /// "task_toml", "q", "q0", "representatives", "method", "seed", "starts", "frame",
+    /// "allow_outside_limits"}; each output line is {"line", "id", "ok", "result", "warnings"} or {"line",
+    /// "id", "ok": false, "error"}. Exit code 2 if any line failed.
     ///
     /// Example: cat tasks.jsonl | vsa batch > results.jsonl
     Batch(cmd::batch::BatchArgs),

@@ -10,7 +10,7 @@ use vsa_stiffness::{local_stiffness_rank, stiffness_dof_count};
 
 use crate::analysis::{distance_to_limits, model_warnings};
 use crate::error::{IoError, Result};
-use crate::task_space::direction_names;
+use crate::task_space::{direction_names, rank_hint};
 use crate::{check_q, names_of};
 
 /// Relative singular-value tolerance of the ranks reported.
@@ -78,8 +78,11 @@ impl AnalyzeDocument {
                 }
             }
         } else {
+            let hint = rank_hint(data.jacobian(), space)
+                .map(|h| format!("; {h}"))
+                .unwrap_or_default();
             warnings.push(format!(
-                "singular posture: Jacobian rank {rank} < {m}; the Cartesian stiffness is unbounded"
+                "singular posture: Jacobian rank {rank} < {m}; the Cartesian stiffness is unbounded{hint}"
             ));
             None
         };

@@ -28,10 +28,12 @@
 
 pub mod analysis;
 mod analyze;
+pub mod auto_space;
 mod error;
 mod finger;
 mod fk;
 mod info;
+mod joint_values;
 pub mod names;
 mod optimize;
 mod resolve;
@@ -45,6 +47,7 @@ pub use error::{IoError, Result};
 pub use finger::FingerDocument;
 pub use fk::FkDocument;
 pub use info::{ChainInfo, InfoDocument, JointInfo, LinkInfo, MimicInfo};
+pub use joint_values::{LimitPolicy, MAX_JOINT_MAGNITUDE, check_joint_values};
 pub use optimize::{OptimizeDocument, OptimizeRun, PoseErrorDocument};
 pub use resolve::{QUATERNION_TOLERANCE, Task};
 pub use scenario::{ScenarioFile, SearchSpec};

@@ -5,6 +5,7 @@ use nalgebra::{DMatrix, Matrix3, Quaternion, Translation3, UnitQuaternion};
 use vsa_kinematics::{Chain, Pose, TaskSpace, rotation_from_rpy};
 use vsa_stiffness::{CartesianStiffness, JointStiffnessBounds, WeightMatrix};
 
+use crate::auto_space;
 use crate::error::{IoError, Result};
 use crate::names::TaskFrame;
 use crate::task::{TaskFile, WeightPreset};
@@ -27,6 +28,9 @@ pub struct Task {
     pub bounds: JointStiffnessBounds,
     /// The frame of the desired stiffness.
     pub frame: TaskFrame,
+    /// Set when the file names no task space and the chain controls fewer than six twist directions: the
+    /// sentence saying which task space was chosen (the CLI prints it on stderr).
+    pub task_space_note: Option<String>,
 }
 
 fn degrees(rpy: [f64; 3]) -> [f64; 3] {
@@ -125,11 +129,12 @@ impl TaskFile {
         w
     }
 
-    /// The task space of `[stiffness] task_space`.
+    /// The task space of `[stiffness] task_space` (`spatial` when the key is absent; [`TaskFile::resolve`]
+    /// then picks the one the chain spans).
     pub fn task_space(&self) -> Result<TaskSpace> {
-        let spec = &self.stiffness.task_space;
+        let spec = self.stiffness.task_space.clone().unwrap_or_default();
         spec.task_space()
-            .map_err(|reason| self.invalid("[stiffness] task_space", spec, reason))
+            .map_err(|reason| self.invalid("[stiffness] task_space", &spec, reason))
     }
 
     /// The desired stiffness in the task's frame (m x m for the task space).
@@ -282,17 +287,48 @@ impl TaskFile {
         Ok(bounds)
     }
 
-    /// Everything a solve on `chain` needs (the pose is separate: only `optimize` needs it).
+    /// Everything a solve on `chain` needs (the pose is separate: only `optimize` needs it). Without
+    /// `[stiffness] task_space`, a chain that controls fewer than six twist directions gets the task space it
+    /// spans ([`auto_space::generic_fit`]) and the file's 6 x 6 desired stiffness and weights restricted to
+    /// it; [`Task::task_space_note`] says so.
     pub fn resolve(&self, chain: &Chain) -> Result<Task> {
+        let bounds = self.bounds(&chain.joint_names())?;
+        let frame = self.stiffness.frame;
+        if self.stiffness.task_space.is_none() {
+            let fit = auto_space::generic_fit(chain, frame)?;
+            if let Some(note) = auto_space::note(&fit, &self.source) {
+                let k = auto_space::restrict(self.desired()?.matrix(), &fit.space);
+                // Weights the file does not give get the default of the restricted dimension (as with an
+                // explicit task space); weights it gives (6 x 6) are restricted like the stiffness.
+                let given = self.weights.preset.is_some() || self.weights.matrix.is_some();
+                let g = if given {
+                    auto_space::restrict(self.weights(6)?.matrix(), &fit.space)
+                } else {
+                    self.weights(fit.space.dim())?.matrix().clone()
+                };
+                return Ok(Task {
+                    source: self.source.clone(),
+                    desired: CartesianStiffness::new(k)
+                        .map_err(|e| self.invalid("[stiffness]", "restricted", e.to_string()))?,
+                    weights: WeightMatrix::new(g)
+                        .map_err(|e| self.invalid("[weights]", "restricted", e.to_string()))?,
+                    bounds,
+                    space: fit.space,
+                    frame,
+                    task_space_note: Some(note),
+                });
+            }
+        }
         let desired = self.desired()?;
         let space = self.task_space()?;
         Ok(Task {
             source: self.source.clone(),
             weights: self.weights(space.dim())?,
-            bounds: self.bounds(&chain.joint_names())?,
+            bounds,
             desired,
             space,
-            frame: self.stiffness.frame,
+            frame,
+            task_space_note: None,
         })
     }
 }

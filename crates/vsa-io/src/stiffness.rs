@@ -1,13 +1,16 @@
 //! The `stiffness` document: the best joint stiffness at a fixed posture.
 
+use nalgebra::Matrix6xX;
 use serde::Serialize;
 use vsa_kinematics::{Chain, compute_jacobian};
-use vsa_stiffness::{ErrorVector, SolveOptions, StiffnessSolution, StiffnessSolver};
+use vsa_stiffness::{
+    ErrorVector, SolveOptions, StiffnessError, StiffnessSolution, StiffnessSolver,
+};
 
-use crate::error::Result;
+use crate::error::{IoError, Result};
 use crate::names::{AxisDefined, JointBound, SolverMethod, SolverStop, TaskFrame};
 use crate::resolve::Task;
-use crate::task_space::direction_names;
+use crate::task_space::{direction_names, rank_hint};
 use crate::{check_q, matrix_rows, names_of};
 
 /// The error vector of eq. (11) (spatial tasks only).
@@ -118,8 +121,24 @@ impl StiffnessDocument {
             seed: run.seed,
             ..Default::default()
         };
-        let sol =
-            StiffnessSolver::new().solve(&j, &task.desired, &task.weights, &task.bounds, &opts)?;
+        let sol = StiffnessSolver::new()
+            .solve(&j, &task.desired, &task.weights, &task.bounds, &opts)
+            .map_err(|e| with_rank_hint(e, j6, task))?;
         Ok(Self::new(chain, q, task, &sol))
+    }
+}
+
+/// A rank failure of the solver with the task space that fits appended ([`rank_hint`]).
+fn with_rank_hint(e: StiffnessError, j6: &Matrix6xX<f64>, task: &Task) -> IoError {
+    let rank_failure = matches!(
+        e,
+        StiffnessError::RankDeficient { .. } | StiffnessError::TooFewCompliantJoints { .. }
+    );
+    match rank_hint(j6, &task.space).filter(|_| rank_failure) {
+        Some(hint) => IoError::Robot {
+            file: task.source.clone(),
+            message: format!("{e}; {hint}"),
+        },
+        None => e.into(),
     }
 }

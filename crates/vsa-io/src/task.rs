@@ -49,10 +49,12 @@ pub struct StiffnessSpec {
     /// `tool` (default) or `world`.
     #[serde(default)]
     pub frame: TaskFrame,
-    /// A preset name (`spatial`, the default; `planar-xy`, `planar-yz-roll`, ...) or a list of twist
-    /// directions (`["vy", "vz", "wx"]`).
+    /// A preset name (`spatial`; `planar-xy`, `planar-yz-roll`, ...) or a list of twist directions
+    /// (`["vy", "vz", "wx"]`). When absent: `spatial` if the chain controls all six directions, otherwise
+    /// the task space the chain spans, with the desired stiffness and weights restricted to it (see
+    /// [`crate::Task::task_space_note`]).
     #[serde(default)]
-    pub task_space: TaskSpaceSpec,
+    pub task_space: Option<TaskSpaceSpec>,
     /// Principal axes as URDF roll-pitch-yaw in degrees (columns of the rotation are the axes).
     pub axes_rpy_deg: Option<[f64; 3]>,
     /// Translational eigenvalues (N/m), one per translational direction of the task space.

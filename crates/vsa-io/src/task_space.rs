@@ -68,7 +68,8 @@ impl TaskSpaceSpec {
         match self {
             TaskSpaceSpec::Preset(name) => PRESETS
                 .iter()
-                .find(|p| p.0 == name)
+                // "full" is the kinematics library's name of the spatial task space (its messages use it).
+                .find(|p| p.0 == name || (name == "full" && p.0 == "spatial"))
                 .map(|p| p.1.to_vec())
                 .ok_or_else(|| {
                     format!(
@@ -111,6 +112,33 @@ pub fn direction_names(space: &TaskSpace) -> Vec<String> {
         .iter()
         .map(|&r| DIRECTIONS[r].to_string())
         .collect()
+}
+
+/// The task space as a task file writes it: `"planar-yz"` for a preset, `["vy", "vz", "wx"]` otherwise.
+pub fn toml_value(space: &TaskSpace) -> String {
+    match preset_name(space) {
+        Some(name) => format!("\"{name}\""),
+        None => format!(
+            "[{}]",
+            direction_names(space)
+                .iter()
+                .map(|d| format!("\"{d}\""))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
+}
+
+/// When the Jacobian (6 x n) is rank deficient in the rows of `space`: the sentence saying which task space
+/// fits instead and how to ask for it (`None` at full rank or when no advice can be computed).
+pub fn rank_hint(jacobian: &nalgebra::Matrix6xX<f64>, space: &TaskSpace) -> Option<String> {
+    let tol = vsa_kinematics::RankTolerance::Relative(crate::RANK_TOLERANCE);
+    let advice = vsa_kinematics::rank_advice(jacobian, space, tol).ok()??;
+    Some(format!(
+        "{advice}: set [stiffness] task_space = {} (or --task-space {})",
+        toml_value(&advice.fit.space),
+        direction_names(&advice.fit.space).join(",")
+    ))
 }
 
 /// The preset name of a task space, if it has one.

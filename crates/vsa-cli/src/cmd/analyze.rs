@@ -3,7 +3,7 @@
 use vsa_io::AnalyzeDocument;
 use vsa_io::task_space::{TaskSpaceSpec, preset_names};
 
-use crate::args::{ChainArgs, check_len, parse_list};
+use crate::args::{ChainArgs, LimitArgs, joint_values, parse_list};
 use crate::error::{CliError, CliResult};
 use crate::text::{fmt_row, print_json};
 
@@ -15,6 +15,8 @@ pub struct AnalyzeArgs {
     /// Joint values (default: the middle of each joint's range).
     #[arg(long, allow_hyphen_values = true)]
     q: Option<String>,
+    #[command(flatten)]
+    limits: LimitArgs,
     /// Joint stiffnesses for the local rank (default: 100 for every joint).
     #[arg(long, allow_hyphen_values = true)]
     k: Option<String>,
@@ -38,10 +40,9 @@ pub fn run(a: &AnalyzeArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
     let n = chain.dof();
     let q = match &a.q {
-        Some(s) => parse_list("q", s)?,
+        Some(s) => joint_values(&chain, s, "q", a.limits)?,
         None => chain.neutral_configuration(),
     };
-    check_len(&chain, &q, "--q")?;
     let k = match &a.k {
         Some(s) => parse_list("k", s)?,
         None => vec![100.0; n],

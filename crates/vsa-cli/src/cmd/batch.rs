@@ -8,9 +8,10 @@ use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use vsa_io::names::{FkFrame, SearchMethodName};
 use vsa_io::{
-    FkDocument, OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun, TaskFile,
-    to_json_line,
+    FkDocument, LimitPolicy, OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun, Task,
+    TaskFile, check_joint_values, to_json_line,
 };
+use vsa_kinematics::Chain;
 
 use crate::args::load_urdf;
 use crate::cmd::optimize::{optimize_document, with_threads};
@@ -67,6 +68,9 @@ struct BatchLine {
     starts: usize,
     #[serde(default)]
     frame: FkFrame,
+    /// Accept "q" / "q0" outside the joint limits (with a warning in the record).
+    #[serde(default)]
+    allow_outside_limits: bool,
 }
 
 fn default_representatives() -> usize {
@@ -92,6 +96,9 @@ struct Record {
     result: Option<BatchResult>,
     #[serde(skip_serializing_if = "Option::is_none")]
     error: Option<String>,
+    /// Values that are probably a mistake but were accepted (see `vsa_io::check_joint_values`).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    warnings: Vec<String>,
 }
 
 impl BatchLine {
@@ -116,21 +123,34 @@ impl BatchLine {
     }
 }
 
-fn finite(what: &str, v: &Option<Vec<f64>>) -> CliResult<()> {
-    match v {
-        Some(v) if v.iter().any(|x| !x.is_finite()) => Err(CliError::Input(format!(
-            "\"{what}\" contains a non-finite value"
-        ))),
-        _ => Ok(()),
+/// Checks "q" and "q0" of a line (length, magnitude, limits); returns the warnings.
+fn check_values(chain: &Chain, line: &BatchLine) -> CliResult<Vec<String>> {
+    let policy = if line.allow_outside_limits {
+        LimitPolicy::Allow
+    } else {
+        LimitPolicy::Refuse
+    };
+    let mut warnings = Vec::new();
+    for (what, v) in [("\"q\"", &line.q), ("\"q0\"", &line.q0)] {
+        if let Some(v) = v {
+            warnings.extend(check_joint_values(chain, v, what, policy)?);
+        }
     }
+    Ok(warnings)
 }
 
-fn batch_one(text: &str) -> CliResult<(Value, BatchResult)> {
+type LineResult = (Value, BatchResult, Vec<String>);
+
+fn batch_one(text: &str) -> CliResult<LineResult> {
     let line: BatchLine = serde_json::from_str(text)
         .map_err(|e| CliError::Input(format!("not a valid task line: {e}")))?;
-    finite("q", &line.q)?;
-    finite("q0", &line.q0)?;
     let chain = load_urdf(&line.urdf, line.base.as_deref(), &line.tip)?;
+    let mut warnings = check_values(&chain, &line)?;
+    let mut resolve = |file: &TaskFile| -> CliResult<Task> {
+        let task = file.resolve(&chain)?;
+        warnings.extend(task.task_space_note.clone());
+        Ok(task)
+    };
     let result = match line.command {
         BatchCommand::Optimize => {
             let run = OptimizeRun {
@@ -139,11 +159,13 @@ fn batch_one(text: &str) -> CliResult<(Value, BatchResult)> {
                 method: line.method,
                 seed: line.seed,
             };
-            let doc = optimize_document(&chain, &line.task()?, &run, false)?;
+            let file = line.task()?;
+            let task = resolve(&file)?;
+            let doc = optimize_document(&chain, &task, file.pose()?, &run, false)?;
             BatchResult::Optimize(Box::new(doc))
         }
         BatchCommand::Stiffness => {
-            let task = line.task()?.resolve(&chain)?;
+            let task = resolve(&line.task()?)?;
             let run = StiffnessRun {
                 starts: line.starts,
                 seed: line.seed,
@@ -153,17 +175,18 @@ fn batch_one(text: &str) -> CliResult<(Value, BatchResult)> {
         }
         BatchCommand::Fk => BatchResult::Fk(FkDocument::compute(&chain, line.q()?, line.frame)?),
     };
-    Ok((line.id, result))
+    Ok((line.id, result, warnings))
 }
 
 fn record(n: usize, text: &str) -> Record {
     match batch_one(text) {
-        Ok((id, doc)) => Record {
+        Ok((id, doc, warnings)) => Record {
             line: n,
             id,
             ok: true,
             result: Some(doc),
             error: None,
+            warnings,
         },
         Err(e) => Record {
             line: n,
@@ -171,6 +194,7 @@ fn record(n: usize, text: &str) -> Record {
             ok: false,
             result: None,
             error: Some(e.message().replace('\n', " ")),
+            warnings: Vec::new(),
         },
     }
 }

@@ -3,7 +3,7 @@
 use vsa_io::FkDocument;
 use vsa_io::names::{FkFrame, wire_name};
 
-use crate::args::{ChainArgs, check_len, parse_list};
+use crate::args::{ChainArgs, LimitArgs, joint_values};
 use crate::error::CliResult;
 use crate::text::{fmt_row, print_json, print_rows};
 
@@ -15,6 +15,8 @@ pub struct FkArgs {
     /// Joint values, comma-separated, rad or m, in the chain's joint order.
     #[arg(long, allow_hyphen_values = true)]
     q: String,
+    #[command(flatten)]
+    limits: LimitArgs,
     /// Jacobian frame.
     #[arg(long, value_enum, default_value_t = FkFrame::WorldAligned)]
     frame: FkFrame,
@@ -26,8 +28,7 @@ pub struct FkArgs {
 /// Runs `vsa fk`.
 pub fn run(a: &FkArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
-    let q = parse_list("q", &a.q)?;
-    check_len(&chain, &q, "--q")?;
+    let q = joint_values(&chain, &a.q, "q", a.limits)?;
     let doc = FkDocument::compute(&chain, &q, a.frame)?;
     if a.json {
         return print_json(&doc);

@@ -3,11 +3,11 @@
 use std::path::PathBuf;
 
 use vsa_io::names::{SearchMethodName, wire_name};
-use vsa_io::{OptimizeDocument, OptimizeRun, TaskFile};
-use vsa_kinematics::Chain;
+use vsa_io::{OptimizeDocument, OptimizeRun, Task};
+use vsa_kinematics::{Chain, Pose};
 
-use crate::args::{ChainArgs, check_len, parse_list};
-use crate::cmd::stiffness::load_task;
+use crate::args::{ChainArgs, LimitArgs, joint_values};
+use crate::cmd::stiffness::{load_task, resolve_task};
 use crate::error::{CliError, CliResult};
 use crate::text::{print_errors, print_joint_table, print_json};
 
@@ -22,6 +22,8 @@ pub struct OptimizeArgs {
     /// A posture to start from as well (comma-separated; projected onto the pose).
     #[arg(long, allow_hyphen_values = true)]
     q0: Option<String>,
+    #[command(flatten)]
+    limits: LimitArgs,
     /// Number of representatives N of the self-motion manifold (local searches).
     #[arg(long, default_value_t = 20)]
     representatives: usize,
@@ -42,12 +44,11 @@ pub struct OptimizeArgs {
 /// Optimises with a spinner on stderr when `spinner` is set.
 pub fn optimize_document(
     chain: &Chain,
-    task: &TaskFile,
+    resolved: &Task,
+    pose: Pose,
     run: &OptimizeRun,
     spinner: bool,
 ) -> CliResult<OptimizeDocument> {
-    let resolved = task.resolve(chain)?;
-    let pose = task.pose()?;
     let bar = spinner.then(|| {
         let pb = indicatif::ProgressBar::new_spinner();
         pb.set_message(format!(
@@ -58,7 +59,7 @@ pub fn optimize_document(
         pb.enable_steady_tick(std::time::Duration::from_millis(100));
         pb
     });
-    let doc = OptimizeDocument::compute(chain, &resolved, pose, run);
+    let doc = OptimizeDocument::compute(chain, resolved, pose, run);
     if let Some(pb) = bar {
         pb.finish_and_clear();
     }
@@ -84,11 +85,13 @@ pub fn with_threads<T: Send>(
 /// Runs `vsa optimize`.
 pub fn run(a: &OptimizeArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
-    let task = load_task(&a.task)?;
-    let q0 = a.q0.as_deref().map(|s| parse_list("q0", s)).transpose()?;
-    if let Some(q0) = &q0 {
-        check_len(&chain, q0, "--q0")?;
-    }
+    let file = load_task(&a.task)?;
+    let task = resolve_task(&file, &chain)?;
+    let pose = file.pose()?;
+    let q0 =
+        a.q0.as_deref()
+            .map(|s| joint_values(&chain, s, "q0", a.limits))
+            .transpose()?;
     let run = OptimizeRun {
         q0,
         representatives: a.representatives,
@@ -97,7 +100,7 @@ pub fn run(a: &OptimizeArgs) -> CliResult<()> {
     };
     let spinner = !a.json && std::io::IsTerminal::is_terminal(&std::io::stderr());
     let doc = with_threads(a.threads, || {
-        optimize_document(&chain, &task, &run, spinner)
+        optimize_document(&chain, &task, pose, &run, spinner)
     })?;
     if a.json {
         return print_json(&doc);

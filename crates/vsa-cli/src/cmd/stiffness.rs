@@ -3,9 +3,9 @@
 use std::path::PathBuf;
 
 use vsa_io::names::wire_name;
-use vsa_io::{StiffnessDocument, StiffnessRun, TaskFile};
+use vsa_io::{StiffnessDocument, StiffnessRun, Task, TaskFile};
 
-use crate::args::{ChainArgs, check_len, parse_list};
+use crate::args::{ChainArgs, LimitArgs, joint_values};
 use crate::error::CliResult;
 use crate::text::{print_errors, print_joint_table, print_json, print_rows};
 
@@ -17,6 +17,8 @@ pub struct StiffnessArgs {
     /// Joint values, comma-separated.
     #[arg(long, allow_hyphen_values = true)]
     q: String,
+    #[command(flatten)]
+    limits: LimitArgs,
     /// Task file (TOML, see docs/TASKS.md).
     #[arg(long)]
     task: PathBuf,
@@ -40,12 +42,21 @@ pub fn load_task(path: &std::path::Path) -> CliResult<TaskFile> {
     Ok(task)
 }
 
+/// Resolves a task file against the chain and prints, on stderr, which task space was chosen when the file
+/// names none and the chain spans fewer than six directions.
+pub fn resolve_task(file: &TaskFile, chain: &vsa_kinematics::Chain) -> CliResult<Task> {
+    let task = file.resolve(chain)?;
+    if let Some(note) = &task.task_space_note {
+        eprintln!("vsa: note: {note}");
+    }
+    Ok(task)
+}
+
 /// Runs `vsa stiffness`.
 pub fn run(a: &StiffnessArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
-    let q = parse_list("q", &a.q)?;
-    check_len(&chain, &q, "--q")?;
-    let task = load_task(&a.task)?.resolve(&chain)?;
+    let q = joint_values(&chain, &a.q, "q", a.limits)?;
+    let task = resolve_task(&load_task(&a.task)?, &chain)?;
     let run = StiffnessRun {
         starts: a.starts,
         seed: a.seed,

@@ -10,9 +10,9 @@ use vsa_kinematics::{Chain, Pose, forward_kinematics};
 use vsa_nullspace::StiffnessTask;
 use vsa_view::{OptimizeSceneOptions, Scene, SelfMotion, ViewError};
 
-use crate::args::{ChainArgs, check_len, parse_list};
+use crate::args::{ChainArgs, LimitArgs, joint_values};
 use crate::cmd::optimize::with_threads;
-use crate::cmd::stiffness::load_task;
+use crate::cmd::stiffness::{load_task, resolve_task};
 use crate::error::{CliError, CliResult};
 
 /// Arguments of `vsa view`.
@@ -32,6 +32,8 @@ pub struct ViewArgs {
     /// Search: a posture to start from as well (comma-separated; projected onto the pose).
     #[arg(long, allow_hyphen_values = true)]
     q0: Option<String>,
+    #[command(flatten)]
+    limits: LimitArgs,
     /// Search: number of representatives N of the self-motion manifold.
     #[arg(long, default_value_t = 20)]
     representatives: usize,
@@ -76,8 +78,7 @@ fn stiffness_task(task: &Task, pose: Pose) -> StiffnessTask {
 
 /// The scene of `--q`: the posture with the joint stiffness of `vsa stiffness`.
 fn posture(a: &ViewArgs, chain: &Chain, task: &Task, q: &str) -> CliResult<Scene> {
-    let q = parse_list("q", q)?;
-    check_len(chain, &q, "--q")?;
+    let q = joint_values(chain, q, "q", a.limits)?;
     let run = StiffnessRun {
         starts: a.starts,
         seed: a.seed,
@@ -90,10 +91,10 @@ fn posture(a: &ViewArgs, chain: &Chain, task: &Task, q: &str) -> CliResult<Scene
 
 /// The scene of the search: the result of `vsa optimize` with the same options.
 fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResult<Scene> {
-    let q0 = a.q0.as_deref().map(|s| parse_list("q0", s)).transpose()?;
-    if let Some(q0) = &q0 {
-        check_len(chain, q0, "--q0")?;
-    }
+    let q0 =
+        a.q0.as_deref()
+            .map(|s| joint_values(chain, s, "q0", a.limits))
+            .transpose()?;
     let run = OptimizeRun {
         q0,
         representatives: a.representatives,
@@ -125,7 +126,7 @@ fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResul
 pub fn run(a: &ViewArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
     let file = load_task(&a.task)?;
-    let task = file.resolve(&chain)?;
+    let task = resolve_task(&file, &chain)?;
     if task.space.dim() != 6 {
         return Err(CliError::Input(format!(
             "{}: view needs a spatial (6 x 6) task; task_space has dimension {}",

@@ -1,0 +1,192 @@
+//! Joint vectors typed by a user (`--q`, `--q0`, a batch line's `q`): the checks of values that are probably
+//! a mistake. A value outside the joint's limits is refused unless the caller allows it, a value that looks
+//! like degrees on a rotational joint says so, and an absurd magnitude (`1e300`) is refused before anything
+//! prints it.
+
+use vsa_kinematics::{Chain, JointKind};
+
+use crate::error::{IoError, Result};
+
+/// Largest magnitude a joint value may have (rad or m). Beyond it the value is not a joint position
+/// (`1e300`, a pasted timestamp) and is refused even where out-of-limit values are allowed.
+pub const MAX_JOINT_MAGNITUDE: f64 = 1e3;
+
+/// What to do with a joint value outside the chain's limits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum LimitPolicy {
+    /// An error naming the joint, the value and the limits (the default of every command).
+    Refuse,
+    /// Accepted with a warning (`--allow-outside-limits`).
+    Allow,
+}
+
+/// Checks a joint vector given by a user: one value per joint, every magnitude plausible, every value inside
+/// its joint's limits (per `policy`). Returns the warnings to show (out-of-limit values that `policy`
+/// allows, degree-like values on unbounded rotational joints); `what` names the vector (`--q`).
+///
+/// ```
+/// use vsa_io::{LimitPolicy, check_joint_values};
+/// let chain = vsa_kinematics::Chain::from_urdf_file(
+///     concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/robots/panda.urdf"), None, "panda_flange")?;
+/// let degrees = [0.0, 30.0, 0.0, -90.0, 0.0, 90.0, 45.0];
+/// let e = check_joint_values(&chain, &degrees, "--q", LimitPolicy::Refuse).unwrap_err();
+/// assert!(e.to_string().contains("degrees"));
+/// assert!(check_joint_values(&chain, &[0.0, 0.3, 0.0, -1.5, 0.0, 1.8, 0.7], "--q", LimitPolicy::Refuse)?.is_empty());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn check_joint_values(
+    chain: &Chain,
+    q: &[f64],
+    what: &str,
+    policy: LimitPolicy,
+) -> Result<Vec<String>> {
+    crate::check_q(chain, q, what)?;
+    let mut warnings = Vec::new();
+    for (i, (joint, &v)) in chain.joints().iter().zip(q).enumerate() {
+        let name = &joint.name;
+        let unit = if joint.kind.is_rotational() {
+            "rad"
+        } else {
+            "m"
+        };
+        if !v.is_finite() || v.abs() > MAX_JOINT_MAGNITUDE {
+            return Err(input(format!(
+                "{what} entry {i} (joint {name}) is {}: not a plausible joint value (|q| <= {MAX_JOINT_MAGNITUDE} {unit})",
+                short(v)
+            )));
+        }
+        let hint = degree_hint(joint.kind, v);
+        let (lo, hi) = (joint.limits.lower, joint.limits.upper);
+        if v >= lo && v <= hi {
+            if !hint.is_empty() {
+                warnings.push(format!("{what} entry {i} (joint {name}) is {v} rad{hint}"));
+            }
+            continue;
+        }
+        let message = format!(
+            "{what} entry {i} (joint {name}) is {} {unit}, outside its limits [{}, {}]{hint}",
+            short(v),
+            short(lo),
+            short(hi)
+        );
+        match policy {
+            LimitPolicy::Refuse => {
+                return Err(input(format!(
+                    "{message}; give --allow-outside-limits to use it anyway"
+                )));
+            }
+            LimitPolicy::Allow => warnings.push(message),
+        }
+    }
+    Ok(warnings)
+}
+
+/// ": this looks like degrees (...)" for a rotational joint value beyond one turn, empty otherwise.
+fn degree_hint(kind: JointKind, v: f64) -> String {
+    if kind.is_rotational() && v.abs() > std::f64::consts::TAU {
+        format!(
+            ": this looks like degrees ({v} deg = {:.4} rad); joint values are in radians",
+            v.to_radians()
+        )
+    } else {
+        String::new()
+    }
+}
+
+/// A number for a message: plain when it is short, scientific otherwise (never 300 digits).
+fn short(v: f64) -> String {
+    let plain = format!("{v}");
+    if plain.len() <= 12 {
+        plain
+    } else {
+        format!("{v:.4e}")
+    }
+}
+
+fn input(message: String) -> IoError {
+    IoError::Input { message }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use vsa_kinematics::{ChainBuilder, JointLimits, Pose};
+
+    fn chain() -> Chain {
+        let z = nalgebra::Vector3::z();
+        ChainBuilder::new("t")
+            .revolute("a", Pose::identity(), z, JointLimits::new(-2.0, 2.0))
+            .continuous("b", Pose::identity(), z)
+            .prismatic("c", Pose::identity(), z, JointLimits::new(0.0, 0.5))
+            .build()
+            .unwrap()
+    }
+
+    #[test]
+    fn inside_limits_is_silent() {
+        let w = check_joint_values(&chain(), &[1.0, 3.0, 0.2], "--q", LimitPolicy::Refuse).unwrap();
+        assert!(w.is_empty(), "{w:?}");
+    }
+
+    #[test]
+    fn outside_limits_is_refused_unless_allowed() {
+        let e = check_joint_values(&chain(), &[2.5, 0.0, 0.2], "--q", LimitPolicy::Refuse)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("joint a") && e.contains("2.5") && e.contains("[-2, 2]"),
+            "{e}"
+        );
+        assert!(e.contains("--allow-outside-limits"), "{e}");
+        assert!(!e.contains("degrees"), "{e}");
+        let w = check_joint_values(&chain(), &[2.5, 0.0, 0.7], "--q", LimitPolicy::Allow).unwrap();
+        assert_eq!(w.len(), 2, "{w:?}");
+        assert!(w[1].contains("joint c") && w[1].contains(" m,"), "{w:?}");
+    }
+
+    #[test]
+    fn degree_like_values_say_so() {
+        let e = check_joint_values(&chain(), &[30.0, 0.0, 0.2], "--q", LimitPolicy::Refuse)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("looks like degrees") && e.contains("0.5236 rad"),
+            "{e}"
+        );
+        // On an unbounded joint it is valid, but a warning says it looks like degrees.
+        let w =
+            check_joint_values(&chain(), &[0.0, 90.0, 0.2], "--q", LimitPolicy::Refuse).unwrap();
+        assert_eq!(w.len(), 1);
+        assert!(
+            w[0].contains("joint b") && w[0].contains("degrees"),
+            "{w:?}"
+        );
+        // A prismatic value beyond 2 pi is metres, not degrees.
+        let e = check_joint_values(&chain(), &[0.0, 0.0, 7.0], "--q", LimitPolicy::Refuse)
+            .unwrap_err()
+            .to_string();
+        assert!(!e.contains("degrees"), "{e}");
+    }
+
+    #[test]
+    fn absurd_magnitudes_are_refused_even_when_allowed() {
+        for v in [1e300, -1e300, 1e4, f64::NAN, f64::INFINITY] {
+            let e = check_joint_values(&chain(), &[0.0, v, 0.2], "--q0", LimitPolicy::Allow)
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("--q0 entry 1 (joint b)") && e.contains("not a plausible"),
+                "{e}"
+            );
+            assert!(e.len() < 160, "message too long: {e}");
+        }
+    }
+
+    #[test]
+    fn wrong_length_is_refused() {
+        let e = check_joint_values(&chain(), &[0.0], "--q", LimitPolicy::Allow)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("1 values") && e.contains("3 joints"), "{e}");
+    }
+}

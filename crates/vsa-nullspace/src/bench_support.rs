@@ -5,12 +5,12 @@
 use nalgebra::{Quaternion, Rotation3, UnitQuaternion};
 use rayon::prelude::*;
 use vsa_kinematics::Chain;
+use vsa_kinematics::random::SplitMix64;
 use vsa_stiffness::{CartesianStiffness, JointStiffnessBounds, WeightMatrix};
 
 use crate::error::{NullspaceError, Result};
 use crate::evaluator::Evaluator;
 use crate::optimize::{OptimizeOptions, SearchMethod, representatives, search_from};
-use crate::rng::{normal, uniform};
 use crate::task::{StiffnessFrame, StiffnessTask};
 
 /// A seeded random task on `chain`, the benchmark set of the tests, benches and the method comparison: the
@@ -20,7 +20,7 @@ use crate::task::{StiffnessFrame, StiffnessTask};
 /// log-uniform in [300, 3000] N/m and rotational ones in [20, 200] Nm/rad, tool frame, the weights of
 /// eq. (17) and bounds [10, 1e4] for every joint.
 pub fn random_task(chain: &Chain, seed: u64) -> Result<StiffnessTask> {
-    let mut rng = seed ^ 0x7A5C_0000_0000_0017;
+    let mut rng = SplitMix64::new(seed ^ 0x7A5C_0000_0000_0017);
     let q: Vec<f64> = chain
         .lower_limits()
         .iter()
@@ -28,7 +28,7 @@ pub fn random_task(chain: &Chain, seed: u64) -> Result<StiffnessTask> {
         .enumerate()
         .map(|(i, (l, h))| {
             let (l, h) = (l.max(-std::f64::consts::PI), h.min(std::f64::consts::PI));
-            let x = l + (h - l) * uniform(&mut rng);
+            let x = l + (h - l) * rng.uniform();
             if (i == 1 || i == 3) && x.abs() < 0.3 {
                 if x < 0.0 {
                     (x - 0.3).max(l)
@@ -42,11 +42,11 @@ pub fn random_task(chain: &Chain, seed: u64) -> Result<StiffnessTask> {
         .collect();
     let mut data = chain.new_data();
     let pose = *vsa_kinematics::forward_kinematics(chain, &mut data, &q)?;
-    let g: Vec<f64> = (0..4).map(|_| normal(&mut rng)).collect();
+    let g: Vec<f64> = (0..4).map(|_| rng.normal()).collect();
     let axes: Rotation3<f64> =
         UnitQuaternion::from_quaternion(Quaternion::new(g[0], g[1], g[2], g[3]))
             .to_rotation_matrix();
-    let mut logu = |lo: f64, hi: f64| (lo.ln() + (hi.ln() - lo.ln()) * uniform(&mut rng)).exp();
+    let mut logu = |lo: f64, hi: f64| (lo.ln() + (hi.ln() - lo.ln()) * rng.uniform()).exp();
     let lt = [
         logu(300.0, 3000.0),
         logu(300.0, 3000.0),

@@ -33,6 +33,7 @@ mod evaluator;
 mod manifold;
 mod objective;
 mod optimize;
+mod progress;
 mod report;
 mod rng;
 mod sampling;
@@ -46,6 +47,7 @@ pub use optimize::{
     Confidence, OptimizeOptions, OptimizeResult, SearchMethod, optimize, representatives,
     search_from,
 };
+pub use progress::{ProgressFn, ProgressHook};
 pub use report::{LocalSearchResult, SearchStop};
 pub use sampling::{farthest_point_representatives, sample_manifold};
 pub use search::{

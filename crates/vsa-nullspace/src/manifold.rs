@@ -2,13 +2,13 @@
 //! 1-D sweep of a 7-DoF arm.
 
 use nalgebra::DMatrix;
+use vsa_kinematics::random::SplitMix64;
 use vsa_kinematics::{
     Chain, IkOptions, JacobianFrame, KinematicsData, Pose, RankTolerance, SvdWorkspace, TaskSpace,
     compute_jacobian, project_to_pose,
 };
 
 use crate::error::{NullspaceError, Result};
-use crate::rng::normal;
 
 /// Options of the self-motion tools, with documented defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -121,7 +121,7 @@ pub fn random_walk(
     steps: usize,
     options: &SelfMotionOptions,
 ) -> Result<Vec<Vec<f64>>> {
-    let mut rng = options.seed ^ 0xA11C_E5EE_D000_0001;
+    let mut rng = SplitMix64::new(options.seed ^ 0xA11C_E5EE_D000_0001);
     let mut out = vec![q0.to_vec()];
     let r = chain.dof().saturating_sub(6);
     if r == 0 {
@@ -131,7 +131,7 @@ pub fn random_walk(
         let q = out.last().cloned().unwrap_or_default();
         for _ in 0..10 {
             // Uniform random direction: normalised Gaussian vector (Box-Muller).
-            let d: Vec<f64> = (0..r).map(|_| normal(&mut rng)).collect();
+            let d: Vec<f64> = (0..r).map(|_| rng.normal()).collect();
             if let Ok(qn) = nullspace_step(chain, target, &q, &d, options) {
                 out.push(qn);
                 continue 'walk;

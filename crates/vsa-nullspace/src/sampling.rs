@@ -5,7 +5,7 @@ use rayon::prelude::*;
 use vsa_kinematics::{Chain, IkOptions, KinematicsError, Pose, solve_ik};
 
 use crate::error::{NullspaceError, Result};
-use crate::rng::{stream, uniform_in_limits};
+use crate::rng::stream;
 
 /// Salt of the IK attempt streams.
 const ATTEMPT_SALT: u64 = 0x5A3F_1E55_0000_0042;
@@ -25,7 +25,7 @@ fn attempt(
 ) -> Result<Attempt> {
     let mut rng = stream(seed, ATTEMPT_SALT, i);
     let mut q = vec![0.0; chain.dof()];
-    uniform_in_limits(chain, &mut rng, &mut q);
+    vsa_kinematics::random::uniform_configuration(chain, &mut rng, &mut q)?;
     match solve_ik(chain, data, target, &mut q, opts) {
         Ok(_) => Ok(Ok(q)),
         Err(KinematicsError::IkFailed {

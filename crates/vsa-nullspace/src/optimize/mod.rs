@@ -7,83 +7,16 @@ use vsa_stiffness::{SolveMethod, StiffnessSolution};
 
 use crate::error::{NullspaceError, Result};
 use crate::evaluator::Evaluator;
+use crate::progress::{ProgressHook, Tracker};
 use crate::report::LocalSearchResult;
 use crate::sampling::{farthest_point_representatives, sample_manifold};
-use crate::search::{
-    AnalyticSearchOptions, PaperSearchOptions, local_search_analytic, local_search_paper,
-};
 use crate::task::StiffnessTask;
 
-/// Which local posture search to run from each representative, with its options.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum SearchMethod {
-    /// The paper's finite-difference gradient along the nullspace basis ([`local_search_paper`]).
-    Paper(PaperSearchOptions),
-    /// The exact envelope-theorem gradient with tangent-space BFGS and Armijo backtracking
-    /// ([`local_search_analytic`], the default).
-    Analytic(AnalyticSearchOptions),
-}
+mod confidence;
+mod method;
 
-impl Default for SearchMethod {
-    fn default() -> Self {
-        SearchMethod::Analytic(AnalyticSearchOptions::default())
-    }
-}
-
-impl SearchMethod {
-    /// The paper's search with its default options.
-    pub fn paper() -> Self {
-        SearchMethod::Paper(PaperSearchOptions::default())
-    }
-
-    /// The method's name as used on the command line and in reports (`paper`, `analytic`).
-    pub fn name(&self) -> &'static str {
-        match self {
-            SearchMethod::Paper(_) => "paper",
-            SearchMethod::Analytic(_) => "analytic",
-        }
-    }
-
-    /// The same method with its iteration cap lowered to at most `cap`.
-    fn capped(mut self, cap: usize) -> Self {
-        match &mut self {
-            SearchMethod::Paper(o) => o.max_iterations = o.max_iterations.min(cap),
-            SearchMethod::Analytic(o) => o.max_iterations = o.max_iterations.min(cap),
-        }
-        self
-    }
-
-    /// Runs the search from `q0` with a fresh (cold) inner stiffness solve.
-    fn run(&self, eval: &mut Evaluator<'_>, q0: &[f64]) -> Result<LocalSearchResult> {
-        use crate::search::StiffnessStart::Global;
-        match self {
-            SearchMethod::Paper(o) => local_search_paper(
-                eval,
-                q0,
-                &PaperSearchOptions {
-                    stiffness_start: Global,
-                    ..*o
-                },
-            ),
-            SearchMethod::Analytic(o) => local_search_analytic(
-                eval,
-                q0,
-                &AnalyticSearchOptions {
-                    stiffness_start: Global,
-                    ..*o
-                },
-            ),
-        }
-    }
-
-    /// The projection options of the search.
-    fn projection(&self) -> &vsa_kinematics::IkOptions {
-        match self {
-            SearchMethod::Paper(o) => &o.projection,
-            SearchMethod::Analytic(o) => &o.projection,
-        }
-    }
-}
+pub use confidence::Confidence;
+pub use method::SearchMethod;
 
 /// Options of [`optimize`], with documented defaults.
 #[derive(Debug, Clone, PartialEq)]
@@ -110,6 +43,8 @@ pub struct OptimizeOptions {
     /// same representatives as a prefix) are therefore among those of a larger one, so the best `B` never
     /// gets worse with more representatives.
     pub finalists: usize,
+    /// Told `(done, total)` after every local search (default: none); results do not depend on it.
+    pub progress: ProgressHook,
 }
 
 impl OptimizeOptions {
@@ -135,6 +70,7 @@ impl Default for OptimizeOptions {
             q0: None,
             screen_iterations: 5,
             finalists: 0,
+            progress: ProgressHook::default(),
         }
     }
 }
@@ -168,16 +104,25 @@ pub fn search_from(
     starts: &[Vec<f64>],
     method: &SearchMethod,
 ) -> Result<Vec<LocalSearchResult>> {
-    search_with(chain, task, starts, method, SolveMethod::Global)
+    let none = ProgressHook::default();
+    search_with(
+        chain,
+        task,
+        starts,
+        method,
+        SolveMethod::Global,
+        &Tracker::new(&none, starts.len()),
+    )
 }
 
-/// [`search_from`] with `cold` as the inner solve at each start.
+/// [`search_from`] with `cold` as the inner solve at each start, ticking `tracker` after each search.
 fn search_with(
     chain: &Chain,
     task: &StiffnessTask,
     starts: &[Vec<f64>],
     method: &SearchMethod,
     cold: SolveMethod,
+    tracker: &Tracker<'_>,
 ) -> Result<Vec<LocalSearchResult>> {
     if starts.is_empty() {
         return Err(NullspaceError::InvalidOption {
@@ -197,9 +142,13 @@ fn search_with(
                     e
                 })
             },
-            |eval, q0| match eval {
-                Ok(e) => method.run(e, q0),
-                Err(err) => Err(err.clone()),
+            |eval, q0| {
+                let r = match eval {
+                    Ok(e) => method.run(e, q0),
+                    Err(err) => Err(err.clone()),
+                };
+                tracker.tick();
+                r
             },
         )
         .collect()
@@ -248,39 +197,6 @@ pub fn representatives(
     Ok((idx.into_iter().map(|i| samples[i].clone()).collect(), count))
 }
 
-/// How sure an [`OptimizeResult`] is, from the searches that ran to convergence (the finalists, or every
-/// representative without screening).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Confidence {
-    /// Searches run to convergence from independent starts.
-    pub converged_searches: usize,
-    /// Distinct local optima among them: groups of final `B` values more than [`Confidence::TOLERANCE`]
-    /// (relative) apart.
-    pub distinct_optima: usize,
-    /// Converged searches that ended within [`Confidence::TOLERANCE`] (relative) of the best `B`.
-    pub best_hits: usize,
-}
-
-impl Confidence {
-    /// Relative tolerance under which two final values of `B` count as the same optimum (the searches stop
-    /// when `B` changes by less than 1e-5 relative over 10 iterations).
-    pub const TOLERANCE: f64 = 1e-4;
-
-    /// The confidence of the final values `b` of converged searches.
-    fn of(b: &mut [f64]) -> Self {
-        b.sort_by(f64::total_cmp);
-        let same = |a: f64, c: f64| (c - a).abs() <= Self::TOLERANCE * a.abs().max(c.abs());
-        let distinct =
-            b.windows(2).filter(|w| !same(w[0], w[1])).count() + usize::from(!b.is_empty());
-        let best_hits = b.iter().filter(|&&x| same(b[0], x)).count();
-        Confidence {
-            converged_searches: b.len(),
-            distinct_optima: distinct,
-            best_hits,
-        }
-    }
-}
-
 /// The finalists of [`OptimizeOptions::finalists`]: representative `i` is one if it is among the `f(m)` best
 /// screened values (ties by index) of the first `m` representatives for some `m`. Returns them in
 /// representative order.
@@ -310,13 +226,17 @@ fn screened_searches(
     task: &StiffnessTask,
     reps: &[Vec<f64>],
     options: &OptimizeOptions,
+    tracker: &Tracker<'_>,
 ) -> Result<(Vec<LocalSearchResult>, Vec<usize>)> {
     let screen = options.method.capped(options.screen_iterations);
-    let mut screened = search_with(chain, task, reps, &screen, SolveMethod::Local)?;
+    let local = SolveMethod::Local;
+    let mut screened = search_with(chain, task, reps, &screen, local, tracker)?;
     let values: Vec<f64> = screened.iter().map(|r| r.objective).collect();
     let order = nested_finalists(&values, options.finalists);
+    tracker.set_total(reps.len() + order.len());
     let starts: Vec<Vec<f64>> = order.iter().map(|&i| screened[i].q.clone()).collect();
-    let finals = search_from(chain, task, &starts, &options.method)?;
+    let global = SolveMethod::Global;
+    let finals = search_with(chain, task, &starts, &options.method, global, tracker)?;
     for (&i, mut r) in order.iter().zip(finals) {
         // Report the whole path from the representative.
         r.start_objective = screened[i].start_objective;
@@ -339,13 +259,17 @@ pub fn optimize(
     options: &OptimizeOptions,
 ) -> Result<OptimizeResult> {
     let (reps, samples) = representatives(chain, task, options)?;
+    let tracker = Tracker::new(&options.progress, 2 * reps.len());
     let (mut searches, converged) = if options.screen_iterations == 0 {
-        let all = search_from(chain, task, &reps, &options.method)?;
+        tracker.set_total(reps.len());
+        let (m, cold) = (&options.method, SolveMethod::Global);
+        let all = search_with(chain, task, &reps, m, cold, &tracker)?;
         let n = all.len();
         (all, (0..n).collect())
     } else {
-        screened_searches(chain, task, &reps, options)?
+        screened_searches(chain, task, &reps, options, &tracker)?
     };
+    tracker.finish();
     let mut finals: Vec<f64> = converged.iter().map(|&i| searches[i].objective).collect();
     let confidence = Confidence::of(&mut finals);
     let (best_index, _) =
@@ -403,19 +327,5 @@ mod tests {
         // More finalists per prefix, more finalists.
         assert!(nested_finalists(&values, 1).len() < nested_finalists(&values, 3).len());
         assert_eq!(nested_finalists(&values[..3], 0), vec![0, 1, 2]);
-    }
-
-    #[test]
-    fn confidence_counts_optima_and_hits() {
-        let mut b = vec![2.0, 1.0, 1.0 + 1e-6, 3.0, 2.0 * (1.0 + 1e-5)];
-        let c = Confidence::of(&mut b);
-        assert_eq!(
-            c,
-            Confidence {
-                converged_searches: 5,
-                distinct_optima: 3,
-                best_hits: 2,
-            }
-        );
     }
 }

@@ -1,0 +1,157 @@
+//! The stiffness atlas: the best posture search of one task at every one of many tool poses.
+
+use vsa_kinematics::{Chain, Pose};
+use vsa_nullspace::{OptimizeOptions, StiffnessTask};
+
+use crate::continuation::Item;
+use crate::engine::{self, Continuation, Progress};
+use crate::error::{AtlasError, Result};
+use crate::point::{PointOutcome, ToolPoint};
+
+/// Options of [`atlas`] and of the placement study (`place`), with documented defaults.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AtlasOptions {
+    /// The posture search at every point ([`vsa_nullspace::optimize`]); default: its defaults with `N = 10`
+    /// representatives. Its `seed` is the same at every point, so a point's own search depends only on the
+    /// point.
+    pub optimize: OptimizeOptions,
+    /// How neighbouring points help each other (default [`Continuation::default`]: blocks of 64, 3
+    /// neighbours).
+    pub continuation: Continuation,
+}
+
+impl Default for AtlasOptions {
+    fn default() -> Self {
+        AtlasOptions {
+            optimize: OptimizeOptions {
+                representatives: 10,
+                ..OptimizeOptions::default()
+            },
+            continuation: Continuation::default(),
+        }
+    }
+}
+
+impl AtlasOptions {
+    /// Errors for options that cannot run (no representative, a block of 0 points).
+    pub(crate) fn check(&self) -> Result<()> {
+        if self.optimize.representatives == 0 {
+            return Err(AtlasError::InvalidOption {
+                name: "representatives",
+                value: 0.0,
+                reason: "need at least one representative",
+            });
+        }
+        if let Continuation::Blocks { size: 0, .. } = self.continuation {
+            return Err(AtlasError::InvalidOption {
+                name: "continuation block size",
+                value: 0.0,
+                reason: "must be at least 1",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// One point of an atlas: its tool pose and what was found there.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AtlasEntry {
+    /// The tool pose (base frame).
+    pub pose: Pose,
+    /// Reachable with the best posture and stiffness, or unreachable with the IK residual.
+    pub outcome: PointOutcome,
+}
+
+/// The result of [`atlas`]: one entry per tool point, in input order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Atlas {
+    /// The entries, in the order of the points given.
+    pub entries: Vec<AtlasEntry>,
+    /// `||K_CD||_G`, the scale of the relative objectives.
+    pub scale: f64,
+}
+
+impl Atlas {
+    /// Number of reachable points.
+    pub fn reachable(&self) -> usize {
+        self.entries
+            .iter()
+            .filter(|e| e.outcome.solution().is_some())
+            .count()
+    }
+}
+
+/// `||K_CD||_G` of a task.
+pub(crate) fn scale_of(task: &StiffnessTask) -> Result<f64> {
+    Ok(task.weights.norm(task.stiffness.matrix())?)
+}
+
+/// The stiffness atlas: for every tool point (the task's orientation where the point has none), the best
+/// posture and joint stiffness for the task's desired stiffness ([`vsa_nullspace::optimize`] with
+/// `options.optimize`, plus the continuation of `options.continuation`), or why the pose is unreachable.
+/// Points run in parallel on the current rayon pool; the result is in input order and identical (bit for
+/// bit) for any thread count, and for any split of the points into consecutive parts whose lengths are
+/// multiples of `options.continuation.block()` ([`crate::shard`]).
+///
+/// Errors for no point, a non-finite coordinate (naming the point), a task that does not fit the chain,
+/// invalid options, or a search failure other than reachability (naming the point).
+pub fn atlas(
+    chain: &Chain,
+    task: &StiffnessTask,
+    points: &[ToolPoint],
+    options: &AtlasOptions,
+) -> Result<Atlas> {
+    atlas_with_progress(chain, task, points, options, &())
+}
+
+/// [`atlas`], reporting to `progress` as points finish their own search.
+pub fn atlas_with_progress(
+    chain: &Chain,
+    task: &StiffnessTask,
+    points: &[ToolPoint],
+    options: &AtlasOptions,
+    progress: &dyn Progress,
+) -> Result<Atlas> {
+    if points.is_empty() {
+        return Err(AtlasError::Empty {
+            what: "tool points",
+        });
+    }
+    for (i, p) in points.iter().enumerate() {
+        p.check(i)?;
+    }
+    options.check()?;
+    task.check(chain)?;
+    let scale = scale_of(task)?;
+    let items: Vec<Item> = points
+        .iter()
+        .map(|p| Item {
+            task: StiffnessTask {
+                pose: p.pose(&task.pose.rotation),
+                ..task.clone()
+            },
+            scale,
+            group: 0,
+        })
+        .collect();
+    let outcomes = engine::run(
+        chain,
+        &items,
+        (&options.optimize, options.continuation),
+        progress,
+    )
+    .map_err(|(index, source)| AtlasError::Point {
+        what: "tool point".into(),
+        index,
+        source,
+    })?;
+    let entries = items
+        .into_iter()
+        .zip(outcomes)
+        .map(|(it, outcome)| AtlasEntry {
+            pose: it.task.pose,
+            outcome,
+        })
+        .collect();
+    Ok(Atlas { entries, scale })
+}

@@ -11,84 +11,40 @@
 //!
 //! Nothing allocates after [`DynamicsData::new`].
 
-use nalgebra::{DMatrix, Matrix3, Vector3, Vector6};
+use nalgebra::{DMatrix, Vector3, Vector6};
 
+use crate::bodies::{Body, BodyFrames, cross_force, cross_motion};
 use crate::error::{KinematicsError, Result, check_vector};
-use crate::kinematics::{KinematicsData, forward_kinematics};
+use crate::kinematics::KinematicsData;
 use crate::model::Chain;
 
 /// Reusable buffers of the dynamics algorithms for one chain.
 #[derive(Debug, Clone)]
 pub struct DynamicsData {
-    kin: KinematicsData,
+    /// Joint twists and body inertias at the last configuration.
+    frames: BodyFrames,
     /// Gravitational acceleration in base coordinates (m/s^2, default `(0, 0, -9.81)`).
     pub gravity: Vector3<f64>,
-    s: Vec<Vector6<f64>>,
-    inertia: Vec<Body>,
+    /// Composite inertia of bodies `i..n` (CRBA).
     comp: Vec<Body>,
+    /// Body twists (RNEA).
     v: Vec<Vector6<f64>>,
+    /// Body accelerations (RNEA; gravity enters as a base acceleration).
     a: Vec<Vector6<f64>>,
+    /// Body wrenches `I a + v x* I v` (RNEA).
     f: Vec<Vector6<f64>>,
+    /// Joint torques of the last RNEA pass.
     tau: Vec<f64>,
+    /// Joint accelerations of the last forward dynamics.
     qdd: Vec<f64>,
+    /// Mass matrix (CRBA).
     mass: DMatrix<f64>,
+    /// Cholesky factor of the mass matrix, lower triangle (forward dynamics).
     chol: DMatrix<f64>,
+    /// Coriolis matrix.
     coriolis: DMatrix<f64>,
+    /// Columns `v_j x s_j` of the body Jacobians' time derivative (Coriolis matrix).
     jdot: Vec<Vector6<f64>>,
-}
-
-/// A body's spatial inertia about the base origin in base coordinates, in the parametrisation that makes
-/// products and sums cheap: mass `m`, first moment `m c`, rotational inertia about the base origin
-/// `I_O = I_c - m [c]x [c]x`. As a 6 x 6 matrix (translation first): `[[m 1, -[mc]x], [[mc]x, I_O]]`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct Body {
-    m: f64,
-    mc: Vector3<f64>,
-    io: Matrix3<f64>,
-}
-
-impl Body {
-    const ZERO: Body = Body {
-        m: 0.0,
-        mc: Vector3::new(0.0, 0.0, 0.0),
-        io: Matrix3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-    };
-
-    /// `I X` for a twist `X = (v, w)`: the momentum `(m v - mc x w, mc x v + I_O w)`.
-    #[inline]
-    fn mul(&self, x: &Vector6<f64>) -> Vector6<f64> {
-        let v = x.fixed_rows::<3>(0).into_owned();
-        let w = x.fixed_rows::<3>(3).into_owned();
-        let l = v * self.m - self.mc.cross(&w);
-        let a = self.mc.cross(&v) + self.io * w;
-        Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z)
-    }
-
-    fn add(&mut self, o: &Body) {
-        self.m += o.m;
-        self.mc += o.mc;
-        self.io += o.io;
-    }
-}
-
-/// Motion cross product `V x X` of twists (translation first): `(w x xv + v x xw, w x xw)`.
-#[inline]
-fn cross_motion(t: &Vector6<f64>, x: &Vector6<f64>) -> Vector6<f64> {
-    let (v, w) = (t.fixed_rows::<3>(0), t.fixed_rows::<3>(3));
-    let (xv, xw) = (x.fixed_rows::<3>(0), x.fixed_rows::<3>(3));
-    let a = w.cross(&xv) + v.cross(&xw);
-    let b = w.cross(&xw);
-    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
-}
-
-/// Force cross product `V x* F` of a twist and a wrench `(f, n)`: `(w x f, v x f + w x n)`.
-#[inline]
-fn cross_force(t: &Vector6<f64>, f: &Vector6<f64>) -> Vector6<f64> {
-    let (v, w) = (t.fixed_rows::<3>(0), t.fixed_rows::<3>(3));
-    let (ff, n) = (f.fixed_rows::<3>(0), f.fixed_rows::<3>(3));
-    let a = w.cross(&ff);
-    let b = v.cross(&ff) + w.cross(&n);
-    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
 }
 
 impl DynamicsData {
@@ -96,10 +52,8 @@ impl DynamicsData {
     pub fn new(chain: &Chain) -> Self {
         let n = chain.dof();
         DynamicsData {
-            kin: chain.new_data(),
+            frames: BodyFrames::new(chain),
             gravity: Vector3::new(0.0, 0.0, -9.81),
-            s: vec![Vector6::zeros(); n],
-            inertia: vec![Body::ZERO; n],
             comp: vec![Body::ZERO; n],
             v: vec![Vector6::zeros(); n],
             a: vec![Vector6::zeros(); n],
@@ -115,7 +69,7 @@ impl DynamicsData {
 
     /// The kinematics data of the last update (tool pose, joint frames).
     pub fn kinematics(&self) -> &KinematicsData {
-        &self.kin
+        &self.frames.kin
     }
 
     /// The last mass matrix computed by [`crba`] (or [`forward_dynamics`]).
@@ -126,54 +80,14 @@ impl DynamicsData {
     /// Joint twist of joint `i` (base coordinates about the base origin, translation first) at the last
     /// configuration.
     pub fn joint_twist(&self, i: usize) -> Option<Vector6<f64>> {
-        self.s.get(i).copied()
+        self.frames.s.get(i).copied()
     }
 
-    fn check(&self, chain: &Chain) -> Result<()> {
-        if self.s.len() != chain.dof() {
-            return Err(KinematicsError::DimensionMismatch {
-                what: "DynamicsData (created for another chain)",
-                expected: chain.dof(),
-                got: self.s.len(),
-            });
-        }
-        Ok(())
-    }
-
-    /// Joint twists and body spatial inertias in base coordinates at `q`.
+    /// Joint twists and body spatial inertias at `q` (after checking that the data fits `chain`).
     fn update(&mut self, chain: &Chain, q: &[f64]) -> Result<()> {
-        self.check(chain)?;
-        forward_kinematics(chain, &mut self.kin, q)?;
-        for (i, joint) in chain.joints().iter().enumerate() {
-            let frame = self
-                .kin
-                .joint_frame(i)
-                .ok_or(KinematicsError::DimensionMismatch {
-                    what: "joint frames",
-                    expected: chain.dof(),
-                    got: i,
-                })?;
-            let r = frame.rotation.matrix();
-            let p = frame.translation.vector;
-            let z = r * joint.axis.into_inner();
-            self.s[i] = if joint.kind.is_rotational() {
-                let v = p.cross(&z);
-                Vector6::new(v.x, v.y, v.z, z.x, z.y, z.z)
-            } else {
-                Vector6::new(z.x, z.y, z.z, 0.0, 0.0, 0.0)
-            };
-            let b = &joint.inertia;
-            let c = p + r * b.com;
-            let ic: Matrix3<f64> = r * b.inertia * r.transpose();
-            // Parallel axis to the base origin: I_O = I_c + m (|c|^2 1 - c c^T).
-            let io = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * b.mass;
-            self.inertia[i] = Body {
-                m: b.mass,
-                mc: c * b.mass,
-                io,
-            };
-        }
-        Ok(())
+        self.frames
+            .check(chain, "DynamicsData (created for another chain)")?;
+        self.frames.update(chain, q)
     }
 }
 
@@ -188,7 +102,7 @@ fn rnea_updated<'d>(
     qdd: Option<&[f64]>,
     gravity: bool,
 ) -> &'d [f64] {
-    let n = data.s.len();
+    let n = data.frames.s.len();
     let mut v = Vector6::zeros();
     let mut a = if gravity {
         Vector6::new(
@@ -203,7 +117,7 @@ fn rnea_updated<'d>(
         Vector6::zeros()
     };
     for i in 0..n {
-        let s = data.s[i];
+        let s = data.frames.s[i];
         v += s * qd[i];
         a += cross_motion(&v, &s) * qd[i];
         if let Some(qdd) = qdd {
@@ -211,13 +125,13 @@ fn rnea_updated<'d>(
         }
         data.v[i] = v;
         data.a[i] = a;
-        let body = &data.inertia[i];
+        let body = &data.frames.inertia[i];
         data.f[i] = body.mul(&a) + cross_force(&v, &body.mul(&v));
     }
     let mut acc = Vector6::zeros();
     for i in (0..n).rev() {
         acc += data.f[i];
-        data.tau[i] = data.s[i].dot(&acc);
+        data.tau[i] = data.frames.s[i].dot(&acc);
     }
     &data.tau
 }
@@ -270,16 +184,16 @@ pub fn nonlinear_effects<'d>(
 }
 
 fn crba_updated(data: &mut DynamicsData) {
-    let n = data.s.len();
+    let n = data.frames.s.len();
     let mut acc = Body::ZERO;
     for i in (0..n).rev() {
-        acc.add(&data.inertia[i]);
+        acc.add(&data.frames.inertia[i]);
         data.comp[i] = acc;
     }
     for i in 0..n {
-        let fi = data.comp[i].mul(&data.s[i]);
+        let fi = data.comp[i].mul(&data.frames.s[i]);
         for j in 0..=i {
-            let mij = data.s[j].dot(&fi);
+            let mij = data.frames.s[j].dot(&fi);
             data.mass[(i, j)] = mij;
             data.mass[(j, i)] = mij;
         }
@@ -311,19 +225,19 @@ pub fn coriolis_matrix<'d>(
     data.update(chain, q)?;
     let mut v = Vector6::zeros();
     for i in 0..n {
-        v += data.s[i] * qd[i];
+        v += data.frames.s[i] * qd[i];
         data.v[i] = v;
-        data.jdot[i] = cross_motion(&v, &data.s[i]);
+        data.jdot[i] = cross_motion(&v, &data.frames.s[i]);
     }
     data.coriolis.fill(0.0);
     for i in 0..n {
-        let ii = data.inertia[i];
+        let ii = data.frames.inertia[i];
         let vi = data.v[i];
         for k in 0..=i {
             // Column k of B_i = I_i Jdot_i + crf(v_i) I_i J_i.
-            let bk = ii.mul(&data.jdot[k]) + cross_force(&vi, &ii.mul(&data.s[k]));
+            let bk = ii.mul(&data.jdot[k]) + cross_force(&vi, &ii.mul(&data.frames.s[k]));
             for j in 0..=i {
-                data.coriolis[(j, k)] += data.s[j].dot(&bk);
+                data.coriolis[(j, k)] += data.frames.s[j].dot(&bk);
             }
         }
     }
@@ -375,7 +289,7 @@ fn forward_dynamics_inner<'d>(
     // (J^T w)_i = s_i . (f, m + p_tool x f) for the world-aligned tool Jacobian J.
     let w0 = tool_wrench.map(|w| {
         let f = Vector3::new(w[0], w[1], w[2]);
-        let p = data.kin.tool_pose().translation.vector;
+        let p = data.frames.kin.tool_pose().translation.vector;
         let m0 = Vector3::new(w[3], w[4], w[5]) + p.cross(&f);
         Vector6::new(f.x, f.y, f.z, m0.x, m0.y, m0.z)
     });
@@ -404,7 +318,7 @@ fn forward_dynamics_inner<'d>(
         }
     }
     for i in 0..n {
-        let mut s = tau[i] - data.tau[i] + w0.map_or(0.0, |w| data.s[i].dot(&w));
+        let mut s = tau[i] - data.tau[i] + w0.map_or(0.0, |w| data.frames.s[i].dot(&w));
         for k in 0..i {
             s -= data.chol[(i, k)] * data.qdd[k];
         }
@@ -434,8 +348,8 @@ pub fn kinetic_energy(
     let mut v = Vector6::zeros();
     let mut t = 0.0;
     for i in 0..n {
-        v += data.s[i] * qd[i];
-        t += 0.5 * v.dot(&data.inertia[i].mul(&v));
+        v += data.frames.s[i] * qd[i];
+        t += 0.5 * v.dot(&data.frames.inertia[i].mul(&v));
     }
     Ok(t)
 }
@@ -445,7 +359,7 @@ pub fn potential_energy(chain: &Chain, data: &mut DynamicsData, q: &[f64]) -> Re
     check_len("q", q, chain.dof())?;
     data.update(chain, q)?;
     let mut u = 0.0;
-    for b in &data.inertia {
+    for b in &data.frames.inertia {
         u -= data.gravity.dot(&b.mc);
     }
     Ok(u)

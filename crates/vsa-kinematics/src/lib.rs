@@ -1,6 +1,8 @@
 #![doc = include_str!("../README.md")]
 #![warn(missing_docs)]
 
+mod aba;
+mod bodies;
 mod builder;
 mod dh;
 mod dynamics;
@@ -16,6 +18,7 @@ mod task;
 mod task_fit;
 mod urdf;
 
+pub use aba::{AbaData, aba, aba_with_tool_wrench};
 pub use builder::ChainBuilder;
 pub use dh::{DhConvention, DhRow};
 pub use dynamics::{

@@ -1,4 +1,4 @@
-//! FK, Jacobian, dJ/dq and IK evaluations allocate nothing after warm-up (counting global allocator).
+//! FK, Jacobian, dJ/dq, IK and dynamics (RNEA, CRBA, forward dynamics, ABA) evaluations allocate nothing after warm-up (counting global allocator).
 #![allow(unsafe_code)]
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
@@ -77,6 +77,9 @@ fn hot_paths_do_not_allocate() {
     let mut dyn_data = vsa_kinematics::DynamicsData::new(&chain);
     vsa_kinematics::forward_dynamics(&chain, &mut dyn_data, &q, &qd, &qd).unwrap();
     vsa_kinematics::coriolis_matrix(&chain, &mut dyn_data, &q, &qd).unwrap();
+    let mut aba_data = vsa_kinematics::AbaData::new(&chain);
+    let wrench = nalgebra::Vector6::new(10.0, -5.0, 3.0, 0.5, 0.1, -0.2);
+    vsa_kinematics::aba(&chain, &mut aba_data, &q, &qd, &qd).unwrap();
     let before = allocations();
     for _ in 0..100 {
         acc += vsa_kinematics::rnea(&chain, &mut dyn_data, &q, &qd, &qd).unwrap()[0];
@@ -85,6 +88,9 @@ fn hot_paths_do_not_allocate() {
         acc += vsa_kinematics::gravity_torques(&chain, &mut dyn_data, &q).unwrap()[0];
         acc += vsa_kinematics::coriolis_matrix(&chain, &mut dyn_data, &q, &qd).unwrap()[(0, 1)];
         acc += vsa_kinematics::kinetic_energy(&chain, &mut dyn_data, &q, &qd).unwrap();
+        acc += vsa_kinematics::aba(&chain, &mut aba_data, &q, &qd, &qd).unwrap()[0];
+        acc += vsa_kinematics::aba_with_tool_wrench(&chain, &mut aba_data, &q, &qd, &qd, &wrench)
+            .unwrap()[1];
     }
     let after = allocations();
     assert!(acc.is_finite());

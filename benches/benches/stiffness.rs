@@ -8,7 +8,7 @@ use nalgebra::{DMatrix, Rotation3, Unit, Vector3};
 use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian};
 use vsa_stiffness::{
     CartesianStiffness, JointStiffnessBounds, SolveMethod, SolveOptions, StiffnessSolver,
-    WeightMatrix, cartesian_stiffness,
+    WarmStart, WeightMatrix, cartesian_stiffness,
 };
 
 fn robot(name: &str, tip: &str) -> Chain {
@@ -121,7 +121,17 @@ fn stiffness(c: &mut Criterion) {
         c.bench_function(&format!("stiffness/{name}_warm_after_0.05rad_step"), |b| {
             b.iter(|| {
                 solver
-                    .solve_warm_into(black_box(&j2), &tgt, &g, &bounds, &k0, &global, &mut out)
+                    .solve_warm_into(
+                        black_box(&j2),
+                        &tgt,
+                        &g,
+                        &bounds,
+                        WarmStart {
+                            k0: &k0,
+                            options: &global,
+                        },
+                        &mut out,
+                    )
                     .unwrap();
                 out.objective
             })

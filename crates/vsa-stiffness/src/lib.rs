@@ -62,7 +62,8 @@ pub use measures::{
 };
 pub use solve::{
     BoundState, HessianModel, MethodUsed, SolveMethod, SolveOptions, StiffnessSolution,
-    StiffnessSolver, StopReason, TrackingSolver, diagonal_baseline, unconstrained_linear,
+    StiffnessSolver, StopReason, TrackingSolver, WarmStart, diagonal_baseline,
+    unconstrained_linear,
 };
 pub use types::{
     CartesianStiffness, JointStiffnessBounds, PrincipalAxes, SYMMETRY_TOLERANCE, StiffnessBlocks,

@@ -3,7 +3,8 @@
 
 use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian};
 use vsa_stiffness::{
-    CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolver, WeightMatrix,
+    CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolver, WarmStart,
+    WeightMatrix,
 };
 
 #[path = "../../vsa-kinematics/tests/common/counting_alloc.rs"]
@@ -38,7 +39,17 @@ fn warm_resolve_does_not_allocate() {
     let mut k = sol.k.clone();
     // Warm-up of the warm path itself.
     solver
-        .solve_warm_into(&jt, &target, &g, &bounds, &k, &opts, &mut sol)
+        .solve_warm_into(
+            &jt,
+            &target,
+            &g,
+            &bounds,
+            WarmStart {
+                k0: &k,
+                options: &opts,
+            },
+            &mut sol,
+        )
         .unwrap();
 
     let c0 = allocations();
@@ -54,7 +65,17 @@ fn warm_resolve_does_not_allocate() {
             &mut jt,
         );
         solver
-            .solve_warm_into(&jt, &target, &g, &bounds, &k, &opts, &mut sol)
+            .solve_warm_into(
+                &jt,
+                &target,
+                &g,
+                &bounds,
+                WarmStart {
+                    k0: &k,
+                    options: &opts,
+                },
+                &mut sol,
+            )
             .unwrap();
         k.copy_from_slice(&sol.k);
     }
@@ -246,7 +267,17 @@ fn task_spaces_below_six_do_not_allocate() {
             let mut k = sol.k.clone();
             if method.is_none() {
                 solver
-                    .solve_warm_into(&jt, &target, &g, &bounds, &k, &opts, &mut sol)
+                    .solve_warm_into(
+                        &jt,
+                        &target,
+                        &g,
+                        &bounds,
+                        WarmStart {
+                            k0: &k,
+                            options: &opts,
+                        },
+                        &mut sol,
+                    )
                     .unwrap();
             }
             let before = allocations();
@@ -256,7 +287,17 @@ fn task_spaces_below_six_do_not_allocate() {
                 jacobian(&q, &mut jt);
                 match method {
                     Some(_) => solver.solve_into(&jt, &target, &g, &bounds, &opts, &mut sol),
-                    None => solver.solve_warm_into(&jt, &target, &g, &bounds, &k, &opts, &mut sol),
+                    None => solver.solve_warm_into(
+                        &jt,
+                        &target,
+                        &g,
+                        &bounds,
+                        WarmStart {
+                            k0: &k,
+                            options: &opts,
+                        },
+                        &mut sol,
+                    ),
                 }
                 .unwrap();
                 k.copy_from_slice(&sol.k);

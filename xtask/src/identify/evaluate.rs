@@ -5,6 +5,7 @@ use std::path::Path;
 
 use anyhow::{Context, Result};
 use nalgebra::{Translation3, Vector3};
+use vsa_kinematics::random::SplitMix64;
 use vsa_kinematics::{Chain, JacobianFrame, Pose, TaskSpace, compute_jacobian, rotation_from_rpy};
 use vsa_nullspace::{
     OptimizeOptions, SelfMotionOptions, StiffnessFrame, StiffnessTask, nullspace_step, optimize,
@@ -211,10 +212,10 @@ fn derivative_free(
     let (mut q, mut cur) =
         best.ok_or_else(|| anyhow::anyhow!("no manifold sample could be evaluated"))?;
     let dim = chain.dof().saturating_sub(6);
-    let mut state = seed ^ 0xD1B5_4A32_D192_ED03;
+    let mut rng = SplitMix64::new(seed ^ 0xD1B5_4A32_D192_ED03);
     let mut step = 0.2;
     for _ in 0..60 {
-        let d: Vec<f64> = (0..dim).map(|_| vsa_uniform(&mut state) - 0.5).collect();
+        let d: Vec<f64> = (0..dim).map(|_| rng.uniform() - 0.5).collect();
         let opts = SelfMotionOptions {
             step,
             ..SelfMotionOptions::default()
@@ -235,14 +236,4 @@ fn derivative_free(
         }
     }
     Ok((q, cur))
-}
-
-/// splitmix64 uniform in [0, 1).
-pub fn vsa_uniform(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    z ^= z >> 31;
-    (z >> 11) as f64 / (1u64 << 53) as f64
 }

@@ -9,9 +9,10 @@ use argmin::solver::neldermead::NelderMead;
 use rayon::prelude::*;
 
 use super::distance::search_distance;
-use super::evaluate::{Effort, Outcome, Systems, run, vsa_uniform};
+use super::evaluate::{Effort, Outcome, Systems, run};
 use super::maps::StiffnessMap;
 use super::space::{DIM, decode};
+use vsa_kinematics::random::SplitMix64;
 
 /// Distance given to a scenario that cannot be evaluated (a pose out of reach, a singular posture).
 const FAILED: f64 = 1e9;
@@ -95,8 +96,9 @@ pub fn search(systems: &Systems, map: StiffnessMap, opts: &SearchOptions) -> Res
     };
     let points: Vec<Vec<f64>> = (0..opts.screen)
         .map(|i| {
-            let mut s = opts.seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-            (0..DIM).map(|_| vsa_uniform(&mut s)).collect()
+            let mut rng =
+                SplitMix64::new(opts.seed ^ (i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15));
+            (0..DIM).map(|_| rng.uniform()).collect()
         })
         .collect();
     let mut screened: Vec<(f64, Vec<f64>)> = points

@@ -30,7 +30,7 @@ mod tracking;
 use nalgebra::DMatrix;
 
 pub use baselines::{diagonal_baseline, unconstrained_linear};
-pub use solver::StiffnessSolver;
+pub use solver::{StiffnessSolver, WarmStart};
 pub use tracking::TrackingSolver;
 
 use crate::measures::ErrorVector;

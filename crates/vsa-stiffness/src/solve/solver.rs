@@ -13,6 +13,16 @@ use crate::error::{Result, StiffnessError, shape};
 use crate::measures::ErrorVector;
 use crate::types::{CartesianStiffness, JointStiffnessBounds, WeightMatrix};
 
+/// Where [`StiffnessSolver::solve_warm_into`] starts and how it iterates.
+#[derive(Debug, Clone, Copy)]
+pub struct WarmStart<'a> {
+    /// The joint stiffness to start from (n values, > 0; ignored for rigid joints).
+    pub k0: &'a [f64],
+    /// Iteration limits, tolerance, Hessian model and whether to compute the error vector (the method and
+    /// the global-search fields are not used).
+    pub options: &'a SolveOptions,
+}
+
 /// Reusable solver state for one (m, n). See the module documentation for the algorithms.
 ///
 /// ```
@@ -187,19 +197,18 @@ impl StiffnessSolver {
         self.finish(&report, options.error_vector, out)
     }
 
-    /// Warm-started stiffness-space solve from `k0` (e.g. the solution at a nearby posture): no global search,
-    /// no allocation once the solver and `out` have been used with this (m, n).
-    #[allow(clippy::too_many_arguments)] // ok: the five inputs of every solve, the warm start and the output
+    /// Warm-started stiffness-space solve from `warm.k0` (e.g. the solution at a nearby posture): no global
+    /// search, no allocation once the solver and `out` have been used with this (m, n).
     pub fn solve_warm_into(
         &mut self,
         j: &DMatrix<f64>,
         target: &CartesianStiffness,
         weights: &WeightMatrix,
         bounds: &JointStiffnessBounds,
-        k0: &[f64],
-        options: &SolveOptions,
+        warm: WarmStart<'_>,
         out: &mut StiffnessSolution,
     ) -> Result<()> {
+        let WarmStart { k0, options } = warm;
         self.prepare(j, target, weights, bounds)?;
         let p = &self.problem;
         if k0.len() != p.n {

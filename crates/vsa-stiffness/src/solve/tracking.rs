@@ -2,7 +2,7 @@
 
 use nalgebra::DMatrix;
 
-use super::{SolveOptions, StiffnessSolution, StiffnessSolver};
+use super::{SolveOptions, StiffnessSolution, StiffnessSolver, WarmStart};
 use crate::error::Result;
 use crate::types::{CartesianStiffness, JointStiffnessBounds, WeightMatrix};
 
@@ -50,8 +50,10 @@ impl TrackingSolver {
                 target,
                 weights,
                 bounds,
-                &k0,
-                &self.options,
+                WarmStart {
+                    k0: &k0,
+                    options: &self.options,
+                },
                 &mut self.solution,
             );
             if r.is_err() {

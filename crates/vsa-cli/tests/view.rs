@@ -163,3 +163,45 @@ fn bad_posture_length_exits_2_with_a_message() {
     assert!(out.stdout.is_empty());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--q"));
 }
+
+#[test]
+fn meshes_are_drawn_only_with_the_flag_and_skipped_files_are_named() {
+    let urdf = fixture("robots/lwr4_meshes/lwr4_meshes.urdf");
+    let task = fixture("tasks/lwr4_paper_like.toml");
+    let base = [
+        "view",
+        "--urdf",
+        &urdf,
+        "--tip",
+        "lwr_flange",
+        "--task",
+        &task,
+        "--q",
+        "0.1,0.5,-0.2,-1.2,0.3,0.8,0",
+    ];
+    let (_, plain) = view(&base, "no-meshes");
+    assert!(plain.get("meshes").is_none());
+    let mut with = base.to_vec();
+    with.push("--meshes");
+    let (_, scene) = view(&with, "meshes");
+    let links: Vec<&str> = scene["meshes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["link"].as_str().unwrap())
+        .collect();
+    assert_eq!(
+        links,
+        ["lwr_base_link", "lwr_link_2", "lwr_link_4", "lwr_flange"]
+    );
+    assert_eq!(scene["states"][0]["frames"].as_array().unwrap().len(), 7);
+    let notes = scene["notes"].to_string();
+    assert!(
+        notes.contains("missing.stl") && notes.contains("link5.dae"),
+        "{notes}"
+    );
+    // --package-dir needs --meshes.
+    let mut bad = base.to_vec();
+    bad.extend(["--package-dir", "/tmp", "--out", "/tmp/never.html"]);
+    assert_eq!(vsa(&bad).status.code(), Some(2));
+}

@@ -4,7 +4,7 @@
 (function () {
   "use strict";
   const scene = JSON.parse(document.getElementById("vsa-scene").textContent);
-  const COLOURS = { desired: 0x2f6fdd, obtained: 0xee7722, link: 0x58585c, rigid: 0x9a9a9a };
+  const COLOURS = { desired: 0x2f6fdd, obtained: 0xee7722, link: 0x58585c, rigid: 0x9a9a9a, mesh: 0xb4b8c0 };
   // ColorBrewer YlGn (light: soft, dark: stiff); it has no blue or orange, the ellipsoids' colours.
   const RAMP = [
     [217, 240, 163], [173, 221, 142], [120, 198, 121], [65, 171, 93], [35, 132, 67], [0, 104, 55], [0, 69, 41],
@@ -112,6 +112,35 @@
   const robot = new THREE.Group();
   const ellipsoids = new THREE.Group();
   world.add(robot, ellipsoids);
+  // ---------- URDF meshes (vsa view --meshes): one geometry each, placed on its joint frame per state ----------
+  const meshGroup = new THREE.Group();
+  world.add(meshGroup);
+  function frameMatrix(f) {
+    const R = f.rotation, p = f.position;
+    return new THREE.Matrix4().set(R[0][0], R[0][1], R[0][2], p[0], R[1][0], R[1][1], R[1][2], p[1],
+      R[2][0], R[2][1], R[2][2], p[2], 0, 0, 0, 1);
+  }
+  const meshObjects = (scene.meshes || []).map((m) => {
+    const g = new THREE.BufferGeometry();
+    g.setAttribute("position", new THREE.Float32BufferAttribute(m.vertices, 3));
+    g.setIndex(m.indices);
+    g.computeVertexNormals();
+    const mesh = new THREE.Mesh(g, new THREE.MeshPhongMaterial({
+      color: COLOURS.mesh, transparent: true, opacity: 0.55, side: THREE.DoubleSide, depthWrite: false }));
+    mesh.matrixAutoUpdate = false;
+    meshGroup.add(mesh);
+    return { view: m, mesh: mesh };
+  });
+  function placeMeshes(state) {
+    for (const o of meshObjects) {
+      const m = o.view.frame === null || o.view.frame === undefined
+        ? new THREE.Matrix4() : frameMatrix(state.frames[o.view.frame]);
+      m.multiply(frameMatrix(o.view.offset));
+      m.multiply(new THREE.Matrix4().makeScale(o.view.scale[0], o.view.scale[1], o.view.scale[2]));
+      o.mesh.matrix.copy(m);
+      o.mesh.matrixWorldNeedsUpdate = true;
+    }
+  }
   function clear(group) {
     for (const c of [...group.children]) {
       group.remove(c);
@@ -251,6 +280,7 @@
     current = i;
     const s = scene.states[i];
     drawRobot(s);
+    placeMeshes(s);
     drawEllipsoids(s);
     fillNumbers(s);
     for (const sl of sliders) sl.sync(i);

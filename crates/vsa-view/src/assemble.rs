@@ -16,7 +16,7 @@ use crate::scene::{
 };
 
 /// The note every page carries while link meshes are not drawn.
-pub const SKELETON_NOTE: &str = "Link meshes are not drawn: the robot is shown as its kinematic skeleton (joint origins and axes).";
+pub const SKELETON_NOTE: &str = "Link meshes are not drawn (vsa view --meshes draws the URDF's STL meshes): the robot is shown as its kinematic skeleton (joint origins and axes).";
 
 /// Collects the states of a scene for one chain and one task.
 ///
@@ -87,6 +87,7 @@ impl<'a> SceneBuilder<'a> {
             initial: 0,
             sliders: Vec::new(),
             notes: vec![SKELETON_NOTE.to_string()],
+            meshes: Vec::new(),
         };
         Ok(SceneBuilder {
             chain,
@@ -151,6 +152,7 @@ impl<'a> SceneBuilder<'a> {
                 rel_r: e.rel_r,
                 coupling: e.coupling,
             },
+            frames: Vec::new(),
         });
         Ok(self.scene.states.len() - 1)
     }

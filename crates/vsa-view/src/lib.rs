@@ -33,6 +33,7 @@
 mod assemble;
 mod error;
 mod html;
+mod meshes;
 mod scene;
 mod sources;
 mod vendor;
@@ -40,6 +41,7 @@ mod vendor;
 pub use assemble::{SKELETON_NOTE, SceneBuilder};
 pub use error::{Result, ViewError};
 pub use html::render_html;
+pub use meshes::{MeshOptions, MeshView, attach_meshes, load_meshes, resolve_mesh};
 pub use scene::{
     ErrorsView, JointKindView, JointView, Principal, RobotInfo, SCENE_FORMAT, Scene, Slider,
     SliderKind, State, StiffnessView, TaskFrame, ToolFrame,

@@ -33,6 +33,9 @@ pub struct Scene {
     pub sliders: Vec<Slider>,
     /// Remarks shown under the numbers (what is not drawn, and why).
     pub notes: Vec<String>,
+    /// The URDF's visual meshes ([`crate::attach_meshes`]; empty: the skeleton only).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub meshes: Vec<crate::MeshView>,
 }
 
 /// Names of the chain.
@@ -111,6 +114,9 @@ pub struct State {
     pub b_relative: f64,
     /// The five errors of eq. (11).
     pub errors: ErrorsView,
+    /// Joint frames at `q` (base coordinates), which place the meshes; empty without meshes.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub frames: Vec<ToolFrame>,
 }
 
 /// A joint's origin and unit axis.

@@ -216,5 +216,39 @@ fn page_draws_in_headless_chromium() -> TestResult {
         orange_h < orange / 4 && blue_h < blue / 4,
         "hidden: {orange_h} orange, {blue_h} blue"
     );
+    meshes_draw(&bin, &work)
+}
+
+/// A page with URDF meshes (`vsa view --meshes`) draws without a JavaScript error.
+fn meshes_draw(bin: &Path, work: &Path) -> TestResult {
+    let urdf = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../fixtures/robots/lwr4_meshes/lwr4_meshes.urdf");
+    let chain = vsa_kinematics::Chain::from_urdf_file(&urdf, None, "lwr_flange")?;
+    let task = paper_like_task(&chain, StiffnessFrame::Tool)?;
+    let q = vec![0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0];
+    let best = vsa_nullspace::Evaluator::new(&chain, &task)?.solve_full(&q)?;
+    let mut scene = vsa_view::posture_scene(&chain, &task, &q, &best.k)?;
+    vsa_view::attach_meshes(&mut scene, &chain, &urdf, &vsa_view::MeshOptions::default())?;
+    assert_eq!(scene.meshes.len(), 4);
+    let page = work.join("meshes.html");
+    std::fs::write(&page, render_html(&scene)?)?;
+    let url = format!("file://{}", page.canonicalize()?.display());
+    let dom_path = work.join("meshes-dom.html");
+    run_chromium(bin, work, &url, "--dump-dom", &dom_path)?;
+    let dom = std::fs::read_to_string(&dom_path)?;
+    assert_eq!(
+        body_attribute(&dom, "data-vsa-errors").as_deref(),
+        Some("0"),
+        "mesh page: JavaScript errors"
+    );
+    assert_eq!(
+        body_attribute(&dom, "data-vsa-ready").as_deref(),
+        Some("true"),
+        "mesh page: ready flag"
+    );
+    assert!(
+        dom.contains("missing.stl"),
+        "the skipped meshes are named in the page's notes"
+    );
     Ok(())
 }

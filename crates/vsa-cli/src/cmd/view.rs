@@ -8,7 +8,7 @@ use vsa_io::names::SearchMethodName;
 use vsa_io::{OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun, Task, TaskFile};
 use vsa_kinematics::{Chain, Pose, forward_kinematics};
 use vsa_nullspace::StiffnessTask;
-use vsa_view::{OptimizeSceneOptions, Scene, SelfMotion, ViewError};
+use vsa_view::{MeshOptions, OptimizeSceneOptions, Scene, SelfMotion, ViewError};
 
 use crate::args::{ChainArgs, LimitArgs, joint_values};
 use crate::cmd::optimize::with_threads;
@@ -52,9 +52,28 @@ pub struct ViewArgs {
     /// Search, 7-joint arms: joint-space step between self-motion samples (rad).
     #[arg(long, default_value_t = 0.05)]
     sweep_step: f64,
+    /// Draw the URDF's STL meshes on the links (files that do not resolve are skipped with a note).
+    #[arg(long)]
+    meshes: bool,
+    /// With --meshes: a folder holding ROS packages, for `package://` file names (repeatable; the URDF's
+    /// folder, its parents and $ROS_PACKAGE_PATH are searched too).
+    #[arg(long, requires = "meshes")]
+    package_dir: Vec<PathBuf>,
     /// The page to write.
     #[arg(long, default_value = "view.html")]
     out: PathBuf,
+}
+
+/// `--meshes`: the mesh options from `--package-dir` and `$ROS_PACKAGE_PATH`.
+fn mesh_options(a: &ViewArgs) -> MeshOptions {
+    let mut package_dirs = a.package_dir.clone();
+    if let Some(path) = std::env::var_os("ROS_PACKAGE_PATH") {
+        package_dirs.extend(std::env::split_paths(&path));
+    }
+    MeshOptions {
+        package_dirs,
+        ..MeshOptions::default()
+    }
 }
 
 fn view_error(e: ViewError) -> CliError {
@@ -134,10 +153,17 @@ pub fn run(a: &ViewArgs) -> CliResult<()> {
             task.space.dim()
         )));
     }
-    let scene = match &a.q {
+    let mut scene = match &a.q {
         Some(q) => posture(a, &chain, &task, q)?,
         None => search(a, &chain, &file, &task)?,
     };
+    if a.meshes {
+        vsa_view::attach_meshes(&mut scene, &chain, &a.chain.urdf, &mesh_options(a))
+            .map_err(view_error)?;
+        for note in scene.notes.iter().filter(|n| n.contains("not drawn")) {
+            eprintln!("vsa: note: {note}");
+        }
+    }
     let html = vsa_view::render_html(&scene).map_err(view_error)?;
     std::fs::write(&a.out, html)
         .map_err(|e| CliError::Input(format!("cannot write {}: {e}", a.out.display())))?;
@@ -147,8 +173,12 @@ pub fn run(a: &ViewArgs) -> CliResult<()> {
         .iter()
         .map(|s| format!("{} ({} positions)", s.label, s.states.len()))
         .collect();
+    let meshes = match scene.meshes.len() {
+        0 => String::new(),
+        n => format!(", {n} meshes"),
+    };
     println!(
-        "wrote {}: B = {:.6} (B / ||K_CD||_G = {:.4}), {} postures{}",
+        "wrote {}: B = {:.6} (B / ||K_CD||_G = {:.4}), {} postures{meshes}{}",
         a.out.display(),
         best.b,
         best.b_relative,

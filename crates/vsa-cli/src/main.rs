@@ -10,6 +10,7 @@
 mod args;
 mod cmd;
 mod error;
+mod progress;
 mod text;
 
 use std::process::ExitCode;

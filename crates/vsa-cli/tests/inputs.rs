@@ -286,3 +286,41 @@ fn batch_lines_check_joint_values_too() {
     assert_eq!(records[1]["ok"], true);
     assert!(records[1]["warnings"].to_string().contains("panda_joint4"));
 }
+
+#[test]
+fn progress_lines_appear_with_the_flag_and_change_nothing_else() {
+    let urdf = fixture("robots/lwr4.urdf");
+    let task = fixture("tasks/lwr4_paper_like.toml");
+    let base = [
+        "optimize",
+        "--urdf",
+        &urdf,
+        "--tip",
+        "lwr_flange",
+        "--task",
+        &task,
+        "--representatives",
+        "8",
+    ];
+    let (plain, err) = ok_json(&base);
+    assert!(!err.contains("local searches"), "{err}");
+    let mut with = base.to_vec();
+    with.push("--progress");
+    let (doc, err) = ok_json(&with);
+    let lines: Vec<&str> = err
+        .lines()
+        .filter(|l| l.contains("local searches"))
+        .collect();
+    assert!(!lines.is_empty(), "{err}");
+    let last = lines.last().unwrap();
+    assert!(
+        last.starts_with("vsa: optimize (8 representatives, analytic search): "),
+        "{last}"
+    );
+    let counts = last.split(": ").nth(2).unwrap().split(' ').next().unwrap();
+    let (done, total) = counts.split_once('/').unwrap();
+    assert_eq!(done, total, "the last line is the end: {last}");
+    for key in ["q", "k", "objective", "cartesian_stiffness"] {
+        assert_eq!(doc[key], plain[key], "{key}");
+    }
+}

@@ -2,7 +2,7 @@
 
 use serde::Serialize;
 use vsa_kinematics::{Chain, Pose};
-use vsa_nullspace::{OptimizeOptions, OptimizeResult, StiffnessTask, optimize};
+use vsa_nullspace::{OptimizeOptions, OptimizeResult, ProgressHook, StiffnessTask, optimize};
 
 use crate::error::{IoError, Result};
 use crate::names::{JointBound, SearchMethodName, SearchStopName, TaskFrame};
@@ -123,6 +123,18 @@ impl OptimizeDocument {
 
     /// Optimises posture and stiffness of `chain` for `task` at `pose` and builds the document.
     pub fn compute(chain: &Chain, task: &Task, pose: Pose, run: &OptimizeRun) -> Result<Self> {
+        Self::compute_with_progress(chain, task, pose, run, ProgressHook::default())
+    }
+
+    /// [`OptimizeDocument::compute`] telling `progress` how many local searches are done (the result is
+    /// the same with any hook).
+    pub fn compute_with_progress(
+        chain: &Chain,
+        task: &Task,
+        pose: Pose,
+        run: &OptimizeRun,
+        progress: ProgressHook,
+    ) -> Result<Self> {
         if task.space.dim() != 6 {
             return Err(IoError::Robot {
                 file: task.source.clone(),
@@ -143,7 +155,11 @@ impl OptimizeDocument {
             bounds: task.bounds.clone(),
         };
         let start = std::time::Instant::now();
-        let result = optimize(chain, &ns_task, &Self::options(run))?;
+        let options = OptimizeOptions {
+            progress,
+            ..Self::options(run)
+        };
+        let result = optimize(chain, &ns_task, &options)?;
         Ok(Self::new(
             chain,
             task,

@@ -16,6 +16,7 @@ use vsa_kinematics::Chain;
 use crate::args::load_urdf;
 use crate::cmd::optimize::{optimize_document, with_threads};
 use crate::error::{CliError, CliResult};
+use crate::progress::Progress;
 
 /// Arguments of `vsa batch`.
 #[derive(clap::Args, Debug)]
@@ -161,7 +162,7 @@ fn batch_one(text: &str) -> CliResult<LineResult> {
             };
             let file = line.task()?;
             let task = resolve(&file)?;
-            let doc = optimize_document(&chain, &task, file.pose()?, &run, false)?;
+            let doc = optimize_document(&chain, &task, file.pose()?, &run, Progress::Off)?;
             BatchResult::Optimize(Box::new(doc))
         }
         BatchCommand::Stiffness => {

@@ -9,6 +9,7 @@ use vsa_kinematics::{Chain, Pose};
 use crate::args::{ChainArgs, LimitArgs, joint_values};
 use crate::cmd::stiffness::{load_task, resolve_task};
 use crate::error::{CliError, CliResult};
+use crate::progress::Progress;
 use crate::text::{print_errors, print_joint_table, print_json};
 
 /// Arguments of `vsa optimize`.
@@ -36,30 +37,30 @@ pub struct OptimizeArgs {
     /// Worker threads (default: all cores).
     #[arg(long)]
     threads: Option<usize>,
+    /// Report progress on stderr when it is not a terminal too (a line every 2 s with an ETA; on a terminal
+    /// a progress bar is always shown).
+    #[arg(long)]
+    progress: bool,
     /// Print JSON.
     #[arg(long)]
     json: bool,
 }
 
-/// Optimises with a spinner on stderr when `spinner` is set.
+/// Optimises, reporting progress on stderr as `progress` says.
 pub fn optimize_document(
     chain: &Chain,
     resolved: &Task,
     pose: Pose,
     run: &OptimizeRun,
-    spinner: bool,
+    progress: Progress,
 ) -> CliResult<OptimizeDocument> {
-    let bar = spinner.then(|| {
-        let pb = indicatif::ProgressBar::new_spinner();
-        pb.set_message(format!(
-            "optimising posture and stiffness: {} representatives, {} search",
-            run.representatives,
-            wire_name(&run.method)
-        ));
-        pb.enable_steady_tick(std::time::Duration::from_millis(100));
-        pb
-    });
-    let doc = OptimizeDocument::compute(chain, resolved, pose, run);
+    let what = format!(
+        "optimize ({} representatives, {} search)",
+        run.representatives,
+        wire_name(&run.method)
+    );
+    let (hook, bar) = progress.hook(what);
+    let doc = OptimizeDocument::compute_with_progress(chain, resolved, pose, run, hook);
     if let Some(pb) = bar {
         pb.finish_and_clear();
     }
@@ -98,9 +99,9 @@ pub fn run(a: &OptimizeArgs) -> CliResult<()> {
         method: a.method,
         seed: a.seed,
     };
-    let spinner = !a.json && std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let progress = Progress::choose(a.progress);
     let doc = with_threads(a.threads, || {
-        optimize_document(&chain, &task, pose, &run, spinner)
+        optimize_document(&chain, &task, pose, &run, progress)
     })?;
     if a.json {
         return print_json(&doc);

@@ -1,7 +1,7 @@
 //! The intuitive error vector of eq. (11): how far an obtained 6 x 6 stiffness is from the desired one, in
 //! terms a user can read (principal-axis rotation angles, relative eigenvalue errors, coupling).
 //!
-//! Conventions (NOTES.md):
+//! Conventions (where the paper leaves them open; decided here):
 //! - The principal axes of `K_T` (and `K_R`) of the desired and obtained stiffness are paired by sorted
 //!   eigenvalue (ascending).
 //! - Eigenvectors have arbitrary signs. Both frames are made proper rotations (`P_d`, `P_o`, det = +1); the

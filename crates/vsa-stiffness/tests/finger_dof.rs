@@ -159,7 +159,7 @@ proptest! {
     }
 }
 
-/// NOTES.md: with the arm mounted on the base's yaw axis, the yaw and arm joint 1 columns coincide and the
+/// docs/REPRODUCTION.md (the `dof` section): with the arm mounted on the base's yaw axis, the yaw and arm joint 1 columns coincide and the
 /// rank study finds 2 fewer than 2n - 6 (12 instead of 14 for 10 DoF).
 #[test]
 fn arm_on_the_yaw_axis_is_degenerate() {

@@ -34,16 +34,22 @@ pub enum Continuation {
 }
 
 impl Default for Continuation {
-    /// Blocks of 64 points, 3 neighbours (the three grid neighbours of a point of a regular 3-D grid).
+    /// Blocks of 64 points, 3 neighbours ([`Continuation::blocks`]).
     fn default() -> Self {
-        Continuation::Blocks {
-            size: 64,
-            neighbours: 3,
-        }
+        Continuation::blocks(64)
     }
 }
 
 impl Continuation {
+    /// Blocks of `size` points with 3 neighbours per sweep (the three grid neighbours of a point of a
+    /// regular 3-D grid that come before it, or after it, in grid order).
+    pub fn blocks(size: usize) -> Self {
+        Continuation::Blocks {
+            size,
+            neighbours: 3,
+        }
+    }
+
     /// The block size: the granularity at which the input can be split without changing any result (1 for
     /// [`Continuation::Off`]).
     pub fn block(&self) -> usize {

@@ -127,7 +127,7 @@ pub fn shard(len: usize, block: usize, index: usize, count: usize) -> Result<Ran
         });
     }
     let blocks = len.div_ceil(block);
-    let at = |i: usize| (blocks * i / count * block).min(len);
+    let at = |i: usize| ((blocks * i).div_ceil(count) * block).min(len);
     Ok(at(index)..at(index + 1))
 }
 

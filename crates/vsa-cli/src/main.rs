@@ -5,7 +5,8 @@
 //! `--json` (the documents of `vsa-io`). Bad input exits with code 2 and one line on stderr naming the file,
 //! field or value; internal failures exit with 1. See `docs/CLI.md`.
 //!
-//! One module per subcommand in `cmd/`: `fk`, `stiffness`, `optimize`, `analyze`, `finger`, `batch`.
+//! One module per subcommand in `cmd/`: `fk`, `stiffness`, `optimize`, `analyze`, `finger`, `batch`, `atlas`,
+//! `place`.
 
 mod args;
 mod cmd;
@@ -80,6 +81,17 @@ enum Command {
     ///
     /// Example: vsa info --urdf robot.urdf --tip tool0
     Info(cmd::info::InfoArgs),
+    /// The stiffness atlas: the best posture search at every point of a grid or a list of tool positions,
+    /// one CSV row per point (reachable, B / ||K_CD||_G, the errors of eq. 11, minima, q, k); --shard i/m
+    /// splits it over processes.
+    ///
+    /// Example: vsa atlas --urdf robot.urdf --tip tool0 --task task.toml --grid "0.3:0.7:20,-0.4:0.4:20,0.2:0.6:5"
+    Atlas(cmd::atlas::AtlasArgs),
+    /// Mount placement: the base placement (x, y, yaw) of a region that gives every waypoint of a path its
+    /// stiffness best (smallest worst B / ||K_CD||_G, the mean beside it).
+    ///
+    /// Example: vsa place --urdf robot.urdf --tip tool0 --tasks waypoints.toml --region "-0.5:0.5:5,-0.5:0.5:5,-90:90:7"
+    Place(cmd::place::PlaceArgs),
 }
 
 fn run(cli: &Cli) -> CliResult<()> {
@@ -91,6 +103,8 @@ fn run(cli: &Cli) -> CliResult<()> {
         Command::Analyze(a) => cmd::analyze::run(a),
         Command::View(a) => cmd::view::run(a),
         Command::Info(a) => cmd::info::run(a),
+        Command::Atlas(a) => cmd::atlas::run(a),
+        Command::Place(a) => cmd::place::run(a),
         Command::Batch(a) => {
             if cmd::batch::run(a)? {
                 Ok(())

@@ -7,7 +7,8 @@
 //!   and [`TaskFile::resolve`] its one parser into the library's problem ([`Task`]); errors name the file,
 //!   the key and the value ([`IoError`]);
 //! - the **result documents**, one `serde::Serialize` type per command ([`FkDocument`],
-//!   [`StiffnessDocument`], [`OptimizeDocument`], [`AnalyzeDocument`], [`FingerDocument`]), each with a
+//!   [`StiffnessDocument`], [`OptimizeDocument`], [`AnalyzeDocument`], [`FingerDocument`], [`AtlasDocument`],
+//!   [`PlaceDocument`]), each with a
 //!   constructor from the library's results and a `compute` that runs the library the same way everywhere;
 //! - the **names** of every choice on the wire ([`names`]): explicit kebab-case spellings, never `Debug`.
 //!
@@ -28,6 +29,7 @@
 
 pub mod analysis;
 mod analyze;
+mod atlas;
 pub mod auto_space;
 mod error;
 mod finger;
@@ -36,6 +38,7 @@ mod info;
 mod joint_values;
 pub mod names;
 mod optimize;
+mod place;
 mod resolve;
 mod scenario;
 mod stiffness;
@@ -43,12 +46,20 @@ mod task;
 pub mod task_space;
 
 pub use analyze::{AnalyzeDocument, RANK_TOLERANCE};
+pub use atlas::{
+    AtlasDocument, AtlasRun, Header, ShardDocument, atlas_csv, atlas_csv_header, atlas_csv_row,
+    parse_grid, parse_positions,
+};
 pub use error::{IoError, Result};
 pub use finger::FingerDocument;
 pub use fk::FkDocument;
 pub use info::{ChainInfo, InfoDocument, JointInfo, LinkInfo, MimicInfo};
 pub use joint_values::{LimitPolicy, MAX_JOINT_MAGNITUDE, check_joint_values};
 pub use optimize::{OptimizeDocument, OptimizeRun, PoseErrorDocument};
+pub use place::{
+    CandidateDocument, PlaceDocument, WaypointDocument, WaypointSpec, WaypointsFile, parse_region,
+    place_csv,
+};
 pub use resolve::{QUATERNION_TOLERANCE, Task};
 pub use scenario::{ScenarioFile, SearchSpec};
 pub use stiffness::{ErrorsDocument, StiffnessDocument, StiffnessRun};

@@ -12,6 +12,7 @@ use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
 use serde::Serialize;
 use vsa_io::{OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun};
+use vsa_nullspace::StiffnessTask;
 
 use crate::convert::{array2_out, floats, vector_out};
 use crate::error::{to_py, vsa_err};
@@ -46,7 +47,9 @@ fn rows_out<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyAr
 /// The best joint stiffness at a fixed posture (the document of `vsa stiffness --json`).
 #[pyclass(module = "vsa_stiffness", frozen)]
 pub struct StiffnessResult {
-    doc: StiffnessDocument,
+    pub(crate) doc: StiffnessDocument,
+    /// The task-file text of the task it was computed for (`view` checks it).
+    pub(crate) task_text: String,
 }
 
 #[pymethods]
@@ -90,7 +93,11 @@ impl StiffnessResult {
 /// Posture and joint stiffness for the task's pose (the document of `vsa optimize --json`).
 #[pyclass(module = "vsa_stiffness", frozen)]
 pub struct OptimizeResult {
-    doc: OptimizeDocument,
+    pub(crate) doc: OptimizeDocument,
+    /// The search itself (every local search, for the sliders of `view`).
+    pub(crate) search: vsa_nullspace::OptimizeResult,
+    /// The task-file text of the task it was computed for (`view` checks it).
+    pub(crate) task_text: String,
 }
 
 #[pymethods]
@@ -131,7 +138,7 @@ impl OptimizeResult {
     }
 }
 
-fn joint_vector(robot: &Robot, v: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
+pub(crate) fn joint_vector(robot: &Robot, v: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
     let f = floats(v, what, 1)?;
     let q = f.slice()?.to_vec();
     vsa_io::check_q(&robot.chain, &q, what).map_err(to_py)?;
@@ -161,7 +168,10 @@ pub fn stiffness(
         .py()
         .detach(|| StiffnessDocument::compute(&r.chain, &q, &resolved, run))
         .map_err(to_py)?;
-    Ok(StiffnessResult { doc })
+    Ok(StiffnessResult {
+        doc,
+        task_text: t.text.clone(),
+    })
 }
 
 /// Posture and joint stiffness of `robot` for the pose and stiffness of `task` (as `vsa optimize`): a
@@ -184,21 +194,52 @@ pub fn optimize(
         .map_err(|_| vsa_err(format!("method '{method}' is not one of paper, analytic")))?;
     let q0 = q0.map(|v| joint_vector(r, v, "q0")).transpose()?;
     let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
-    let pose = t.file.pose().map_err(to_py)?;
+    if resolved.space.dim() != 6 {
+        return Err(to_py(vsa_io::IoError::Robot {
+            file: resolved.source.clone(),
+            message: format!(
+                "optimize needs a spatial (6 x 6) task; task_space has dimension {}",
+                resolved.space.dim()
+            ),
+        }));
+    }
+    let ns_task = stiffness_task(&resolved, t.file.pose().map_err(to_py)?);
     let run = OptimizeRun {
         q0,
         representatives,
         method,
         seed,
     };
-    let doc = robot
+    // `OptimizeDocument::compute` without dropping the search: the document is built from the same
+    // library result, which `view` needs for its sliders.
+    let (doc, search) = robot
         .py()
         .detach(|| {
             with_threads(threads, || {
-                OptimizeDocument::compute(&r.chain, &resolved, pose, &run)
-                    .map_err(|e| e.to_string())
+                let start = std::time::Instant::now();
+                let options = OptimizeDocument::options(&run);
+                let search = vsa_nullspace::optimize(&r.chain, &ns_task, &options)
+                    .map_err(|e| e.to_string())?;
+                let elapsed = start.elapsed().as_secs_f64();
+                let doc = OptimizeDocument::new(&r.chain, &resolved, &run, &search, elapsed);
+                Ok((doc, search))
             })
         })
         .map_err(vsa_err)?;
-    Ok(OptimizeResult { doc })
+    Ok(OptimizeResult {
+        doc,
+        search,
+        task_text: t.text.clone(),
+    })
+}
+
+/// The library's problem for a resolved task at `pose` (as `vsa optimize` and `vsa view` build it).
+pub(crate) fn stiffness_task(task: &vsa_io::Task, pose: vsa_kinematics::Pose) -> StiffnessTask {
+    StiffnessTask {
+        pose,
+        stiffness: task.desired.clone(),
+        frame: task.frame.stiffness_frame(),
+        weights: task.weights.clone(),
+        bounds: task.bounds.clone(),
+    }
 }

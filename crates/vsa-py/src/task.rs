@@ -19,7 +19,7 @@ use crate::error::{to_py, vsa_err};
 #[pyclass(module = "vsa_stiffness", frozen)]
 pub struct Task {
     pub(crate) file: TaskFile,
-    text: String,
+    pub(crate) text: String,
 }
 
 impl Task {

@@ -16,8 +16,10 @@ def test_there_are_examples():
 
 
 @pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
-def test_example_runs(path, monkeypatch):
-    monkeypatch.chdir(ROOT)
+def test_example_runs(path, monkeypatch, tmp_path):
+    # In an empty directory: the examples find their inputs from their own path, and what they write
+    # (view.html, ...) lands in tmp_path.
+    monkeypatch.chdir(tmp_path)
     monkeypatch.setattr("sys.argv", [str(path)])
     out = io.StringIO()
     with contextlib.redirect_stdout(out):

@@ -31,6 +31,7 @@
 //! ```
 
 mod assemble;
+mod embed;
 mod error;
 mod html;
 mod meshes;
@@ -39,6 +40,7 @@ mod sources;
 mod vendor;
 
 pub use assemble::{SKELETON_NOTE, SceneBuilder};
+pub use embed::{EmbedOptions, embed_in_iframe};
 pub use error::{Result, ViewError};
 pub use html::render_html;
 pub use meshes::{MeshOptions, MeshView, attach_meshes, load_meshes, resolve_mesh};

@@ -12,11 +12,13 @@ from ._vsa_stiffness import (
     Robot,
     StiffnessResult,
     Task,
+    View,
     VsaError,
     __version__,
     best_joint_stiffness,
     optimize,
     stiffness,
+    view,
 )
 
 __all__ = [
@@ -25,9 +27,11 @@ __all__ = [
     "Robot",
     "StiffnessResult",
     "Task",
+    "View",
     "VsaError",
     "__version__",
     "best_joint_stiffness",
     "optimize",
     "stiffness",
+    "view",
 ]

@@ -161,3 +161,39 @@ def optimize(
     q0: Optional[ArrayLike] = None,
 ) -> OptimizeResult:
     """Posture and joint stiffness for the task's pose (as `vsa optimize`); same result for any threads."""
+
+class View:
+    """A 3-D view (the page of `vsa view`): robot skeleton, desired and obtained stiffness ellipsoids, the
+    numbers; self-contained HTML (three.js inside, nothing fetched). Jupyter shows it inline."""
+
+    @property
+    def html(self) -> str:
+        """The whole page."""
+    @property
+    def scene(self) -> Dict[str, Any]:
+        """The page's `vsa-scene` JSON: states (q, k, joints, tool, obtained, b, b_relative, errors), desired,
+        desired_norm, sliders, notes."""
+    def save(self, path: Union[str, PathLike[str]]) -> None:
+        """Writes the page to `path`."""
+    def iframe(self, height: int = 600) -> str:
+        """The page as an <iframe srcdoc=...> element of `height` CSS pixels."""
+    def _repr_html_(self) -> str: ...
+
+def view(
+    robot: Robot,
+    task: Task,
+    q: Union[None, ArrayLike, StiffnessResult, OptimizeResult] = None,
+    *,
+    representatives: int = 20,
+    method: Literal["analytic", "paper"] = "analytic",
+    seed: int = 0,
+    threads: Optional[int] = None,
+    q0: Optional[ArrayLike] = None,
+    starts: Optional[int] = None,
+    sweep_samples: int = 120,
+    sweep_step: float = 0.05,
+) -> View:
+    """3-D view of `robot` for a spatial `task`: q=None searches (the options of `optimize`, plus the
+    self-motion slider's sweep_samples per side and sweep_step in rad), a posture (n,) shows it with its best
+    joint stiffness (starts, seed as `stiffness`), a StiffnessResult / OptimizeResult of this robot and task
+    shows that result (threads and the sweep apply to an OptimizeResult)."""

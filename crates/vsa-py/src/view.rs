@@ -1,0 +1,305 @@
+//! `view`: the 3-D page of `vsa view` (crate `vsa-view`) for a posture, a result or a posture search, as an
+//! object that Jupyter shows inline (`_repr_html_`) and that can be saved as a self-contained HTML file.
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use vsa_io::names::SearchMethodName;
+use vsa_io::{OptimizeRun, StiffnessDocument, StiffnessRun};
+use vsa_view::{EmbedOptions, OptimizeSceneOptions, Scene, SelfMotion, ViewError};
+
+use crate::documents::{OptimizeResult, StiffnessResult, json_loads, stiffness_task};
+use crate::error::{to_py, vsa_err};
+use crate::robot::Robot;
+use crate::task::Task;
+use crate::threads::with_threads;
+
+/// A 3-D view of a robot with the desired and the obtained Cartesian stiffness at its tool: the page of
+/// `vsa view`, self-contained (three.js and the data are inside; nothing is fetched when it opens).
+///
+/// In Jupyter the object shows itself (an `<iframe>` with the page); `save(path)` writes the page, `html`
+/// is its text and `scene` the numbers it draws (the `vsa-scene` JSON as a dict).
+#[pyclass(module = "vsa_stiffness", frozen)]
+pub struct View {
+    scene: Scene,
+    html: String,
+}
+
+#[pymethods]
+impl View {
+    /// The whole page (one HTML document).
+    #[getter]
+    fn html(&self) -> &str {
+        &self.html
+    }
+
+    /// The numbers the page draws: the `vsa-scene` JSON of the page as a dict (postures, joint origins and
+    /// axes, tool frames, desired and obtained 6 x 6 stiffness in the task frame with their principal axes,
+    /// `b`, `b_relative`, the errors of eq. (11), `q`, `k`, sliders).
+    #[getter]
+    fn scene<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let text = self.scene.to_json().map_err(to_py)?;
+        Ok(json_loads(py, &text)?.cast_into::<PyDict>()?)
+    }
+
+    /// Writes the page to `path` (a `.html` file any browser opens offline).
+    fn save(&self, path: std::path::PathBuf) -> PyResult<()> {
+        std::fs::write(&path, &self.html)
+            .map_err(|e| vsa_err(format!("cannot write {}: {e}", path.display())))
+    }
+
+    /// The page inside an `<iframe srcdoc=...>` of `height` CSS pixels, so that its scripts run in a
+    /// notebook cell.
+    #[pyo3(signature = (height=600))]
+    fn iframe(&self, height: u32) -> String {
+        vsa_view::embed_in_iframe(&self.html, &EmbedOptions { height_px: height })
+    }
+
+    /// What Jupyter shows: `iframe()` at the default height.
+    fn _repr_html_(&self) -> String {
+        self.iframe(EmbedOptions::default().height_px)
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.scene.states[self.scene.initial];
+        format!(
+            "View('{}', B = {:.6}, B / ||K_CD||_G = {:.4}, {} postures, {} sliders)",
+            self.scene.robot.name,
+            s.b,
+            s.b_relative,
+            self.scene.states.len(),
+            self.scene.sliders.len()
+        )
+    }
+}
+
+/// The keyword arguments of `view`, and which kind of view each applies to.
+const VIEW_OPTIONS: [(&str, &str); 8] = [
+    ("representatives", "search"),
+    ("method", "search"),
+    ("q0", "search"),
+    ("seed", "search posture"),
+    ("threads", "search result"),
+    ("sweep_samples", "search result"),
+    ("sweep_step", "search result"),
+    ("starts", "posture"),
+];
+
+/// The keyword arguments of `view`, with the defaults of `vsa view`.
+struct ViewOptions {
+    run: OptimizeRun,
+    starts: usize,
+    threads: Option<usize>,
+    self_motion: SelfMotion,
+}
+
+fn int_arg<T: for<'a> FromPyObject<'a, 'a>>(v: &Bound<'_, PyAny>, key: &str) -> PyResult<T> {
+    v.extract::<T>().map_err(|_| {
+        vsa_err(format!(
+            "view: {key} must be a non-negative integer, got {v}"
+        ))
+    })
+}
+
+/// Reads the keyword arguments for a view of kind `kind` ("search", "posture" or "result"); a keyword that
+/// does not apply to that kind is an error (it would be silently ignored otherwise).
+fn view_options(r: &Robot, kind: &str, kw: Option<&Bound<'_, PyDict>>) -> PyResult<ViewOptions> {
+    let mut o = ViewOptions {
+        run: OptimizeRun {
+            q0: None,
+            representatives: 20,
+            method: SearchMethodName::Analytic,
+            seed: 0,
+        },
+        starts: 0,
+        threads: None,
+        self_motion: SelfMotion::Sweep {
+            step: 0.05,
+            max_samples_per_side: 120,
+        },
+    };
+    let (mut samples, mut step) = (120usize, 0.05f64);
+    for (key, v) in kw.into_iter().flat_map(|d| d.iter()) {
+        let key: String = key.extract()?;
+        let Some((_, kinds)) = VIEW_OPTIONS.iter().find(|(k, _)| *k == key) else {
+            let known: Vec<&str> = VIEW_OPTIONS.iter().map(|(k, _)| *k).collect();
+            return Err(vsa_err(format!(
+                "view(): unknown argument '{key}' (known: {})",
+                known.join(", ")
+            )));
+        };
+        if !kinds.split(' ').any(|k| k == kind) {
+            return Err(vsa_err(format!(
+                "view(): {key} does not apply to the view of a {kind} (it applies to: {})",
+                kinds.replace(' ', ", ")
+            )));
+        }
+        if v.is_none() {
+            continue;
+        }
+        match key.as_str() {
+            "representatives" => o.run.representatives = int_arg(&v, &key)?,
+            "method" => {
+                let name: String = v
+                    .extract()
+                    .map_err(|_| vsa_err("view: method must be a string"))?;
+                o.run.method = serde_json::from_value(serde_json::Value::String(name.clone()))
+                    .map_err(|_| {
+                        vsa_err(format!("method '{name}' is not one of paper, analytic"))
+                    })?;
+            }
+            "q0" => o.run.q0 = Some(crate::documents::joint_vector(r, &v, "q0")?),
+            "seed" => o.run.seed = int_arg(&v, &key)?,
+            "threads" => o.threads = Some(int_arg(&v, &key)?),
+            "sweep_samples" => samples = int_arg(&v, &key)?,
+            "sweep_step" => {
+                step = v.extract().map_err(|_| {
+                    vsa_err(format!("view: sweep_step must be a number (rad), got {v}"))
+                })?;
+            }
+            _ => o.starts = int_arg(&v, &key)?,
+        }
+    }
+    o.self_motion = match samples {
+        0 => SelfMotion::Skip,
+        n => SelfMotion::Sweep {
+            step,
+            max_samples_per_side: n,
+        },
+    };
+    Ok(o)
+}
+
+fn view_err(e: ViewError) -> PyErr {
+    to_py(e)
+}
+
+/// The result's task must be the one given (its `k` and its searches were computed for that task).
+fn check_same(
+    what: &str,
+    result_task: &str,
+    joint_names: &[String],
+    r: &Robot,
+    t: &Task,
+) -> PyResult<()> {
+    let names: Vec<&str> = r.chain.joint_names().to_vec();
+    if joint_names
+        .iter()
+        .map(String::as_str)
+        .ne(names.iter().copied())
+    {
+        return Err(vsa_err(format!(
+            "view: the {what} is for joints ({}), the robot has ({})",
+            joint_names.join(", "),
+            names.join(", ")
+        )));
+    }
+    if result_task != t.text {
+        return Err(vsa_err(format!(
+            "view: the {what} was computed for another task than {} (pass the task it was computed for)",
+            t.file.source
+        )));
+    }
+    Ok(())
+}
+
+/// The scene of one posture with its joint stiffness; the task pose is the tool pose at `q`.
+fn posture(r: &Robot, task: &vsa_io::Task, q: &[f64], k: &[f64]) -> PyResult<Scene> {
+    let mut data = r.chain.new_data();
+    let pose = *vsa_kinematics::forward_kinematics(&r.chain, &mut data, q).map_err(to_py)?;
+    vsa_view::posture_scene(&r.chain, &stiffness_task(task, pose), q, k).map_err(view_err)
+}
+
+/// The scene of a posture search: `search` (an earlier `optimize` result) or a new search with `args`.
+fn searched(
+    py: Python<'_>,
+    r: &Robot,
+    t: &Task,
+    task: &vsa_io::Task,
+    search: Option<&vsa_nullspace::OptimizeResult>,
+    args: &ViewOptions,
+) -> PyResult<Scene> {
+    let ns_task = stiffness_task(task, t.file.pose().map_err(to_py)?);
+    let options = OptimizeSceneOptions {
+        self_motion: args.self_motion,
+    };
+    py.detach(|| {
+        with_threads(args.threads, || {
+            let fresh;
+            let result = match search {
+                Some(s) => s,
+                None => {
+                    let opts = vsa_io::OptimizeDocument::options(&args.run);
+                    fresh = vsa_nullspace::optimize(&r.chain, &ns_task, &opts)
+                        .map_err(|e| e.to_string())?;
+                    &fresh
+                }
+            };
+            vsa_view::optimize_scene(&r.chain, &ns_task, result, &options)
+                .map_err(|e| e.to_string())
+        })
+    })
+    .map_err(vsa_err)
+}
+
+/// A 3-D view (as `vsa view`) of `robot` for `task`. `q` chooses what is shown:
+/// - `None`: the best posture of a posture search with `representatives`, `method`, `seed`, `threads`
+///   and `q0` as in `optimize`, with a slider over the searches' local optima and, for 7-joint arms, one
+///   along the self-motion (`sweep_samples` on each side, `sweep_step` rad apart; 0 samples: none);
+/// - a posture (n,): that posture with its best joint stiffness (as `stiffness(robot, q, task, starts, seed)`);
+/// - a `StiffnessResult` or an `OptimizeResult` of this robot and task: that result (the sliders of an
+///   `OptimizeResult` come from its own searches).
+///
+/// The task must be spatial (6 x 6); a search needs its pose.
+#[pyfunction]
+#[pyo3(signature = (robot, task, q=None, **options))]
+pub fn view(
+    robot: &Bound<'_, Robot>,
+    task: &Bound<'_, Task>,
+    q: Option<&Bound<'_, PyAny>>,
+    options: Option<&Bound<'_, PyDict>>,
+) -> PyResult<View> {
+    let (r, t) = (robot.get(), task.get());
+    let py = robot.py();
+    let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
+    if resolved.space.dim() != 6 {
+        return Err(vsa_err(format!(
+            "{}: view needs a spatial (6 x 6) task; task_space has dimension {}",
+            resolved.source,
+            resolved.space.dim()
+        )));
+    }
+    let scene = match q.filter(|v| !v.is_none()) {
+        Some(obj) if obj.is_instance_of::<StiffnessResult>() => {
+            view_options(r, "stiffness result", options)?;
+            let res = obj.cast::<StiffnessResult>()?.get();
+            check_same("result", &res.task_text, &res.doc.joint_names, r, t)?;
+            posture(r, &resolved, &res.doc.q, &res.doc.k)?
+        }
+        Some(obj) if obj.is_instance_of::<OptimizeResult>() => {
+            let o = view_options(r, "result", options)?;
+            let res = obj.cast::<OptimizeResult>()?.get();
+            check_same("result", &res.task_text, &res.doc.joint_names, r, t)?;
+            searched(py, r, t, &resolved, Some(&res.search), &o)?
+        }
+        Some(obj) => {
+            let o = view_options(r, "posture", options)?;
+            let q = crate::documents::joint_vector(r, obj, "q")?;
+            let run = StiffnessRun {
+                starts: o.starts,
+                seed: o.run.seed,
+            };
+            let doc = py
+                .detach(|| StiffnessDocument::compute(&r.chain, &q, &resolved, run))
+                .map_err(to_py)?;
+            posture(r, &resolved, &q, &doc.k)?
+        }
+        None => {
+            let o = view_options(r, "search", options)?;
+            searched(py, r, t, &resolved, None, &o)?
+        }
+    };
+    let html = py
+        .detach(|| vsa_view::render_html(&scene))
+        .map_err(view_err)?;
+    Ok(View { scene, html })
+}

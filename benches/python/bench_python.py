@@ -29,6 +29,19 @@ def per_call(stmt, number, repeat=7):
     return min(timeit.repeat(stmt, number=number, repeat=repeat)) / number
 
 
+def cpu_per_call(fn, number, repeat=7):
+    """Best-of-`repeat` CPU time of this thread per call of `fn` (seconds): on a loaded machine the wall
+    time of a long call includes the time slices other processes got; the CPU time does not. Only for work
+    that runs on the calling thread (a Python loop, `threads=1`)."""
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.thread_time()
+        for _ in range(number):
+            fn()
+        best = min(best, time.thread_time() - t0)
+    return best / number
+
+
 def bench_jacobian(n_batch):
     robot = vsa.Robot.from_urdf(str(PANDA), tip="panda_flange")
     rng = np.random.default_rng(0)
@@ -54,13 +67,35 @@ def bench_jacobian(n_batch):
         )
     qs = rng.uniform(robot.lower, robot.upper, size=(n_batch, robot.dof))
     robot.jacobians(qs)  # warm the thread pool
+    t_loop = per_call(lambda: [robot.jacobian(q) for q in qs], 1, repeat=5)
+    print(
+        f"python loop over robot.jacobian, N = {n_batch}: {t_loop * 1e3:.2f} ms = "
+        f"{t_loop / n_batch * 1e9:.0f} ns/Jacobian"
+    )
     for threads in (None, 1):
         t = per_call(lambda: robot.jacobians(qs, threads=threads), 5, repeat=5)
         label = "all cores" if threads is None else f"{threads} thread"
-        line = f"vsa robot.jacobians(Q), N = {n_batch}, {label}: {t * 1e3:.2f} ms = {t / n_batch * 1e9:.0f} ns/Jacobian"
+        line = (
+            f"vsa robot.jacobians(Q), N = {n_batch}, {label}: {t * 1e3:.2f} ms = {t / n_batch * 1e9:.0f} ns/Jacobian"
+            f"  ({t_loop / t:.1f}x faster than the loop"
+        )
         if t_pin is not None:
-            line += f"  ({t_pin / (t / n_batch):.1f}x faster per Jacobian than the pinocchio call)"
-        print(line)
+            line += f", {t_pin / (t / n_batch):.1f}x faster per Jacobian than the pinocchio call"
+        print(line + ")")
+    c_loop = cpu_per_call(lambda: [robot.jacobian(q) for q in qs], 1, repeat=5)
+    c_one = cpu_per_call(lambda: robot.jacobians(qs, threads=1), 5, repeat=5)
+    print(
+        f"CPU time of the calling thread, N = {n_batch}: loop {c_loop / n_batch * 1e9:.0f} ns/Jacobian, "
+        f"jacobians(Q, threads=1) {c_one / n_batch * 1e9:.0f} ns/Jacobian ({c_loop / c_one:.1f}x)"
+    )
+    for n_small in (10, 100, 1000, 5000):
+        small = qs[:n_small]
+        t = per_call(lambda: robot.jacobians(small), max(1, 20_000 // n_small), repeat=5)
+        t_l = per_call(lambda: [robot.jacobian(q) for q in small], max(1, 2_000 // n_small), repeat=5)
+        print(
+            f"  N = {n_small}: jacobians {t / n_small * 1e9:.0f} ns/Jacobian, loop {t_l / n_small * 1e9:.0f} "
+            f"ns/Jacobian ({t_l / t:.1f}x)"
+        )
 
 
 def bench_optimize(repeats):

@@ -2,7 +2,7 @@
 
 use std::sync::Mutex;
 
-use numpy::{PyArray1, PyArray2, PyArray3};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
@@ -24,14 +24,37 @@ pub fn parse_frame(frame: &str) -> PyResult<JacobianFrame> {
     }
 }
 
+/// Below this many configurations `jacobians` runs on the calling thread: a Jacobian takes about 0.1 us,
+/// so a batch of 1000 is about as long as handing work to the pool and waking its threads.
+const PARALLEL_MIN_BATCH: usize = 1024;
+
+/// Configurations per parallel work item (one `KinematicsData` per worker, not per item).
+const PARALLEL_BLOCK: usize = 256;
+
 /// Writes the column-major 6 x n Jacobian row-major into `out` (length 6 n).
 fn write_rows(j: &nalgebra::Matrix6xX<f64>, out: &mut [f64]) {
     let n = j.ncols();
-    for r in 0..6 {
-        for c in 0..n {
-            out[r * n + c] = j[(r, c)];
+    for (c, col) in j.as_slice().chunks_exact(6).enumerate() {
+        for (r, x) in col.iter().enumerate() {
+            out[r * n + c] = *x;
         }
     }
+}
+
+/// The Jacobians of the configurations in `qs` (rows of n values) into `out` (6 n values per row).
+fn fill_jacobians(
+    chain: &Chain,
+    data: &mut KinematicsData,
+    qs: &[f64],
+    out: &mut [f64],
+    frame: JacobianFrame,
+) -> Result<(), vsa_kinematics::KinematicsError> {
+    let n = chain.dof();
+    for (q, o) in qs.chunks_exact(n).zip(out.chunks_exact_mut(6 * n)) {
+        let j = vsa_kinematics::compute_jacobian(chain, data, q, frame)?;
+        write_rows(j, o);
+    }
+    Ok(())
 }
 
 /// A robot arm: the serial chain of movable joints from a base link to a tip link of a URDF.
@@ -278,8 +301,10 @@ impl Robot {
         Ok(vector_out(py, &q))
     }
 
-    /// Jacobians at many configurations: `Q` of shape (N, n) gives (N, 6, n), computed in parallel on
-    /// `threads` threads (default: all cores) with the GIL released. Same `frame` names as `jacobian`.
+    /// Jacobians at many configurations: `Q` of shape (N, n) gives (N, 6, n), with the GIL released; in
+    /// parallel on `threads` threads (default: all cores) when N is large enough for threads to pay off
+    /// (small batches run on the calling thread). Same `frame` names as `jacobian`; the result does not
+    /// depend on `threads`.
     #[pyo3(name = "jacobians", signature = (q, frame="world-aligned", threads=None))]
     fn jacobians_py<'py>(
         &self,
@@ -301,25 +326,40 @@ impl Robot {
         if count == 0 {
             return Err(vsa_err("Q has no configurations (N = 0)"));
         }
+        if threads == Some(0) {
+            return Err(vsa_err("threads must be at least 1"));
+        }
         let input = qs.slice()?;
-        let chain = &self.chain;
-        let mut out = vec![0.0; count * 6 * n];
-        py.detach(|| {
-            with_threads(threads, || {
-                out.par_chunks_mut(6 * n)
-                    .zip(input.par_chunks(n))
-                    .try_for_each_init(
-                        || chain.new_data(),
-                        |d, (o, q)| {
-                            let j = vsa_kinematics::compute_jacobian(chain, d, q, frame)
-                                .map_err(|e| e.to_string())?;
-                            write_rows(j, o);
-                            Ok::<(), String>(())
-                        },
-                    )
-            })
-        })
-        .map_err(vsa_err)?;
-        array3_out(py, [count, 6, n], out)
+        // The output is written in place: a zeroed numpy array (calloc: no pass over it) lent to the
+        // workers as one mutable slice while the GIL is released.
+        let array = PyArray3::<f64>::zeros(py, [count, 6, n], false);
+        {
+            let mut guard = array.readwrite();
+            let out = guard
+                .as_slice_mut()
+                .map_err(|e| vsa_err(format!("internal: output array: {e}")))?;
+            let chain = &self.chain;
+            let sequential = count < PARALLEL_MIN_BATCH || threads == Some(1);
+            if sequential {
+                py.detach(|| {
+                    self.with_data(|d| fill_jacobians(chain, d, input, out, frame))
+                        .map_err(|e| e.to_string())
+                })
+            } else {
+                py.detach(|| {
+                    with_threads(threads, || {
+                        out.par_chunks_mut(6 * n * PARALLEL_BLOCK)
+                            .zip(input.par_chunks(n * PARALLEL_BLOCK))
+                            .try_for_each_init(
+                                || chain.new_data(),
+                                |d, (o, q)| fill_jacobians(chain, d, q, o, frame),
+                            )
+                            .map_err(|e| e.to_string())
+                    })
+                })
+            }
+            .map_err(vsa_err)?;
+        }
+        Ok(array)
     }
 }

@@ -70,16 +70,29 @@ def test_world_aligned_jacobian_is_the_tool_point_velocity(panda, q):
         np.testing.assert_allclose(j[:3, i], dp, atol=1e-8)
 
 
+# 257 runs on the calling thread; 3001 is above the size from which the batch is split over threads,
+# in blocks that do not divide it.
+@pytest.mark.parametrize("count", [1, 257, 3001])
 @pytest.mark.parametrize("frame", list(FRAMES))
-def test_jacobians_equal_single_calls_for_any_thread_count(panda, frame):
+def test_jacobians_equal_single_calls_for_any_thread_count(panda, frame, count):
     rng = np.random.default_rng(7)
-    qs = rng.uniform(panda.lower, panda.upper, size=(257, 7))
+    qs = rng.uniform(panda.lower, panda.upper, size=(count, 7))
     many = panda.jacobians(qs, frame=frame)
-    assert many.shape == (257, 6, 7)
-    for i in range(0, 257, 16):
+    assert many.shape == (count, 6, 7) and many.dtype == np.float64 and many.flags.c_contiguous
+    for i in list(range(0, count, 97)) + [count - 1]:
         np.testing.assert_array_equal(many[i], panda.jacobian(qs[i], frame))
     for threads in (1, 2, 3):
         np.testing.assert_array_equal(panda.jacobians(qs, frame=frame, threads=threads), many)
+
+
+def test_jacobians_of_non_contiguous_and_integer_batches(panda):
+    rng = np.random.default_rng(3)
+    wide = rng.uniform(-1, 1, size=(2000, 14))
+    view = wide[:, ::2]  # every other column: not C-contiguous
+    np.testing.assert_array_equal(panda.jacobians(view), panda.jacobians(np.ascontiguousarray(view)))
+    ints = np.array([[0, 1, 0, -1, 0, 1, 0]] * 3)
+    np.testing.assert_array_equal(panda.jacobians(ints)[2], panda.jacobian(ints[2].astype(float)))
+    np.testing.assert_array_equal(panda.jacobians(ints.tolist()), panda.jacobians(ints))
 
 
 def test_frames_differ(panda):

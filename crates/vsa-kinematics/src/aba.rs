@@ -16,7 +16,7 @@
 //! A serial chain has one child per body, so the articulated inertia is one running 6 x 6 matrix, not one per
 //! body. Nothing allocates after [`AbaData::new`].
 
-use nalgebra::{Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix6, Matrix6x2, Vector3, Vector6};
 
 use crate::bodies::{BodyFrames, cross_force, cross_motion};
 use crate::error::{KinematicsError, Result, check_vector};
@@ -158,7 +158,9 @@ fn articulated_pass(chain: &Chain, data: &mut AbaData, tau: &[f64]) -> Result<()
         let s = data.frames.s[i];
         data.frames.inertia[i].add_to(&mut ia);
         pa += data.bias[i];
-        let uf = ia * s;
+        // IA s and IA c in one pass over IA.
+        let both = ia * Matrix6x2::from_columns(&[s, data.c[i]]);
+        let (uf, iac) = (both.column(0).into_owned(), both.column(1).into_owned());
         let d = s.dot(&uf);
         if d.is_nan() || d <= 0.0 {
             return Err(KinematicsError::MassMatrixNotPositiveDefinite {
@@ -170,9 +172,10 @@ fn articulated_pass(chain: &Chain, data: &mut AbaData, tau: &[f64]) -> Result<()
         data.u_force[i] = uf;
         data.d_inv[i] = d_inv;
         data.u[i] = u;
-        // Ia_i = IA_i - U U^T / D, then pa_i = pA_i + Ia_i c_i + U u / D.
+        // Ia_i = IA_i - U U^T / D, then pa_i = pA_i + Ia_i c_i + U u / D with
+        // Ia_i c_i = IA_i c_i - U (U . c_i) / D.
         ia.ger(-d_inv, &uf, &uf, 1.0);
-        pa += ia * data.c[i] + uf * (u * d_inv);
+        pa += iac + uf * ((u - uf.dot(&data.c[i])) * d_inv);
     }
     Ok(())
 }

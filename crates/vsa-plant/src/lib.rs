@@ -1,7 +1,8 @@
 //! # vsa-plant
 //!
 //! A simulated variable-stiffness-actuator (VSA) robot: the rigid-body dynamics of a [`Chain`]
-//! (`vsa_kinematics::dynamics`), an elastic transmission with adjustable stiffness in every joint, the motor
+//! (`vsa_kinematics`' articulated-body algorithm from 4 joints on, its joint-space forward dynamics below,
+//! whichever measured faster), an elastic transmission with adjustable stiffness in every joint, the motor
 //! position servo and the stiffness-adjusting motor, an external wrench at the tool, and fixed-step
 //! integration (semi-implicit Euler or RK4).
 //!
@@ -42,6 +43,7 @@
 
 pub mod closed_loop;
 mod history;
+mod link_dynamics;
 mod params;
 mod plant;
 mod wrench;

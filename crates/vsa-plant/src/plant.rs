@@ -2,11 +2,9 @@
 
 use nalgebra::Vector6;
 use vsa_control::ActuatorCommand;
-use vsa_kinematics::{
-    Chain, DynamicsData, KinematicsData, forward_dynamics_with_tool_wrench, kinetic_energy,
-    potential_energy,
-};
+use vsa_kinematics::{Chain, KinematicsData, kinetic_energy, potential_energy};
 
+use crate::link_dynamics::LinkDynamics;
 use crate::{ActuatorParams, PlantError, Result};
 
 /// The integration scheme.
@@ -53,7 +51,8 @@ pub struct Plant<'a> {
     command: ActuatorCommand,
     k_target: Vec<f64>,
     wrench: Vector6<f64>,
-    dynamics: DynamicsData,
+    /// The link-side forward dynamics (and the energies).
+    dynamics: LinkDynamics,
     kin: KinematicsData,
     // RK4 stages: derivative buffers [qd, qdd, thd, thdd, kd] per stage, and a trial state.
     stages: Vec<[Vec<f64>; 5]>,
@@ -128,7 +127,7 @@ impl<'a> Plant<'a> {
             command: ActuatorCommand::hold(q0, &k),
             k_target: k,
             wrench: Vector6::zeros(),
-            dynamics: DynamicsData::new(chain),
+            dynamics: LinkDynamics::new(chain),
             kin: chain.new_data(),
             stages: (0..4)
                 .map(|_| [zeros(), zeros(), zeros(), zeros(), zeros()])
@@ -171,7 +170,7 @@ impl<'a> Plant<'a> {
 
     /// Sets the gravity vector of the dynamics (m/s^2, base frame; default `(0, 0, -9.81)`).
     pub fn set_gravity(&mut self, g: nalgebra::Vector3<f64>) {
-        self.dynamics.gravity = g;
+        self.dynamics.set_gravity(g);
     }
 
     /// Sets the external wrench at the tool point (base axes, force first: `(f, n)`). Errors on NaN/inf.
@@ -220,14 +219,9 @@ impl<'a> Plant<'a> {
         for i in 0..n {
             self.tau[i] = joint_torque(&p, &self.command, s, i);
         }
-        let qdd = forward_dynamics_with_tool_wrench(
-            self.chain,
-            &mut self.dynamics,
-            &s.q,
-            &s.qd,
-            &self.tau,
-            &self.wrench,
-        )?;
+        let qdd = self
+            .dynamics
+            .accelerations(self.chain, s, &self.tau, &self.wrench)?;
         let w = 2.0 * std::f64::consts::PI * p.motor_bandwidth_hz;
         let st = &mut self.stages[si];
         for i in 0..n {
@@ -325,12 +319,20 @@ impl<'a> Plant<'a> {
     /// Total mechanical energy `T + V_gravity + V_springs` (J).
     pub fn energy(&mut self) -> Result<f64> {
         let s = &self.state;
-        let t = kinetic_energy(self.chain, &mut self.dynamics, &s.q, &s.qd)?;
-        let v = potential_energy(self.chain, &mut self.dynamics, &s.q)?;
+        let joint_space = self.dynamics.joint_space();
+        let t = kinetic_energy(self.chain, joint_space, &s.q, &s.qd)?;
+        let v = potential_energy(self.chain, joint_space, &s.q)?;
         let springs: f64 = (0..s.q.len())
             .map(|i| self.params.spring.energy(s.k[i], s.theta[i] - s.q[i]))
             .sum();
         Ok(t + v + springs)
+    }
+
+    /// The same plant computing its accelerations by `route` (to compare the routes in tests).
+    #[cfg(test)]
+    pub(crate) fn with_route(mut self, route: crate::link_dynamics::DynamicsRoute) -> Self {
+        self.dynamics.route = route;
+        self
     }
 
     /// Tool pose at the current state.

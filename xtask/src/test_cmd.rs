@@ -3,11 +3,12 @@
 //! 1. `cargo test --workspace` (the Rust tests, doctests and the README's Rust example);
 //! 2. `cargo build -p vsa-cli` (the `vsa` binary, which the Python tests compare `.to_dict()` with);
 //! 3. a virtual environment in `target/python` (`python3 -m venv`, then `pip install` of the test
-//!    requirements; skipped when the requirements have not changed since the last run);
+//!    requirements, with `dask` and `distributed` for the Dask test; skipped when the requirements have not
+//!    changed since the last run);
 //! 4. the Python package built into it once with `maturin develop` (the dev profile: optimised
 //!    dependencies, our crates at opt-level 1, the build `cargo test` just did is reused);
 //! 5. `pytest crates/vsa-py/tests` (values against `fixtures/reference`, the CLI's JSON, pickling, threads,
-//!    bad input, the README's Python example).
+//!    bad input, the README's Python example, the atlas on a local Dask cluster).
 //!
 //! Python 3.9 or newer is needed (`python3`, or the interpreter named by the `PYTHON` variable).
 
@@ -17,8 +18,17 @@ use std::process::Command;
 use anyhow::{Context, Result, bail};
 use clap::Args;
 
-/// What the Python tests need (the package itself only needs numpy).
-const REQUIREMENTS: &[&str] = &["maturin>=1.7,<2", "numpy", "pytest", "hypothesis"];
+/// What the Python tests need (the package itself only needs numpy). `dask` and `distributed` (core only:
+/// no pandas, bokeh or pyarrow) are for the test that runs the atlas on a local Dask cluster; they are never
+/// requirements of the package.
+const REQUIREMENTS: &[&str] = &[
+    "maturin>=1.7,<2",
+    "numpy",
+    "pytest",
+    "hypothesis",
+    "dask",
+    "distributed",
+];
 
 /// Options of `cargo xtask test`.
 #[derive(Args, Debug)]
@@ -117,7 +127,9 @@ pub fn run_all(root: &Path, opts: &Options) -> Result<()> {
         Command::new(&python)
             .args(["-m", "pytest", "crates/vsa-py/tests", "-q"])
             .args(&opts.pytest_args)
-            .env("VSA_BIN", &vsa),
+            .env("VSA_BIN", &vsa)
+            // dask and distributed are installed above: the Dask test must run, not skip.
+            .env("VSA_REQUIRE_DASK", "1"),
         "pytest crates/vsa-py/tests",
     )
 }

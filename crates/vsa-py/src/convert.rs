@@ -138,7 +138,11 @@ pub fn matrix(
 
 /// A (4, 4) homogeneous transform with an orthonormal, right-handed rotation and bottom row [0, 0, 0, 1].
 pub fn pose(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Pose> {
-    let m = matrix(obj, what, Some(4), Some(4))?;
+    pose_from_matrix(&matrix(obj, what, Some(4), Some(4))?, what)
+}
+
+/// The pose of a (4, 4) matrix, checked as [`pose`] does.
+pub fn pose_from_matrix(m: &DMatrix<f64>, what: &str) -> PyResult<Pose> {
     let bottom = [m[(3, 0)], m[(3, 1)], m[(3, 2)], m[(3, 3)]];
     if bottom != [0.0, 0.0, 0.0, 1.0] {
         return Err(vsa_err(format!(

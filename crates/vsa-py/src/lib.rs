@@ -1,7 +1,7 @@
 //! # vsa-py
 //!
 //! The Python package `vsa_stiffness` (distribution `vsa-stiffness`): a thin PyO3 layer over
-//! `vsa-kinematics`, `vsa-stiffness`, `vsa-nullspace`, the documents of `vsa-io` and the pages of `vsa-view`. No algorithm lives here: every function converts
+//! `vsa-kinematics`, `vsa-stiffness`, `vsa-nullspace`, the documents of `vsa-io`, the atlas and placement of `vsa-atlas` and the pages of `vsa-view`. No algorithm lives here: every function converts
 //! its arguments (any array-like of floats, checked here so that bad input raises `VsaError` with the
 //! message the `vsa` command prints), calls the library crates with the GIL released when the call is
 //! longer than a few microseconds, and converts the results to numpy arrays.
@@ -11,9 +11,12 @@
 
 use pyo3::prelude::*;
 
+mod atlas;
+mod columns;
 mod convert;
 mod documents;
 mod error;
+mod place;
 mod robot;
 mod stiffness;
 mod task;
@@ -32,10 +35,16 @@ fn _vsa_stiffness(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<documents::StiffnessResult>()?;
     m.add_class::<documents::OptimizeResult>()?;
     m.add_class::<view::View>()?;
+    m.add_class::<atlas::AtlasResult>()?;
+    m.add_class::<place::PlacementResult>()?;
     m.add_function(wrap_pyfunction!(stiffness::best_joint_stiffness, m)?)?;
     m.add_function(wrap_pyfunction!(documents::stiffness, m)?)?;
     m.add_function(wrap_pyfunction!(documents::optimize, m)?)?;
     m.add_function(wrap_pyfunction!(view::view, m)?)?;
+    m.add_function(wrap_pyfunction!(atlas::atlas, m)?)?;
+    m.add_function(wrap_pyfunction!(atlas::grid, m)?)?;
+    m.add_function(wrap_pyfunction!(atlas::shard, m)?)?;
+    m.add_function(wrap_pyfunction!(place::place, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

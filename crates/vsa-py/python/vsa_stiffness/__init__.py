@@ -7,31 +7,43 @@ message as the ``vsa`` command.
 """
 
 from ._vsa_stiffness import (
+    AtlasResult,
     BestStiffness,
     OptimizeResult,
+    PlacementResult,
     Robot,
     StiffnessResult,
     Task,
     View,
     VsaError,
     __version__,
+    atlas,
     best_joint_stiffness,
+    grid,
     optimize,
+    place,
+    shard,
     stiffness,
     view,
 )
 
 __all__ = [
+    "AtlasResult",
     "BestStiffness",
     "OptimizeResult",
+    "PlacementResult",
     "Robot",
     "StiffnessResult",
     "Task",
     "View",
     "VsaError",
     "__version__",
+    "atlas",
     "best_joint_stiffness",
+    "grid",
     "optimize",
+    "place",
+    "shard",
     "stiffness",
     "view",
 ]

@@ -1,7 +1,7 @@
 """Type stubs of vsa_stiffness. Units: m, rad, N/m, Nm/rad; twist rows [v; w]; poses (4, 4) in base coordinates."""
 
 from os import PathLike
-from typing import Any, Dict, List, Literal, Optional, Sequence, Union
+from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -197,3 +197,84 @@ def view(
     self-motion slider's sweep_samples per side and sweep_step in rad), a posture (n,) shows it with its best
     joint stiffness (starts, seed as `stiffness`), a StiffnessResult / OptimizeResult of this robot and task
     shows that result (threads and the sweep apply to an OptimizeResult)."""
+
+class AtlasResult:
+    """The stiffness atlas, one row per tool point (input order). Picklable; NaN (0 for counts) where a
+    point is unreachable."""
+
+    positions: F64  # (P, 3) m
+    rotations: F64  # (P, 3, 3)
+    reachable: npt.NDArray[np.bool_]  # (P,)
+    relative_objective: F64  # (P,) B / ||K_CD||_G
+    objective: F64  # (P,) B
+    errors: F64  # (P, 5): axis_t_deg, axis_r_deg, rel_t, rel_r, coupling
+    q: F64  # (P, n) rad or m
+    k: F64  # (P, n) Nm/rad or N/m
+    minima: npt.NDArray[np.int64]  # (P,) distinct local minima found
+    spread: F64  # (P,) (max B - min B) / ||K_CD||_G over the converged searches
+    converged_searches: npt.NDArray[np.int64]  # (P,)
+    origin_offset: npt.NDArray[np.int64]  # (P,) 0: own search, else neighbour index - point index
+    position_error: F64  # (P,) m
+    rotation_error: F64  # (P,) rad
+    @property
+    def scale(self) -> float:
+        """||K_CD||_G."""
+    @property
+    def joint_names(self) -> List[str]: ...
+    def __len__(self) -> int: ...
+    def to_dict(self) -> Dict[str, Any]:
+        """Every column as an array, with scale and joint_names."""
+    @staticmethod
+    def from_dict(d: Dict[str, Any]) -> "AtlasResult": ...
+    @staticmethod
+    def concatenate(parts: Sequence["AtlasResult"]) -> "AtlasResult":
+        """The rows of consecutive parts, in order."""
+
+def atlas(
+    robot: Robot,
+    task: Task,
+    positions: ArrayLike,
+    representatives: int = 10,
+    seed: int = 0,
+    threads: Optional[int] = None,
+    block: int = 64,
+) -> AtlasResult:
+    """Best posture and stiffness at every tool point ((P, 3) positions with the task's orientation, or
+    (P, 4, 4) poses), as `vsa atlas`; identical for any threads and any split at multiples of `block`."""
+
+def grid(
+    x: Union[str, float, Sequence[float]],
+    y: Union[None, float, Sequence[float]] = None,
+    z: Union[None, float, Sequence[float]] = None,
+) -> F64:
+    """(P, 3) positions of a regular grid, x fastest; each axis a number or (start, end, count), or x the
+    text of `vsa atlas --grid` ("x0:x1:nx,y0:y1:ny,z0:z1:nz")."""
+
+def shard(points: int, index: int, count: int, block: int = 64) -> Tuple[int, int]:
+    """Rows (start, stop) of part `index` of `count` of `points` points, cut at multiples of `block`."""
+
+class PlacementResult:
+    """Every candidate base placement and the best one (as `vsa place`)."""
+
+    best: int
+    best_placement: F64  # (3,) x m, y m, yaw rad
+    placements: F64  # (R, 3)
+    reached: npt.NDArray[np.int64]  # (R,)
+    worst: F64  # (R,)
+    mean: F64  # (R,)
+    relative_objective: F64  # (R, W)
+    q: F64  # (W, n) at the best placement
+    k: F64  # (W, n)
+    def to_dict(self) -> Dict[str, Any]:
+        """The document of `vsa place --json`."""
+
+def place(
+    robot: Robot,
+    waypoints: Union[str, PathLike[str], Sequence[Task]],
+    region: ArrayLike,
+    representatives: int = 10,
+    seed: int = 0,
+    threads: Optional[int] = None,
+) -> PlacementResult:
+    """Mount placement over an (R, 2) / (R, 3) region (x, y m, yaw rad) for a waypoints file or a list of
+    Tasks with poses in world coordinates."""

@@ -134,3 +134,23 @@ def test_a_view_carries_the_numbers_of_stiffness(lwr4, seed):
     assert state["b"] == pytest.approx(r.objective, rel=1e-10)
     assert state["b_relative"] == pytest.approx(state["b"] / scene["desired_norm"], rel=1e-14)
     np.testing.assert_allclose(state["tool"]["position"], lwr4.fk(q)[:3, 3], atol=1e-15)
+
+
+@settings(max_examples=6, deadline=None)
+@given(
+    cuts=st.lists(st.integers(1, 3), min_size=1, max_size=3, unique=True),
+    threads=st.sampled_from([None, 1, 2]),
+)
+def test_an_atlas_is_the_same_for_any_block_aligned_split(lwr4, cuts, threads):
+    # vsa-atlas: a point's result depends only on the points of its block, so any split at multiples of
+    # the block size, computed on any number of threads, concatenates to the whole atlas.
+    task = vsa.Task.from_toml(str(TASKS / "lwr4_paper_like.toml"))
+    points = vsa.grid((0.35, 0.55, 4), (-0.1, 0.1, 2), (0.45, 0.55, 2))  # 16 points, 4 blocks of 4
+    whole = vsa.atlas(lwr4, task, points, representatives=2, block=4)
+    edges = [0] + [4 * c for c in sorted(cuts)] + [16]
+    parts = [vsa.atlas(lwr4, task, points[a:b], representatives=2, block=4, threads=threads)
+             for a, b in zip(edges, edges[1:])]
+    joined = vsa.AtlasResult.concatenate(parts)
+    for key, value in whole.to_dict().items():
+        if isinstance(value, np.ndarray):
+            np.testing.assert_array_equal(getattr(joined, key), value, err_msg=key)

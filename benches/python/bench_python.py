@@ -88,6 +88,12 @@ def bench_jacobian(n_batch):
         f"CPU time of the calling thread, N = {n_batch}: loop {c_loop / n_batch * 1e9:.0f} ns/Jacobian, "
         f"jacobians(Q, threads=1) {c_one / n_batch * 1e9:.0f} ns/Jacobian ({c_loop / c_one:.1f}x)"
     )
+    if t_pin is not None:
+        c_pin = cpu_per_call(lambda: pin.computeFrameJacobian(model, data, q, fid, frame), 200_000, repeat=5)
+        print(
+            f"CPU time: pinocchio call {c_pin * 1e9:.0f} ns, jacobians(Q, threads=1) per Jacobian "
+            f"{c_one / n_batch * 1e9:.0f} ns ({c_pin / (c_one / n_batch):.1f}x)"
+        )
     for n_small in (10, 100, 1000, 5000):
         small = qs[:n_small]
         t = per_call(lambda: robot.jacobians(small), max(1, 20_000 // n_small), repeat=5)

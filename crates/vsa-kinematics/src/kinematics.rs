@@ -7,7 +7,7 @@
 use nalgebra::{Matrix3, Matrix6xX, MatrixView6xX, Rotation3, Vector3, Vector6};
 
 use crate::error::{Result, check_vector};
-use crate::geometry::{AxisKind, RotKind, TransKind};
+use crate::geometry::{AxisKind, JointGeom, RotKind, TransKind};
 use crate::model::Chain;
 use crate::se3::{Pose, skew};
 
@@ -173,6 +173,94 @@ pub fn forward_kinematics<'d>(
     Ok(&data.tool)
 }
 
+/// The frame reached so far during a forward pass: the rotation as three columns (kept in registers by
+/// constant indices only) and the origin, base coordinates.
+#[derive(Clone, Copy)]
+struct Frame {
+    c0: Vector3<f64>,
+    c1: Vector3<f64>,
+    c2: Vector3<f64>,
+    p: Vector3<f64>,
+}
+
+impl Frame {
+    /// `R = R Rot(a, angle)` for the rotation by `(sin, cos)` about the frame's own axis `index` (0, 1, 2).
+    #[inline(always)]
+    fn rotate_about(&mut self, index: usize, sin: f64, cos: f64) {
+        let (c0, c1, c2) = (self.c0, self.c1, self.c2);
+        match index {
+            0 => (self.c1, self.c2) = (c1 * cos + c2 * sin, c2 * cos - c1 * sin),
+            1 => (self.c2, self.c0) = (c2 * cos + c0 * sin, c0 * cos - c2 * sin),
+            _ => (self.c0, self.c1) = (c0 * cos + c1 * sin, c1 * cos - c0 * sin),
+        }
+    }
+
+    /// `R = R Ro` for a general rotation matrix `Ro`.
+    #[inline(always)]
+    fn rotate(&mut self, ro: &Matrix3<f64>) {
+        let (c0, c1, c2) = (self.c0, self.c1, self.c2);
+        (self.c0, self.c1, self.c2) = (
+            c0 * ro[(0, 0)] + c1 * ro[(1, 0)] + c2 * ro[(2, 0)],
+            c0 * ro[(0, 1)] + c1 * ro[(1, 1)] + c2 * ro[(2, 1)],
+            c0 * ro[(0, 2)] + c1 * ro[(1, 2)] + c2 * ro[(2, 2)],
+        );
+    }
+
+    /// The fixed origin of a joint: `p += R t`, then `R = R R_o`.
+    #[inline(always)]
+    fn apply_origin(&mut self, g: &JointGeom) {
+        match g.origin_t {
+            TransKind::Zero => {}
+            TransKind::Axis(0, d) => self.p += self.c0 * d,
+            TransKind::Axis(1, d) => self.p += self.c1 * d,
+            TransKind::Axis(_, d) => self.p += self.c2 * d,
+            TransKind::General(t) => self.p += self.c0 * t.x + self.c1 * t.y + self.c2 * t.z,
+        }
+        match g.origin_r {
+            RotKind::Identity => {}
+            RotKind::Plane { index, cos, sin } => self.rotate_about(index, sin, cos),
+            RotKind::General(ro) => self.rotate(&ro),
+        }
+    }
+
+    /// The joint's motion by `q` with `(s, co)` its sine and cosine: returns the joint axis in base
+    /// coordinates and applies `R = R Rot(axis, q)` (rotational joints) or `p += axis q` (prismatic).
+    #[inline(always)]
+    fn apply_motion(&mut self, g: &JointGeom, q: f64, s: f64, co: f64) -> Vector3<f64> {
+        let z = match g.axis {
+            AxisKind::Aligned { index, sign } => {
+                let z = match index {
+                    0 => self.c0,
+                    1 => self.c1,
+                    _ => self.c2,
+                } * sign;
+                if g.rotational {
+                    self.rotate_about(index, s, co);
+                }
+                z
+            }
+            AxisKind::General(a) => {
+                let z = self.c0 * a.x + self.c1 * a.y + self.c2 * a.z;
+                if g.rotational {
+                    // Rodrigues: Rot(a, q) = cos I + sin [a]x + (1 - cos) a a^T.
+                    let ro =
+                        Matrix3::identity() * co + skew(&a) * s + a * a.transpose() * (1.0 - co);
+                    self.rotate(&ro);
+                }
+                z
+            }
+        };
+        if !g.rotational {
+            self.p += z * q;
+        }
+        z
+    }
+
+    fn rotation(&self) -> Matrix3<f64> {
+        Matrix3::from_columns(&[self.c0, self.c1, self.c2])
+    }
+}
+
 /// Forward kinematics. `STORE_ROT` selects whether the joint frame rotations are stored (only
 /// [`forward_kinematics`] needs them; the Jacobian needs joint origins and axes only).
 #[inline]
@@ -185,13 +273,12 @@ fn fk_pass<const STORE_ROT: bool>(chain: &Chain, data: &mut KinematicsData, q: &
             *sc = (qi * g.angle_sign).sin_cos();
         }
     }
-    // The frame rotation as three columns, kept in registers (constant indices only).
-    let (mut c0, mut c1, mut c2) = (
-        Vector3::<f64>::x(),
-        Vector3::<f64>::y(),
-        Vector3::<f64>::z(),
-    );
-    let mut p = Vector3::<f64>::zeros();
+    let mut f = Frame {
+        c0: Vector3::x(),
+        c1: Vector3::y(),
+        c2: Vector3::z(),
+        p: Vector3::zeros(),
+    };
     let outputs = data
         .pos
         .iter_mut()
@@ -200,82 +287,18 @@ fn fk_pass<const STORE_ROT: bool>(chain: &Chain, data: &mut KinematicsData, q: &
     for (((g, &qi), &(s, co)), ((pos_out, axis_out), rot_out)) in
         chain.geom.iter().zip(q).zip(&data.sincos).zip(outputs)
     {
-        // Joint origin: p += R t, R = R R_o.
-        match g.origin_t {
-            TransKind::Zero => {}
-            TransKind::Axis(0, d) => p += c0 * d,
-            TransKind::Axis(1, d) => p += c1 * d,
-            TransKind::Axis(_, d) => p += c2 * d,
-            TransKind::General(t) => p += c0 * t.x + c1 * t.y + c2 * t.z,
-        }
-        match g.origin_r {
-            RotKind::Identity => {}
-            RotKind::Plane { index: 0, cos, sin } => {
-                (c1, c2) = (c1 * cos + c2 * sin, c2 * cos - c1 * sin)
-            }
-            RotKind::Plane { index: 1, cos, sin } => {
-                (c2, c0) = (c2 * cos + c0 * sin, c0 * cos - c2 * sin)
-            }
-            RotKind::Plane { cos, sin, .. } => {
-                (c0, c1) = (c0 * cos + c1 * sin, c1 * cos - c0 * sin)
-            }
-            RotKind::General(ro) => {
-                (c0, c1, c2) = (
-                    c0 * ro[(0, 0)] + c1 * ro[(1, 0)] + c2 * ro[(2, 0)],
-                    c0 * ro[(0, 1)] + c1 * ro[(1, 1)] + c2 * ro[(2, 1)],
-                    c0 * ro[(0, 2)] + c1 * ro[(1, 2)] + c2 * ro[(2, 2)],
-                );
-            }
-        }
-        // Joint axis in base coordinates and, for rotational joints, R = R Rot(axis, q).
-        let z = match g.axis {
-            AxisKind::Aligned { index: 0, sign } => {
-                if g.rotational {
-                    (c1, c2) = (c1 * co + c2 * s, c2 * co - c1 * s);
-                }
-                c0 * sign
-            }
-            AxisKind::Aligned { index: 1, sign } => {
-                if g.rotational {
-                    (c2, c0) = (c2 * co + c0 * s, c0 * co - c2 * s);
-                }
-                c1 * sign
-            }
-            AxisKind::Aligned { sign, .. } => {
-                if g.rotational {
-                    (c0, c1) = (c0 * co + c1 * s, c1 * co - c0 * s);
-                }
-                c2 * sign
-            }
-            AxisKind::General(a) => {
-                let z = c0 * a.x + c1 * a.y + c2 * a.z;
-                if g.rotational {
-                    // Rodrigues: Rot(a, q) = cos I + sin [a]x + (1 - cos) a a^T.
-                    let ro =
-                        Matrix3::identity() * co + skew(&a) * s + a * a.transpose() * (1.0 - co);
-                    (c0, c1, c2) = (
-                        c0 * ro[(0, 0)] + c1 * ro[(1, 0)] + c2 * ro[(2, 0)],
-                        c0 * ro[(0, 1)] + c1 * ro[(1, 1)] + c2 * ro[(2, 1)],
-                        c0 * ro[(0, 2)] + c1 * ro[(1, 2)] + c2 * ro[(2, 2)],
-                    );
-                }
-                z
-            }
-        };
-        if !g.rotational {
-            p += z * qi;
-        }
+        f.apply_origin(g);
+        let z = f.apply_motion(g, qi, s, co);
         if STORE_ROT {
-            *rot_out = Matrix3::from_columns(&[c0, c1, c2]);
+            *rot_out = f.rotation();
         }
-        *pos_out = p;
+        *pos_out = f.p;
         *axis_out = z;
     }
-    let c = [c0, c1, c2];
     let t = &chain.tool_total;
-    let r = Matrix3::from_columns(&c);
+    let r = f.rotation();
     data.tool = Pose::from_parts(
-        nalgebra::Translation3::from(p + r * t.translation.vector),
+        nalgebra::Translation3::from(f.p + r * t.translation.vector),
         Rotation3::from_matrix_unchecked(r * t.rotation.matrix()),
     );
 }

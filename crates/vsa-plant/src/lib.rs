@@ -1,6 +1,6 @@
 //! # vsa-plant
 //!
-//! A simulated variable-stiffness-actuator (VSA) robot: the rigid-body dynamics of a [`Chain`]
+//! A simulated variable-stiffness-actuator (VSA) robot: the rigid-body dynamics of a [`Chain`](vsa_kinematics::Chain)
 //! (`vsa_kinematics`' articulated-body algorithm from 4 joints on, its joint-space forward dynamics below,
 //! whichever measured faster), an elastic transmission with adjustable stiffness in every joint, the motor
 //! position servo and the stiffness-adjusting motor, an external wrench at the tool, and fixed-step

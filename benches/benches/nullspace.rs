@@ -1,6 +1,7 @@
-//! Posture-optimisation benchmarks (see docs/PERFORMANCE.md): the full global optimisation with N = 100
-//! representatives, the parallel speedup, the tracking update, and the scaling in N and n. The tasks are
-//! `bench_support::random_task(chain, 0..)`, the set the method comparison uses.
+//! Posture-optimisation benchmarks (see docs/PERFORMANCE.md): the default (adaptive) search on 7, 10 and
+//! 13 DoF, the screened search with N = 100 representatives and its parallel speedup, the tracking update,
+//! and the scaling in N and n. The tasks are `bench_support::random_task(chain, 0..)`, the set the quality
+//! test and the method comparison use.
 #![allow(missing_docs, clippy::unwrap_used)]
 
 use std::hint::black_box;
@@ -37,10 +38,7 @@ fn global(c: &mut Criterion) {
     ] {
         let chain = robot(name, tip);
         let tasks: Vec<StiffnessTask> = (0..4).map(|s| random_task(&chain, s).unwrap()).collect();
-        let opts = OptimizeOptions {
-            representatives: 100,
-            ..OptimizeOptions::default()
-        };
+        let opts = OptimizeOptions::screened(100);
         for threads in [1, 2] {
             let p = pool(threads);
             let mut i = 0;
@@ -51,6 +49,31 @@ fn global(c: &mut Criterion) {
                 })
             });
         }
+    }
+    g.finish();
+}
+
+/// The default search (adaptive batches with the stopping rule, cap 400) on 2 threads, over the ten tasks
+/// of the quality test in turn.
+fn default_search(c: &mut Criterion) {
+    let mut g = c.benchmark_group("optimize_default");
+    g.sample_size(10).measurement_time(Duration::from_secs(10));
+    for (label, name, tip) in [
+        ("n7", "lwr4", "lwr_flange"),
+        ("n10", "lwr4_on_base", "lwr_flange"),
+        ("n13", "humanoid13", "r_lwr_flange"),
+    ] {
+        let chain = robot(name, tip);
+        let tasks: Vec<StiffnessTask> = (0..10).map(|s| random_task(&chain, s).unwrap()).collect();
+        let opts = OptimizeOptions::default();
+        let p = pool(2);
+        let mut i = 0;
+        g.bench_function(format!("{label}_2threads"), |b| {
+            b.iter(|| {
+                i = (i + 1) % tasks.len();
+                p.install(|| black_box(optimize(&chain, &tasks[i], &opts).unwrap()))
+            })
+        });
     }
     g.finish();
 }
@@ -91,10 +114,7 @@ fn scaling(c: &mut Criterion) {
     let n10 = robot("lwr4_on_base", "lwr_flange");
     let task = random_task(&n10, 0).unwrap();
     for n in [1usize, 10, 50, 100, 200] {
-        let opts = OptimizeOptions {
-            representatives: n,
-            ..OptimizeOptions::default()
-        };
+        let opts = OptimizeOptions::screened(n);
         g.bench_with_input(BenchmarkId::new("n10_N", n), &n, |b, _| {
             b.iter(|| black_box(optimize(&n10, &task, &opts).unwrap()))
         });
@@ -107,10 +127,7 @@ fn scaling(c: &mut Criterion) {
     ] {
         let chain = robot(name, tip);
         let task = random_task(&chain, 0).unwrap();
-        let opts = OptimizeOptions {
-            representatives: 20,
-            ..OptimizeOptions::default()
-        };
+        let opts = OptimizeOptions::screened(20);
         g.bench_with_input(BenchmarkId::new("N20_dof", dof), &dof, |b, _| {
             b.iter(|| black_box(optimize(&chain, &task, &opts).unwrap()))
         });
@@ -118,5 +135,5 @@ fn scaling(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, global, tracking, scaling);
+criterion_group!(benches, default_search, global, tracking, scaling);
 criterion_main!(benches);

@@ -55,7 +55,7 @@ pub use finger::FingerDocument;
 pub use fk::FkDocument;
 pub use info::{ChainInfo, InfoDocument, JointInfo, LinkInfo, MimicInfo};
 pub use joint_values::{LimitPolicy, MAX_JOINT_MAGNITUDE, check_joint_values};
-pub use optimize::{OptimizeDocument, OptimizeRun, PoseErrorDocument};
+pub use optimize::{ConfidenceDocument, OptimizeDocument, OptimizeRun, PoseErrorDocument};
 pub use place::{
     CandidateDocument, PlaceDocument, WaypointDocument, WaypointSpec, WaypointsFile, parse_region,
     place_csv,

@@ -32,6 +32,33 @@ pub struct PoseErrorDocument {
     pub rotation_rad: f64,
 }
 
+/// How sure the search is (`confidence` of `vsa optimize --json`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct ConfidenceDocument {
+    /// Why the search stopped: `stalled` (the best stopped improving) or `cap` (N representatives searched).
+    pub stop: &'static str,
+    /// Representatives searched.
+    pub representatives: usize,
+    /// Searches run to convergence from independent starts.
+    pub converged_searches: usize,
+    /// Distinct local optima among them.
+    pub distinct_optima: usize,
+    /// Converged searches that reached the best.
+    pub best_hits: usize,
+}
+
+impl From<&vsa_nullspace::Confidence> for ConfidenceDocument {
+    fn from(c: &vsa_nullspace::Confidence) -> Self {
+        ConfidenceDocument {
+            stop: c.stop.name(),
+            representatives: c.representatives,
+            converged_searches: c.converged_searches,
+            distinct_optima: c.distinct_optima,
+            best_hits: c.best_hits,
+        }
+    }
+}
+
 /// Posture and stiffness for a pose (`vsa optimize --json`).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct OptimizeDocument {
@@ -69,6 +96,8 @@ pub struct OptimizeDocument {
     pub elapsed_s: f64,
     /// The frame of the stiffness.
     pub frame: TaskFrame,
+    /// How sure the search is.
+    pub confidence: ConfidenceDocument,
 }
 
 impl OptimizeDocument {
@@ -103,6 +132,7 @@ impl OptimizeDocument {
             seed: run.seed,
             elapsed_s,
             frame: task.frame,
+            confidence: (&result.confidence).into(),
         }
     }
 

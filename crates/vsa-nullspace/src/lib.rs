@@ -33,6 +33,7 @@ mod evaluator;
 mod manifold;
 mod objective;
 mod optimize;
+mod planar_base;
 mod progress;
 mod report;
 mod rng;
@@ -44,12 +45,13 @@ pub use error::{NullspaceError, Result};
 pub use evaluator::Evaluator;
 pub use manifold::{SelfMotionOptions, nullspace_step, random_walk, self_motion_sweep};
 pub use optimize::{
-    Confidence, OptimizeOptions, OptimizeResult, SearchMethod, optimize, representatives,
-    search_from,
+    Confidence, OptimizeOptions, OptimizeResult, SearchMethod, StopReason, Stopping, optimize,
+    representatives, search_from,
 };
+pub use planar_base::SampleSpace;
 pub use progress::{ProgressFn, ProgressHook};
 pub use report::{LocalSearchResult, SearchStop};
-pub use sampling::{farthest_point_representatives, sample_manifold};
+pub use sampling::{farthest_point_representatives, sample_manifold, sample_manifold_in};
 pub use search::{
     AnalyticSearchOptions, PaperSearchOptions, StiffnessStart, local_search_analytic,
     local_search_paper, track,

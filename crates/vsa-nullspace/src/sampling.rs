@@ -5,6 +5,7 @@ use rayon::prelude::*;
 use vsa_kinematics::{Chain, IkOptions, KinematicsError, Pose, solve_ik};
 
 use crate::error::{NullspaceError, Result};
+use crate::planar_base::{PlanarBase, SampleSpace};
 use crate::rng::stream;
 
 /// Salt of the IK attempt streams.
@@ -13,19 +14,22 @@ const ATTEMPT_SALT: u64 = 0x5A3F_1E55_0000_0042;
 /// One IK attempt: the converged configuration or the residual (position, rotation).
 type Attempt = std::result::Result<Vec<f64>, (f64, f64)>;
 
-/// The IK attempt `i` of `seed`: a uniform random posture inside the limits (capped at +-pi) moved onto
-/// `target`.
+/// The IK attempt `i` of `seed`: a uniform random posture inside the limits (capped at +-pi), its planar
+/// base placed if `base` is given, moved onto `target`.
 fn attempt(
     chain: &Chain,
     data: &mut vsa_kinematics::KinematicsData,
     target: &Pose,
-    seed: u64,
-    i: usize,
+    (seed, i): (u64, usize),
+    base: Option<&PlanarBase>,
     opts: &IkOptions,
 ) -> Result<Attempt> {
     let mut rng = stream(seed, ATTEMPT_SALT, i);
     let mut q = vec![0.0; chain.dof()];
     vsa_kinematics::random::uniform_configuration(chain, &mut rng, &mut q)?;
+    if let Some(b) = base {
+        b.place(chain, data, target, &mut q)?;
+    }
     match solve_ik(chain, data, target, &mut q, opts) {
         Ok(_) => Ok(Ok(q)),
         Err(KinematicsError::IkFailed {
@@ -49,6 +53,18 @@ pub fn sample_manifold(
     count: usize,
     seed: u64,
 ) -> Result<Vec<Vec<f64>>> {
+    sample_manifold_in(chain, target, count, seed, SampleSpace::Joints)
+}
+
+/// [`sample_manifold`] with the IK starts drawn in `space` (with [`SampleSpace::Joints`] it is
+/// [`sample_manifold`]); the same prefix and thread-count properties hold.
+pub fn sample_manifold_in(
+    chain: &Chain,
+    target: &Pose,
+    count: usize,
+    seed: u64,
+    space: SampleSpace,
+) -> Result<Vec<Vec<f64>>> {
     if count == 0 {
         return Err(NullspaceError::InvalidOption {
             name: "number of samples",
@@ -56,42 +72,83 @@ pub fn sample_manifold(
             reason: "must be at least 1",
         });
     }
-    // Converging seeds need about 11 steps on the LWR4 (mean over 148 of 200 random seeds, max < 50); failing
-    // seeds would otherwise spend the whole budget, so the cap is 60.
-    let opts = IkOptions {
-        max_iterations: 60,
-        ..IkOptions::default()
-    };
-    let mut out: Vec<Vec<f64>> = Vec::with_capacity(count);
-    let mut last = (f64::INFINITY, f64::INFINITY);
-    let mut tried = 0;
-    while out.len() < count && tried < 10 * count {
-        // About 3 in 4 random seeds converge on the fixtures: ask for a third more than still missing.
-        let batch = ((count - out.len()) * 4 / 3 + 1).min(10 * count - tried);
-        let results: Vec<Result<Attempt>> = (tried..tried + batch)
-            .into_par_iter()
-            .map_init(
-                || chain.new_data(),
-                |data, i| attempt(chain, data, target, seed, i, &opts),
-            )
-            .collect();
-        tried += batch;
-        for r in results {
-            match r? {
-                Ok(q) if out.len() < count => out.push(q),
-                Ok(_) => {}
-                Err(res) => last = res,
-            }
+    Sampler::new(chain, target, seed, space).more(count)
+}
+
+/// A continuing [`sample_manifold_in`]: each call of [`Sampler::more`] goes on with the attempts after the
+/// last sample returned, so consecutive calls return the samples one call for their total would (as long as
+/// fewer than one in ten attempts fails per call, the attempt cap of a call).
+pub(crate) struct Sampler<'c> {
+    chain: &'c Chain,
+    target: Pose,
+    seed: u64,
+    base: Option<PlanarBase>,
+    next: usize,
+}
+
+impl<'c> Sampler<'c> {
+    /// A sampler of the manifold of `target` from attempt 0.
+    pub(crate) fn new(chain: &'c Chain, target: &Pose, seed: u64, space: SampleSpace) -> Self {
+        let base = match space {
+            SampleSpace::Joints => None,
+            SampleSpace::Arm => PlanarBase::detect(chain),
+        };
+        Sampler {
+            chain,
+            target: *target,
+            seed,
+            base,
+            next: 0,
         }
     }
-    if out.is_empty() {
-        return Err(NullspaceError::Unreachable {
-            tries: tried,
-            position_error: last.0,
-            rotation_error: last.1,
-        });
+
+    /// The next `count` samples (fewer if the attempt cap of `10 count` is reached; an error if none).
+    pub(crate) fn more(&mut self, count: usize) -> Result<Vec<Vec<f64>>> {
+        // Converging seeds need about 11 steps on the LWR4 (mean over 148 of 200 random seeds, max < 50);
+        // failing seeds would otherwise spend the whole budget, so the cap is 60.
+        let opts = IkOptions {
+            max_iterations: 60,
+            ..IkOptions::default()
+        };
+        let (chain, target, seed, base) = (self.chain, &self.target, self.seed, self.base.as_ref());
+        let mut out: Vec<Vec<f64>> = Vec::with_capacity(count);
+        let mut last = (f64::INFINITY, f64::INFINITY);
+        let (start, mut tried) = (self.next, 0);
+        while out.len() < count && tried < 10 * count {
+            // About 3 in 4 random seeds converge on the fixtures: ask for a third more than still missing.
+            let batch = ((count - out.len()) * 4 / 3 + 1).min(10 * count - tried);
+            let first = start + tried;
+            let results: Vec<Result<Attempt>> = (first..first + batch)
+                .into_par_iter()
+                .map_init(
+                    || chain.new_data(),
+                    |data, i| attempt(chain, data, target, (seed, i), base, &opts),
+                )
+                .collect();
+            tried += batch;
+            for (i, r) in (first..).zip(results) {
+                match r? {
+                    Ok(q) if out.len() < count => {
+                        out.push(q);
+                        self.next = i + 1;
+                    }
+                    Ok(_) => {}
+                    Err(res) => last = res,
+                }
+            }
+        }
+        if out.is_empty() {
+            return Err(NullspaceError::Unreachable {
+                tries: tried,
+                position_error: last.0,
+                rotation_error: last.1,
+            });
+        }
+        if out.len() < count {
+            self.next = start + tried;
+        }
+        Ok(out)
     }
-    Ok(out)
 }
 
 /// Reduces `samples` to `count` representatives by farthest-point sampling in joint space (deterministic:

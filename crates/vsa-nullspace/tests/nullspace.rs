@@ -475,25 +475,17 @@ fn analytic_method_is_at_least_as_good_as_the_paper_method_on_random_tasks() {
         for seed in 0..8 {
             let task = random_task(&chain, seed).unwrap();
             let paper = optimize(&chain, &task, &OptimizeOptions::paper(10)).unwrap();
+            // The same representatives as the paper's procedure (samples uniform in every joint, all N).
             let analytic = optimize(
                 &chain,
                 &task,
                 &OptimizeOptions {
-                    representatives: 10,
-                    screen_iterations: 0,
-                    ..Default::default()
+                    method: SearchMethod::default(),
+                    ..OptimizeOptions::paper(10)
                 },
             )
             .unwrap();
-            let fast = optimize(
-                &chain,
-                &task,
-                &OptimizeOptions {
-                    representatives: 10,
-                    ..Default::default()
-                },
-            )
-            .unwrap();
+            let fast = optimize(&chain, &task, &OptimizeOptions::screened(10)).unwrap();
             ratios.push(analytic.best.objective / paper.best.objective);
             screened.push(fast.best.objective / paper.best.objective);
         }

@@ -7,7 +7,7 @@ use std::sync::{Arc, Mutex};
 
 use vsa_kinematics::Chain;
 use vsa_nullspace::bench_support::random_task;
-use vsa_nullspace::{OptimizeOptions, ProgressHook, optimize};
+use vsa_nullspace::{Confidence, OptimizeOptions, ProgressHook, optimize};
 
 fn robot(name: &str, tip: &str) -> Chain {
     let path = format!(
@@ -52,4 +52,189 @@ fn progress_hook_is_called_and_changes_nothing() {
     let mut done: Vec<usize> = seen.iter().map(|x| x.0).collect();
     done.sort_unstable();
     assert_eq!(done[..searches], (1..=searches).collect::<Vec<_>>()[..]);
+}
+
+/// The best known `B` of `random_task(chain, 0..10)` for the fixture `urdf` (fixtures/reference/
+/// posture_best_known.json, written by the `best_known` example of this crate).
+fn best_known(urdf: &str) -> Vec<f64> {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/reference/posture_best_known.json"
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    let at = text.find(&format!("\"urdf\": \"{urdf}\"")).unwrap();
+    let list = &text[at..];
+    let open = list.find("\"best_known\": [").unwrap() + "\"best_known\": [".len();
+    let close = open + list[open..].find(']').unwrap();
+    list[open..close]
+        .split(',')
+        .map(|x| x.trim().parse().unwrap())
+        .collect()
+}
+
+/// The default search on the ten seeded tasks: per task, `B / best known` and the confidence report.
+fn default_quality(chain: &Chain, urdf: &str) -> Vec<(f64, Confidence)> {
+    let known = best_known(urdf);
+    assert_eq!(known.len(), 10);
+    known
+        .iter()
+        .enumerate()
+        .map(|(seed, b)| {
+            let task = random_task(chain, seed as u64).unwrap();
+            let r = optimize(chain, &task, &OptimizeOptions::default()).unwrap();
+            let ratio = r.best.objective / b;
+            println!(
+                "{urdf} task {seed}: B / best known = {ratio:.4}, {:?}",
+                r.confidence
+            );
+            (ratio, r.confidence)
+        })
+        .collect()
+}
+
+/// The default search is global in practice on the 10-DoF system: within 1 % of the best known optimum on at
+/// least 9 of the 10 seeded tasks.
+#[test]
+fn default_search_finds_the_best_known_optimum_on_10_dof() {
+    let chain = robot("lwr4_on_base", "lwr_flange");
+    let q = default_quality(&chain, "fixtures/robots/lwr4_on_base.urdf");
+    let hits = q.iter().filter(|x| x.0 <= 1.01).count();
+    assert!(hits >= 9, "10 DoF: {hits}/10 within 1 %: {q:?}");
+}
+
+/// The 13-DoF humanoid-like chain (a 7-D self-motion manifold) is not solved to 1 % by the default search
+/// (0 of 10 tasks within 1 % of the best known optimum, median ratio 1.24 when this test was written; the
+/// long runs need 2000 representatives): this pins today's quality so that it does not get worse, and checks
+/// that the confidence report says so where the result is not the best known one (no second search reached
+/// the best).
+#[test]
+fn default_search_on_13_dof_is_pinned_and_says_when_it_is_unsure() {
+    let chain = robot("humanoid13", "r_lwr_flange");
+    let q = default_quality(&chain, "fixtures/robots/humanoid13.urdf");
+    let mut ratios: Vec<f64> = q.iter().map(|x| x.0).collect();
+    ratios.sort_by(f64::total_cmp);
+    let median = 0.5 * (ratios[4] + ratios[5]);
+    assert!(
+        median <= 1.3 && ratios[9] <= 1.7,
+        "13 DoF: ratios {ratios:?}"
+    );
+    for (ratio, c) in &q {
+        if *ratio > 1.01 {
+            assert_eq!(c.best_hits, 1, "ratio {ratio}: {c:?}");
+            assert!(c.distinct_optima * 4 >= c.converged_searches * 3, "{c:?}");
+        }
+    }
+}
+
+/// The stopping rule: with a fixed pool of samples a larger cap searches a superset (never a worse `B`, also
+/// for caps that are not multiples of the batch), the confidence says whether the rule or the cap stopped
+/// the search, and batch and patience change what is searched.
+#[test]
+fn stopping_rule_is_nested_and_reported() {
+    use vsa_nullspace::{StopReason, Stopping};
+    let chain = robot("lwr4_on_base", "lwr_flange");
+    let task = random_task(&chain, 4).unwrap();
+    let stall = Stopping::Stall {
+        batch: 8,
+        patience: 1,
+    };
+    let run = |cap: usize, stopping: Stopping| {
+        optimize(
+            &chain,
+            &task,
+            &OptimizeOptions {
+                representatives: cap,
+                samples: 120,
+                stopping,
+                ..OptimizeOptions::default()
+            },
+        )
+        .unwrap()
+    };
+    let mut last = f64::INFINITY;
+    let mut searched = 0;
+    for cap in [3, 8, 13, 21, 60] {
+        let r = run(cap, stall);
+        let c = r.confidence;
+        assert!(
+            r.best.objective <= last,
+            "cap {cap}: {} > {last}",
+            r.best.objective
+        );
+        assert!(c.representatives >= searched && c.representatives <= cap);
+        assert_eq!(c.representatives, r.representatives.len());
+        // The cap stops only a search that used it up (the rule may fire on the batch that reaches it).
+        if c.stop == StopReason::Cap {
+            assert_eq!(c.representatives, cap);
+        }
+        last = r.best.objective;
+        searched = c.representatives;
+    }
+    // The cap of 60 is not reached: the rule stops first (a batch without improvement).
+    let r = run(60, stall);
+    assert_eq!(r.confidence.stop, StopReason::Stalled);
+    assert!(r.confidence.representatives < 60);
+    // More patience searches more; Stopping::All searches every representative and says so.
+    let patient = run(
+        60,
+        Stopping::Stall {
+            batch: 8,
+            patience: 3,
+        },
+    );
+    assert!(patient.confidence.representatives > r.confidence.representatives);
+    assert!(patient.best.objective <= r.best.objective);
+    let all = run(60, Stopping::All);
+    assert_eq!(all.confidence.stop, StopReason::Cap);
+    assert_eq!(all.confidence.representatives, 60);
+    // Bad stopping options are refused.
+    for bad in [
+        Stopping::Stall {
+            batch: 0,
+            patience: 1,
+        },
+        Stopping::Stall {
+            batch: 4,
+            patience: 0,
+        },
+    ] {
+        let e = optimize(
+            &chain,
+            &task,
+            &OptimizeOptions {
+                stopping: bad,
+                ..OptimizeOptions::default()
+            },
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("batch"), "{e}");
+    }
+}
+
+/// Sampling in the arm's space: on a planar base the samples differ from joint-space samples and lie on the
+/// pose within the limits; on a chain without a planar base they are the joint-space samples.
+#[test]
+fn arm_space_samples_place_the_base() {
+    use vsa_nullspace::{SampleSpace, sample_manifold_in};
+    for (name, tip, planar) in [
+        ("lwr4_on_base", "lwr_flange", true),
+        ("humanoid13", "r_lwr_flange", true),
+        ("lwr4", "lwr_flange", false),
+    ] {
+        let chain = robot(name, tip);
+        let task = random_task(&chain, 1).unwrap();
+        let joints = sample_manifold_in(&chain, &task.pose, 12, 3, SampleSpace::Joints).unwrap();
+        let arm = sample_manifold_in(&chain, &task.pose, 12, 3, SampleSpace::Arm).unwrap();
+        assert_eq!(joints != arm, planar, "{name}");
+        let mut data = chain.new_data();
+        for q in &arm {
+            assert!(chain.within_limits(q).unwrap());
+            let t = *vsa_kinematics::forward_kinematics(&chain, &mut data, q).unwrap();
+            let e = vsa_kinematics::pose_error(&task.pose, &t);
+            assert!(e.norm() <= 1e-9, "{name}: pose error {e}");
+        }
+        // The prefix property holds in the arm's space too.
+        let few = sample_manifold_in(&chain, &task.pose, 5, 3, SampleSpace::Arm).unwrap();
+        assert_eq!(few[..], arm[..5]);
+    }
 }

@@ -1,12 +1,14 @@
-//! Fig. 4: the best B versus the number of representatives N for the 10-DoF system, median and spread over
-//! the scenario's task and seeded random tasks.
+//! Fig. 4: the best B versus the number of representatives N for the 10-DoF system (the paper's procedure:
+//! a finite-difference search to convergence from every representative), relative to the best known optimum
+//! of each task (`fixtures/reference/posture_best_known.json`), median and spread over seeded random tasks;
+//! and what the default search reaches on the same tasks and what it costs.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use anyhow::Result;
-use vsa_nullspace::SearchMethod;
+use anyhow::{Context as _, Result};
 use vsa_nullspace::bench_support::{best_versus_representatives, random_task};
+use vsa_nullspace::{OptimizeOptions, SearchMethod, optimize};
 
 use crate::experiment::{Context, Experiment, Value, bar, val};
 use crate::plot::{self, Chart, Kind, Scale, Series};
@@ -20,10 +22,45 @@ pub struct Fig4Data {
     file: String,
     /// The numbers of representatives.
     ns: Vec<usize>,
-    /// Per task, best B(N) / best B(max N) for each N of `ns`.
+    /// Per task, best B(N) / best known B for each N of `ns`.
     curves: Vec<Vec<f64>>,
     /// Manifold samples the representatives are drawn from.
     samples: usize,
+    /// Per task, the default search's B / best known B.
+    default_ratios: Vec<f64>,
+    /// Mean wall time of the default search per task (s, all threads).
+    default_time_s: f64,
+}
+
+/// The best known B of `random_task(chain, 0..10)` on the 10-DoF fixture.
+fn best_known(root: &Path) -> Result<Vec<f64>> {
+    let path = root.join("fixtures/reference/posture_best_known.json");
+    let text =
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?;
+    let doc: serde_json::Value = serde_json::from_str(&text)?;
+    let chains = doc["chains"]
+        .as_array()
+        .context("posture_best_known.json: no chains")?;
+    let ten = chains
+        .iter()
+        .find(|c| c["urdf"] == "fixtures/robots/lwr4_on_base.urdf")
+        .context("posture_best_known.json: no entry for lwr4_on_base.urdf")?;
+    let values = ten["best_known"]
+        .as_array()
+        .context("best_known is not a list")?;
+    values
+        .iter()
+        .map(|v| v.as_f64().context("best_known: not a number"))
+        .collect()
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    match v.len() {
+        0 => f64::NAN,
+        n if n % 2 == 1 => v[n / 2],
+        n => 0.5 * (v[n / 2 - 1] + v[n / 2]),
+    }
 }
 
 /// Median, min and max over the tasks, per N: (N, value).
@@ -54,12 +91,7 @@ impl Fig4Data {
         for (k, &n) in self.ns.iter().enumerate() {
             let mut col = self.column(k);
             col.sort_by(f64::total_cmp);
-            let m = if col.len() % 2 == 1 {
-                col[col.len() / 2]
-            } else {
-                0.5 * (col[col.len() / 2 - 1] + col[col.len() / 2])
-            };
-            s.med.push((n as f64, m));
+            s.med.push((n as f64, median(col.clone())));
             s.lo.push((n as f64, col[0]));
             s.hi.push((n as f64, col[col.len() - 1]));
         }
@@ -89,24 +121,26 @@ impl Experiment for Fig4 {
             vec![1, 2, 3, 5, 10, 20, 50, 100, 200],
             vec![1, 2, 5, 10, 20],
         );
-        let mut tasks = vec![sc.task.clone()];
-        for s in 1..ctx.mode.pick(6, 2) {
-            tasks.push(random_task(chain, s as u64)?);
-        }
+        let known = best_known(ctx.root)?;
+        let count = ctx.mode.pick(6, 2).min(known.len());
         let max_n = *ns.iter().max().unwrap_or(&1);
-        let pb = bar(tasks.len() as u64, "fig4: tasks");
-        let mut curves = Vec::new();
-        for t in &tasks {
+        let pb = bar(count as u64, "fig4: tasks");
+        let (mut curves, mut default_ratios, mut time) = (Vec::new(), Vec::new(), 0.0);
+        for (s, best) in known.iter().take(count).enumerate() {
+            let t = random_task(chain, s as u64)?;
             let r = best_versus_representatives(
                 chain,
-                t,
+                &t,
                 &ns,
                 2 * max_n,
-                &SearchMethod::default(),
+                &SearchMethod::paper(),
                 sc.seed,
             )?;
-            let best = r.last().map(|x| x.1).unwrap_or(f64::NAN);
             curves.push(r.iter().map(|(_, b)| b / best).collect());
+            let start = std::time::Instant::now();
+            let d = optimize(chain, &t, &OptimizeOptions::default())?;
+            time += start.elapsed().as_secs_f64();
+            default_ratios.push(d.best.objective / best);
             pb.inc(1);
         }
         pb.finish_and_clear();
@@ -115,6 +149,8 @@ impl Experiment for Fig4 {
             ns,
             curves,
             samples: 2 * max_n,
+            default_ratios,
+            default_time_s: time / count.max(1) as f64,
         })
     }
 
@@ -141,12 +177,21 @@ impl Experiment for Fig4 {
                 d.curves.len()
             ),
             x_label: "representatives N (1, log scale)".into(),
-            y_label: format!("best B with N / best B with {} (1)", d.max_n()),
+            y_label: "best B with N / best known B (1)".into(),
             series: vec![
                 Series::new("median over the tasks", s.med.clone(), Kind::Line, 0),
                 Series::new("", s.med, Kind::Markers, 0),
                 Series::new("best task (min)", s.lo, Kind::Dashed, 2),
                 Series::new("worst task (max)", s.hi, Kind::Dashed, 1),
+                Series::new(
+                    "default search (median)",
+                    vec![
+                        (1.0, median(d.default_ratios.clone())),
+                        (d.max_n() as f64, median(d.default_ratios.clone())),
+                    ],
+                    Kind::Dashed,
+                    3,
+                ),
             ],
             x_scale: Scale::Log,
             ..Chart::default()
@@ -161,17 +206,24 @@ impl Experiment for Fig4 {
         for ((n, m), (_, h)) in s.med.iter().zip(&s.hi) {
             let _ = writeln!(table, "| {n} | {m:.4} | {h:.4} |");
         }
+        let hits = d.default_ratios.iter().filter(|&&r| r <= 1.01).count();
+        let worst = d.default_ratios.iter().copied().fold(0.0, f64::max);
         format!(
             "## Fig. 4: best B versus the number of representatives (10 DoF)\n\n\
-             {} tasks on the 10-DoF system (the scenario of `{}` and seeded random tasks), {} manifold samples \
-             reduced by farthest-point sampling, the analytic search from each representative; the value for N is \
-             the best of the first N searches, relative to the best of all {}.\n\n{table}\n\
-             The paper says 10-100 representatives suffice. We find the median within 1 % of the best from \
-             N = {n_med} and every task within 5 % from N = {n_all}.\n\n![Fig. 4](fig4.png)\n\n",
+             {} seeded random tasks on the 10-DoF system of `{}`, {} manifold samples reduced by farthest-point \
+             sampling, the paper's procedure (finite-difference search to convergence from every representative); \
+             the value for N is the best of the first N searches, relative to the best known optimum of the task \
+             (`fixtures/reference/posture_best_known.json`: the best of long runs with 2000 representatives).\n\n\
+             {table}\n\
+             The paper says 10-100 representatives suffice. The paper's procedure has the median within 1 % of \
+             the best known optimum from N = {n_med} and every task within 5 % from N = {n_all}. The default \
+             search (adaptive batches of 50 representatives until the best stops improving, cap 400) is within \
+             1 % on {hits} of the {} tasks (worst {worst:.4}) in {:.0} ms per task.\n\n![Fig. 4](fig4.png)\n\n",
             d.curves.len(),
             d.file,
             d.samples,
-            d.max_n()
+            d.default_ratios.len(),
+            1e3 * d.default_time_s,
         )
     }
 
@@ -183,9 +235,21 @@ impl Experiment for Fig4 {
             .find(|p| p.0 == 10.0)
             .map(|p| p.1)
             .unwrap_or(f64::NAN);
+        let hits = d.default_ratios.iter().filter(|&&r| r <= 1.01).count();
         vec![
             val("median_at_10", at_10, ""),
             val("n_median_within_1pct", d.thresholds().0, ""),
+            val(
+                "default_share_within_1pct",
+                hits as f64 / d.default_ratios.len().max(1) as f64,
+                "",
+            ),
+            val(
+                "default_worst_ratio",
+                d.default_ratios.iter().copied().fold(0.0, f64::max),
+                "",
+            ),
+            val("default_time", d.default_time_s, "s"),
         ]
     }
 }

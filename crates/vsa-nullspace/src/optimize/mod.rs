@@ -7,24 +7,64 @@ use vsa_stiffness::{SolveMethod, StiffnessSolution};
 
 use crate::error::{NullspaceError, Result};
 use crate::evaluator::Evaluator;
+use crate::planar_base::SampleSpace;
 use crate::progress::{ProgressHook, Tracker};
 use crate::report::LocalSearchResult;
-use crate::sampling::{farthest_point_representatives, sample_manifold};
+use crate::sampling::{farthest_point_representatives, sample_manifold_in};
 use crate::task::StiffnessTask;
 
+mod adaptive;
 mod confidence;
+mod finalists;
 mod method;
 
-pub use confidence::Confidence;
+use finalists::{nested_finalists, screened_searches};
+
+pub use confidence::{Confidence, StopReason};
 pub use method::SearchMethod;
+
+/// When [`optimize`] stops adding representatives.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stopping {
+    /// Search all `N` representatives (the paper's procedure).
+    All,
+    /// Representatives in batches of `batch` (each batch screened, then the new nested finalists to
+    /// convergence); stop when the best `B` improved by less than [`Confidence::STALL`] (relative) over
+    /// the last `patience` batches, or when `N` representatives were searched (the cap). The stopping rule
+    /// looks only at the batches so far, so with the same samples a larger cap searches a superset.
+    Stall {
+        /// Representatives per batch (at least 1).
+        batch: usize,
+        /// Batches without improvement before stopping (at least 1).
+        patience: usize,
+    },
+}
+
+impl Default for Stopping {
+    /// `Stall { batch: 50, patience: 1 }`.
+    fn default() -> Self {
+        Stopping::Stall {
+            batch: 50,
+            patience: 1,
+        }
+    }
+}
 
 /// Options of [`optimize`], with documented defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OptimizeOptions {
-    /// Number of representatives `N` (local searches), default 20. Must be at least 1.
+    /// Number of representatives `N` (local searches), default 400: all of them with [`Stopping::All`], the
+    /// cap with [`Stopping::Stall`]. Must be at least 1.
     pub representatives: usize,
-    /// Samples of the manifold the representatives are chosen from; 0 (default) means `2 N`.
+    /// Samples of the manifold the representatives are chosen from; 0 (default) means `2 N` with
+    /// [`Stopping::All`] and `2 batch` more per batch with [`Stopping::Stall`]. A fixed number makes the
+    /// representatives of a smaller `N` a prefix of those of a larger one.
     pub samples: usize,
+    /// Where the samples start from (default [`SampleSpace::Joints`]; [`SampleSpace::Arm`] samples the arm's
+    /// space of a chain on a planar base).
+    pub sample_space: SampleSpace,
+    /// When to stop adding representatives (default [`Stopping::Stall`] with batches of 50, patience 1).
+    pub stopping: Stopping,
     /// The local search and its options (default [`SearchMethod::Analytic`] with default options).
     pub method: SearchMethod,
     /// Seed of the manifold sampling (default 0); the result is a deterministic function of the inputs and
@@ -35,7 +75,7 @@ pub struct OptimizeOptions {
     /// Screening: every representative first gets this many search iterations with a cheap inner stiffness
     /// solve (one local solve from the compliance fit instead of the multi-start global one); only the
     /// `finalists` best continue to convergence with the global inner solve. 0 disables screening (every
-    /// representative is searched to convergence with the global inner solve, as in the paper). Default 5.
+    /// representative is searched to convergence with the global inner solve, as in the paper). Default 10.
     pub screen_iterations: usize,
     /// Finalists per prefix: a representative continues after screening if it is among the best
     /// `f(m)` screened values of the first `m` representatives for some `m <= N`, with `f(m)` this value
@@ -49,12 +89,26 @@ pub struct OptimizeOptions {
 
 impl OptimizeOptions {
     /// The paper's procedure (section IV.C): finite-difference search to convergence from every one of `N`
-    /// representatives, global inner solve everywhere (no screening).
+    /// representatives, global inner solve everywhere (no screening), samples uniform in every joint.
     pub fn paper(representatives: usize) -> Self {
         OptimizeOptions {
             representatives,
             method: SearchMethod::paper(),
             screen_iterations: 0,
+            sample_space: SampleSpace::Joints,
+            stopping: Stopping::All,
+            ..OptimizeOptions::default()
+        }
+    }
+
+    /// The screened search of `N` representatives without a stopping rule (the default before the adaptive
+    /// search: 5 screening iterations, samples uniform in every joint).
+    pub fn screened(representatives: usize) -> Self {
+        OptimizeOptions {
+            representatives,
+            screen_iterations: 5,
+            sample_space: SampleSpace::Joints,
+            stopping: Stopping::All,
             ..OptimizeOptions::default()
         }
     }
@@ -63,12 +117,14 @@ impl OptimizeOptions {
 impl Default for OptimizeOptions {
     fn default() -> Self {
         OptimizeOptions {
-            representatives: 20,
+            representatives: 400,
             samples: 0,
+            sample_space: SampleSpace::Joints,
+            stopping: Stopping::default(),
             method: SearchMethod::default(),
             seed: 0,
             q0: None,
-            screen_iterations: 5,
+            screen_iterations: 10,
             finalists: 0,
             progress: ProgressHook::default(),
         }
@@ -154,8 +210,33 @@ fn search_with(
         .collect()
 }
 
-/// Samples and representatives of [`optimize`]: `(representatives, number of samples)`. The samples are
-/// `options.q0` (projected onto the pose) if given, then [`sample_manifold`] with `options.seed`; the
+/// `options.q0` projected onto the pose, if given (checked against the chain and the limits).
+fn start_sample(
+    chain: &Chain,
+    task: &StiffnessTask,
+    options: &OptimizeOptions,
+) -> Result<Vec<Vec<f64>>> {
+    let Some(q0) = &options.q0 else {
+        return Ok(Vec::new());
+    };
+    if q0.len() != chain.dof() {
+        return Err(NullspaceError::Kinematics(
+            vsa_kinematics::KinematicsError::DimensionMismatch {
+                what: "q0",
+                expected: chain.dof(),
+                got: q0.len(),
+            },
+        ));
+    }
+    let mut data = chain.new_data();
+    let projection = options.method.projection();
+    let q = crate::search::start_on_pose(chain, &mut data, &task.pose, q0, projection)?;
+    Ok(vec![q])
+}
+
+/// Samples and representatives of [`optimize`] with [`Stopping::All`]: `(representatives, number of samples)`. The samples are
+/// `options.q0` (projected onto the pose) if given, then [`sample_manifold_in`] with `options.seed` and
+/// `options.sample_space`; the
 /// representatives are their farthest-point reduction, so those of a smaller `N` (same seed and samples)
 /// are a prefix of those of a larger one.
 pub fn representatives(
@@ -175,103 +256,109 @@ pub fn representatives(
     } else {
         options.samples.max(options.representatives)
     };
-    let mut samples = Vec::with_capacity(want + 1);
-    if let Some(q0) = &options.q0 {
-        if q0.len() != chain.dof() {
-            return Err(NullspaceError::Kinematics(
-                vsa_kinematics::KinematicsError::DimensionMismatch {
-                    what: "q0",
-                    expected: chain.dof(),
-                    got: q0.len(),
-                },
-            ));
-        }
-        let mut data = chain.new_data();
-        let projection = options.method.projection();
-        let q = crate::search::start_on_pose(chain, &mut data, &task.pose, q0, projection)?;
-        samples.push(q);
-    }
-    samples.extend(sample_manifold(chain, &task.pose, want, options.seed)?);
+    let mut samples = start_sample(chain, task, options)?;
+    let space = options.sample_space;
+    samples.extend(sample_manifold_in(
+        chain,
+        &task.pose,
+        want,
+        options.seed,
+        space,
+    )?);
     let idx = farthest_point_representatives(&samples, options.representatives)?;
     let count = samples.len();
     Ok((idx.into_iter().map(|i| samples[i].clone()).collect(), count))
 }
 
-/// The finalists of [`OptimizeOptions::finalists`]: representative `i` is one if it is among the `f(m)` best
-/// screened values (ties by index) of the first `m` representatives for some `m`. Returns them in
-/// representative order.
-fn nested_finalists(screened: &[f64], per_prefix: usize) -> Vec<usize> {
-    let mut order: Vec<usize> = Vec::with_capacity(screened.len());
-    let mut chosen = vec![false; screened.len()];
-    for m in 0..screened.len() {
-        let at = order.partition_point(|&j| screened[j].total_cmp(&screened[m]).is_le());
-        order.insert(at, m);
-        let f = if per_prefix == 0 {
-            ((m + 1) / 10).max(4)
-        } else {
-            per_prefix
-        };
-        for &j in order.iter().take(f) {
-            chosen[j] = true;
-        }
-    }
-    (0..screened.len()).filter(|&i| chosen[i]).collect()
+/// What the searches of [`optimize`] ran, before the best is picked.
+struct Searched {
+    representatives: Vec<Vec<f64>>,
+    searches: Vec<LocalSearchResult>,
+    converged: Vec<usize>,
+    samples: usize,
+    stop: StopReason,
 }
 
-/// Screening: a few cheap iterations from every representative, then the nested finalists to convergence.
-/// Returns one search per representative (the finalists' with the whole path from the representative) and
-/// the finalists.
-fn screened_searches(
+/// [`optimize`] with [`Stopping::All`]: every representative screened (or searched to convergence without
+/// screening), the nested finalists to convergence.
+fn search_all(
     chain: &Chain,
     task: &StiffnessTask,
-    reps: &[Vec<f64>],
     options: &OptimizeOptions,
     tracker: &Tracker<'_>,
-) -> Result<(Vec<LocalSearchResult>, Vec<usize>)> {
-    let screen = options.method.capped(options.screen_iterations);
-    let local = SolveMethod::Local;
-    let mut screened = search_with(chain, task, reps, &screen, local, tracker)?;
-    let values: Vec<f64> = screened.iter().map(|r| r.objective).collect();
-    let order = nested_finalists(&values, options.finalists);
-    tracker.set_total(reps.len() + order.len());
-    let starts: Vec<Vec<f64>> = order.iter().map(|&i| screened[i].q.clone()).collect();
-    let global = SolveMethod::Global;
-    let finals = search_with(chain, task, &starts, &options.method, global, tracker)?;
-    for (&i, mut r) in order.iter().zip(finals) {
-        // Report the whole path from the representative.
-        r.start_objective = screened[i].start_objective;
-        r.iterations += screened[i].iterations;
-        r.evaluations += screened[i].evaluations;
-        screened[i] = r;
-    }
-    Ok((screened, order))
+) -> Result<Searched> {
+    let (reps, samples) = representatives(chain, task, options)?;
+    tracker.set_total(2 * reps.len());
+    let (searches, converged) = if options.screen_iterations == 0 {
+        tracker.set_total(reps.len());
+        let (m, cold) = (&options.method, SolveMethod::Global);
+        let all = search_with(chain, task, &reps, m, cold, tracker)?;
+        let n = all.len();
+        (all, (0..n).collect())
+    } else {
+        screened_searches(chain, task, &reps, options, tracker)?
+    };
+    Ok(Searched {
+        representatives: reps,
+        searches,
+        converged,
+        samples,
+        stop: StopReason::Cap,
+    })
 }
 
 /// The full problem of section IV: sample the self-motion manifold of `task.pose` (IK from seeded random
-/// configurations), reduce the samples to `N` representatives by farthest-point sampling, run the local search
-/// from each in parallel and keep the best (lowest `B`, ties by representative order). With screening (the
-/// default, see [`OptimizeOptions::screen_iterations`]) all representatives get a few cheap iterations and
-/// the best `finalists` continue to convergence. The best posture gets a final global inner solve with the
-/// error vector.
+/// postures, in the arm's space for a chain on a planar base), reduce the samples to representatives by
+/// farthest-point sampling, run the local search from each in parallel and keep the best (lowest `B`, ties
+/// by representative order). With screening (the default, see [`OptimizeOptions::screen_iterations`]) all
+/// representatives get a few cheap iterations and the nested finalists continue to convergence. By default
+/// ([`Stopping::Stall`]) representatives come in batches until the best stops improving or the cap `N` is
+/// reached; the [`Confidence`] says which. The best posture gets a final global inner solve with the error
+/// vector.
 pub fn optimize(
     chain: &Chain,
     task: &StiffnessTask,
     options: &OptimizeOptions,
 ) -> Result<OptimizeResult> {
-    let (reps, samples) = representatives(chain, task, options)?;
-    let tracker = Tracker::new(&options.progress, 2 * reps.len());
-    let (mut searches, converged) = if options.screen_iterations == 0 {
-        tracker.set_total(reps.len());
-        let (m, cold) = (&options.method, SolveMethod::Global);
-        let all = search_with(chain, task, &reps, m, cold, &tracker)?;
-        let n = all.len();
-        (all, (0..n).collect())
-    } else {
-        screened_searches(chain, task, &reps, options, &tracker)?
+    if options.representatives == 0 {
+        return Err(NullspaceError::InvalidOption {
+            name: "representatives",
+            value: 0.0,
+            reason: "need at least one representative",
+        });
+    }
+    let cap = options.representatives;
+    let tracker = Tracker::new(&options.progress, cap + (cap / 10).max(4).min(cap));
+    let run = match options.stopping {
+        Stopping::All => search_all(chain, task, options, &tracker)?,
+        Stopping::Stall { batch, patience } => {
+            if batch == 0 || patience == 0 {
+                return Err(NullspaceError::InvalidOption {
+                    name: "stopping (batch, patience)",
+                    value: batch.min(patience) as f64,
+                    reason: "batch and patience must be at least 1",
+                });
+            }
+            let r = adaptive::adaptive(chain, task, options, (batch, patience), &tracker)?;
+            Searched {
+                representatives: r.representatives,
+                searches: r.searches,
+                converged: r.converged,
+                samples: r.samples,
+                stop: r.stop,
+            }
+        }
     };
     tracker.finish();
+    let Searched {
+        representatives: reps,
+        mut searches,
+        converged,
+        samples,
+        stop,
+    } = run;
     let mut finals: Vec<f64> = converged.iter().map(|&i| searches[i].objective).collect();
-    let confidence = Confidence::of(&mut finals);
+    let confidence = Confidence::of(&mut finals, stop, reps.len());
     let (best_index, _) =
         searches
             .iter()
@@ -301,31 +388,4 @@ pub fn optimize(
         representatives: reps,
         samples,
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn finalists_of_a_prefix_are_finalists_of_the_whole() {
-        // A deterministic scramble of values with ties.
-        let values: Vec<f64> = (0..120u64).map(|i| ((i * 7919 + 13) % 37) as f64).collect();
-        for per in [0, 1, 3] {
-            let all = nested_finalists(&values, per);
-            for m in [1, 5, 17, 40, 119] {
-                let part = nested_finalists(&values[..m], per);
-                assert!(part.iter().all(|i| all.contains(i)), "m = {m}, per = {per}");
-            }
-            // The best value is always a finalist, and the set is sorted.
-            let best = (0..values.len())
-                .min_by(|&a, &b| values[a].total_cmp(&values[b]))
-                .unwrap_or(0);
-            assert!(all.contains(&best));
-            assert!(all.windows(2).all(|w| w[0] < w[1]));
-        }
-        // More finalists per prefix, more finalists.
-        assert!(nested_finalists(&values, 1).len() < nested_finalists(&values, 3).len());
-        assert_eq!(nested_finalists(&values[..3], 0), vec![0, 1, 2]);
-    }
 }

@@ -31,18 +31,22 @@ pub struct Confidence {
     pub representatives: usize,
     /// Searches run to convergence from independent starts.
     pub converged_searches: usize,
-    /// Distinct local optima among them: groups of final `B` values more than [`Confidence::TOLERANCE`]
+    /// Distinct local optima among them: groups of final `B` values more than [`Confidence::SAME_OPTIMUM`]
     /// (relative) apart.
     pub distinct_optima: usize,
-    /// Converged searches that ended within [`Confidence::TOLERANCE`] (relative) of the best `B`.
+    /// Converged searches that ended within [`Confidence::SAME_OPTIMUM`] (relative) of the best `B`.
     pub best_hits: usize,
 }
 
 impl Confidence {
-    /// Relative tolerance under which two final values of `B` count as the same optimum: 0.1 %, a tenth of
-    /// the 1 % that counts as the same quality (searches into the same minimum stop up to a few 1e-4 apart:
-    /// they stop when `B` changes by less than 1e-5 relative over 10 iterations).
-    pub const TOLERANCE: f64 = 1e-3;
+    /// Relative tolerance of the searches' final values (they stop when `B` changes by less than 1e-5
+    /// relative over 10 iterations): values closer than this are the same number.
+    pub const TOLERANCE: f64 = 1e-4;
+
+    /// Relative tolerance under which two final values of `B` count as the same optimum in the report: 0.1 %,
+    /// a tenth of the 1 % that counts as the same quality (searches into the same minimum stop up to a few
+    /// [`Confidence::TOLERANCE`] apart).
+    pub const SAME_OPTIMUM: f64 = 1e-3;
 
     /// Relative improvement of the best `B` below which a batch counts as no improvement for
     /// [`Stopping::Stall`](super::Stopping::Stall).
@@ -51,7 +55,7 @@ impl Confidence {
     /// The confidence of the final values `b` of converged searches.
     pub(crate) fn of(b: &mut [f64], stop: StopReason, representatives: usize) -> Self {
         b.sort_by(f64::total_cmp);
-        let same = |a: f64, c: f64| (c - a).abs() <= Self::TOLERANCE * a.abs().max(c.abs());
+        let same = |a: f64, c: f64| (c - a).abs() <= Self::SAME_OPTIMUM * a.abs().max(c.abs());
         let distinct =
             b.windows(2).filter(|w| !same(w[0], w[1])).count() + usize::from(!b.is_empty());
         let best_hits = b.iter().filter(|&&x| same(b[0], x)).count();
@@ -83,5 +87,9 @@ mod tests {
                 best_hits: 2,
             }
         );
+        // Within 0.1 %: the same optimum; 0.2 % apart: another one.
+        let mut b = vec![1.0, 1.0 + 5e-4, 1.002];
+        let c = Confidence::of(&mut b, StopReason::Cap, 3);
+        assert_eq!((c.distinct_optima, c.best_hits), (2, 2));
     }
 }

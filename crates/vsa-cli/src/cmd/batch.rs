@@ -75,7 +75,7 @@ struct BatchLine {
 }
 
 fn default_representatives() -> usize {
-    20
+    400
 }
 
 /// The result of one line: the document of its command.

@@ -25,8 +25,9 @@ pub struct OptimizeArgs {
     q0: Option<String>,
     #[command(flatten)]
     limits: LimitArgs,
-    /// Number of representatives N of the self-motion manifold (local searches).
-    #[arg(long, default_value_t = 20)]
+    /// Most representatives N of the self-motion manifold (local searches): the analytic search adds them
+    /// in batches of 50 until the best stops improving, the paper's search runs all N.
+    #[arg(long, default_value_t = 400)]
     representatives: usize,
     /// Local search.
     #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic)]
@@ -121,5 +122,10 @@ pub fn run(a: &OptimizeArgs) -> CliResult<()> {
     );
     print_joint_table(&doc.joint_names, Some(&doc.q), &doc.k, &doc.active_bounds);
     print_errors(doc.errors.as_ref());
+    let c = &doc.confidence;
+    println!(
+        "confidence: {} of {} converged searches reached the best, {} distinct optima; {} representatives, stopped: {}",
+        c.best_hits, c.converged_searches, c.distinct_optima, c.representatives, c.stop
+    );
     Ok(())
 }

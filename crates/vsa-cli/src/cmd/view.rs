@@ -34,8 +34,8 @@ pub struct ViewArgs {
     q0: Option<String>,
     #[command(flatten)]
     limits: LimitArgs,
-    /// Search: number of representatives N of the self-motion manifold.
-    #[arg(long, default_value_t = 20)]
+    /// Search: most representatives N of the self-motion manifold (as `vsa optimize`).
+    #[arg(long, default_value_t = 400)]
     representatives: usize,
     /// Search: local search method.
     #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic)]

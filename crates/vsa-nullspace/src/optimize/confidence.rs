@@ -21,7 +21,7 @@ impl StopReason {
     }
 }
 
-/// How sure an [`OptimizeResult`] is, from the searches that ran to convergence (the finalists, or every
+/// How sure an [`OptimizeResult`](crate::OptimizeResult) is, from the searches that ran to convergence (the finalists, or every
 /// representative without screening).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Confidence {

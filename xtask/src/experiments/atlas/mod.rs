@@ -100,12 +100,13 @@ impl AtlasData {
     }
 }
 
+/// The search at every point: all `reps` representatives, screened (the search these slices were pinned
+/// with; the batched default search with its stopping rule stops after one batch at this N).
 fn options(sc: &Scenario, reps: usize) -> AtlasOptions {
     AtlasOptions {
         optimize: OptimizeOptions {
-            representatives: reps,
             seed: sc.seed,
-            ..OptimizeOptions::default()
+            ..OptimizeOptions::screened(reps)
         },
         ..AtlasOptions::default()
     }

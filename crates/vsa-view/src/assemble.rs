@@ -185,6 +185,11 @@ impl<'a> SceneBuilder<'a> {
         Ok(())
     }
 
+    /// `B` of a state added with [`SceneBuilder::add_state`] (`None` for an unknown index).
+    pub fn b(&self, state: usize) -> Option<f64> {
+        self.scene.states.get(state).map(|s| s.b)
+    }
+
     /// The chain.
     pub fn chain(&self) -> &'a Chain {
         self.chain

@@ -88,6 +88,15 @@ pub fn optimize_scene(
         );
         optima.push(b.add_state(label, &s.q, &s.k)?);
     }
+    // The slider is sorted by the B the page shows (recomputed from q and k; it can differ from the search's
+    // value in the last bit, which would put equal optima out of order).
+    optima.sort_by(|&x, &y| {
+        let (bx, by) = (
+            b.b(x).unwrap_or(f64::INFINITY),
+            b.b(y).unwrap_or(f64::INFINITY),
+        );
+        bx.total_cmp(&by).then(x.cmp(&y))
+    });
     if count > 1 {
         let initial = optima.iter().position(|&s| s == best).unwrap_or(0);
         b.add_slider(

@@ -1,9 +1,17 @@
 """Shared fixtures of the vsa_stiffness test suite: paths into the repository's fixtures/ folder."""
 
 import json
+import os
 import pathlib
 
 import pytest
+from hypothesis import settings
+
+# The same examples on every run, so that a test run (CI) is reproducible; VSA_HYPOTHESIS_EXPLORE=1 draws new
+# ones (what hypothesis does by default) to look for failures, which it then keeps in .hypothesis/.
+settings.register_profile("reproducible", derandomize=True)
+settings.register_profile("explore", derandomize=False)
+settings.load_profile("explore" if os.environ.get("VSA_HYPOTHESIS_EXPLORE") else "reproducible")
 
 import vsa_stiffness as vsa
 

@@ -104,8 +104,15 @@ proptest! {
         let g = WeightMatrix::paper_eq17();
         let sol = StiffnessSolver::new().solve(&j, &target, &g, &bounds, &SolveOptions::default()).unwrap();
         prop_assert_eq!(sol.method, MethodUsed::ExactLinear);
+        // Forward error of recovering k from K = J^-T diag(k*) J^-1 in floating point: K carries rounding
+        // errors of about eps ||J^-1||^2 max(k*), which reach k as eps cond(J)^2 max(k*) (near the UR5's wrist
+        // singularity, q5 = 0, cond(J) is 1e4 and more). Away from singularities this is below 1e-6 k*.
+        let sv = j.clone().svd(false, false).singular_values;
+        let cond = sv.max() / sv.min();
+        let k_max = k_star.iter().cloned().fold(0.0, f64::max);
         for i in 0..6 {
-            prop_assert!((sol.k[i] - k_star[i]).abs() < 1e-6 * k_star[i], "k[{i}] = {} vs {}", sol.k[i], k_star[i]);
+            let tol = 1e-6 * k_star[i] + 16.0 * f64::EPSILON * cond * cond * k_max;
+            prop_assert!((sol.k[i] - k_star[i]).abs() < tol, "k[{i}] = {} vs {} (cond(J) {cond:.3e}, tolerance {tol:.3e})", sol.k[i], k_star[i]);
         }
         prop_assert!(sol.objective < 1e-8 * g.norm(target.matrix()).unwrap());
     }

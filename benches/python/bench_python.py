@@ -72,9 +72,15 @@ def bench_jacobian(n_batch):
         f"python loop over robot.jacobian, N = {n_batch}: {t_loop * 1e3:.2f} ms = "
         f"{t_loop / n_batch * 1e9:.0f} ns/Jacobian"
     )
-    for threads in (None, 1):
-        t = per_call(lambda: robot.jacobians(qs, threads=threads), 5, repeat=5)
-        label = "all cores" if threads is None else f"{threads} thread"
+    buffer = np.empty((n_batch, 6, robot.dof))
+    runs = [
+        (None, None, "all cores"),
+        (None, buffer, "all cores, out= reused buffer"),
+        (1, None, "1 thread"),
+        (1, buffer, "1 thread, out= reused buffer"),
+    ]
+    for threads, out, label in runs:
+        t = per_call(lambda: robot.jacobians(qs, threads=threads, out=out), 5, repeat=5)
         line = (
             f"vsa robot.jacobians(Q), N = {n_batch}, {label}: {t * 1e3:.2f} ms = {t / n_batch * 1e9:.0f} ns/Jacobian"
             f"  ({t_loop / t:.1f}x faster than the loop"
@@ -84,15 +90,18 @@ def bench_jacobian(n_batch):
         print(line + ")")
     c_loop = cpu_per_call(lambda: [robot.jacobian(q) for q in qs], 1, repeat=5)
     c_one = cpu_per_call(lambda: robot.jacobians(qs, threads=1), 5, repeat=5)
+    c_out = cpu_per_call(lambda: robot.jacobians(qs, threads=1, out=buffer), 5, repeat=5)
     print(
         f"CPU time of the calling thread, N = {n_batch}: loop {c_loop / n_batch * 1e9:.0f} ns/Jacobian, "
-        f"jacobians(Q, threads=1) {c_one / n_batch * 1e9:.0f} ns/Jacobian ({c_loop / c_one:.1f}x)"
+        f"jacobians(Q, threads=1) {c_one / n_batch * 1e9:.0f} ns/Jacobian ({c_loop / c_one:.1f}x), "
+        f"with out= {c_out / n_batch * 1e9:.0f} ns/Jacobian ({c_loop / c_out:.1f}x)"
     )
     if t_pin is not None:
         c_pin = cpu_per_call(lambda: pin.computeFrameJacobian(model, data, q, fid, frame), 200_000, repeat=5)
         print(
             f"CPU time: pinocchio call {c_pin * 1e9:.0f} ns, jacobians(Q, threads=1) per Jacobian "
-            f"{c_one / n_batch * 1e9:.0f} ns ({c_pin / (c_one / n_batch):.1f}x)"
+            f"{c_one / n_batch * 1e9:.0f} ns ({c_pin / (c_one / n_batch):.1f}x), with out= "
+            f"{c_out / n_batch * 1e9:.0f} ns ({c_pin / (c_out / n_batch):.1f}x)"
         )
     for n_small in (10, 100, 1000, 5000):
         small = qs[:n_small]

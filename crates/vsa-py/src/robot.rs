@@ -2,7 +2,7 @@
 
 use std::sync::Mutex;
 
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
@@ -55,6 +55,34 @@ fn fill_jacobians(
         write_rows(j, o);
     }
     Ok(())
+}
+
+/// `out` of `jacobians` checked: a C-contiguous, writeable float64 array of exactly `shape`.
+fn output_array<'py>(
+    out: &Bound<'py, PyAny>,
+    shape: [usize; 3],
+) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    let array = out.cast::<PyArray3<f64>>().map_err(|_| {
+        vsa_err(format!(
+            "out must be a float64 numpy array of shape ({}, {}, {})",
+            shape[0], shape[1], shape[2]
+        ))
+    })?;
+    if array.shape() != shape {
+        return Err(vsa_err(format!(
+            "out has shape {:?} but the Jacobians need ({}, {}, {})",
+            array.shape(),
+            shape[0],
+            shape[1],
+            shape[2]
+        )));
+    }
+    if !array.is_c_contiguous() {
+        return Err(vsa_err(
+            "out must be C-contiguous (numpy.empty(..., order='C'))",
+        ));
+    }
+    Ok(array.clone())
 }
 
 /// A robot arm: the serial chain of movable joints from a base link to a tip link of a URDF.
@@ -304,14 +332,17 @@ impl Robot {
     /// Jacobians at many configurations: `Q` of shape (N, n) gives (N, 6, n), with the GIL released; in
     /// parallel on `threads` threads (default: all cores) when N is large enough for threads to pay off
     /// (small batches run on the calling thread). Same `frame` names as `jacobian`; the result does not
-    /// depend on `threads`.
-    #[pyo3(name = "jacobians", signature = (q, frame="world-aligned", threads=None))]
+    /// depend on `threads`. With `out` (a C-contiguous, writeable float64 array of shape (N, 6, n)) the
+    /// Jacobians are written into it and it is returned: a loop that calls this repeatedly then reuses
+    /// memory the process has already touched instead of a fresh array each time.
+    #[pyo3(name = "jacobians", signature = (q, frame="world-aligned", threads=None, out=None))]
     fn jacobians_py<'py>(
         &self,
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,
         threads: Option<usize>,
+        out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let frame = parse_frame(frame)?;
         let qs = floats(q, "Q", 2)?;
@@ -329,15 +360,20 @@ impl Robot {
         if threads == Some(0) {
             return Err(vsa_err("threads must be at least 1"));
         }
+        let array = match out {
+            Some(o) => output_array(o, [count, 6, n])?,
+            // A zeroed numpy array (calloc: no pass over it).
+            None => PyArray3::<f64>::zeros(py, [count, 6, n], false),
+        };
         let input = qs.slice()?;
-        // The output is written in place: a zeroed numpy array (calloc: no pass over it) lent to the
-        // workers as one mutable slice while the GIL is released.
-        let array = PyArray3::<f64>::zeros(py, [count, 6, n], false);
         {
-            let mut guard = array.readwrite();
+            // The output is lent to the workers as one mutable slice while the GIL is released.
+            let mut guard = array
+                .try_readwrite()
+                .map_err(|e| vsa_err(format!("out cannot be written: {e}")))?;
             let out = guard
                 .as_slice_mut()
-                .map_err(|e| vsa_err(format!("internal: output array: {e}")))?;
+                .map_err(|e| vsa_err(format!("out is not C-contiguous: {e}")))?;
             let chain = &self.chain;
             let sequential = count < PARALLEL_MIN_BATCH || threads == Some(1);
             if sequential {

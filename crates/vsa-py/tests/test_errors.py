@@ -66,6 +66,22 @@ def test_bad_configuration_batches(panda):
         panda.jacobians(np.zeros((2, 7)), threads=0)
 
 
+def test_bad_output_buffers(panda):
+    qs = np.zeros((4, 7))
+    with raises(r"out has shape \[4, 6, 6\] but the Jacobians need \(4, 6, 7\)"):
+        panda.jacobians(qs, out=np.empty((4, 6, 6)))
+    with raises(r"out must be a float64 numpy array of shape \(4, 6, 7\)"):
+        panda.jacobians(qs, out=np.empty((4, 6, 7), dtype=np.float32))
+    with raises(r"out must be a float64 numpy array of shape \(4, 6, 7\)"):
+        panda.jacobians(qs, out=[[0.0] * 7] * 4)
+    with raises("out must be C-contiguous"):
+        panda.jacobians(qs, out=np.empty((4, 7, 6)).transpose(0, 2, 1))
+    frozen = np.empty((4, 6, 7))
+    frozen.flags.writeable = False
+    with raises("out cannot be written"):
+        panda.jacobians(qs, out=frozen)
+
+
 def test_bad_urdf_files(tmp_path):
     missing = tmp_path / "missing.urdf"
     with raises(f"cannot read URDF {missing}"):

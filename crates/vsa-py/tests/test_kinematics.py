@@ -95,6 +95,20 @@ def test_jacobians_of_non_contiguous_and_integer_batches(panda):
     np.testing.assert_array_equal(panda.jacobians(ints.tolist()), panda.jacobians(ints))
 
 
+@pytest.mark.parametrize("count", [5, 3001])
+def test_jacobians_into_out_overwrite_it_and_return_it(panda, count):
+    rng = np.random.default_rng(11)
+    qs = rng.uniform(panda.lower, panda.upper, size=(count, 7))
+    out = np.full((count, 6, 7), np.nan)
+    returned = panda.jacobians(qs, frame="tool", out=out)
+    assert returned is out
+    np.testing.assert_array_equal(out, panda.jacobians(qs, frame="tool"))
+    # Reusing the buffer for other configurations overwrites every entry.
+    again = panda.jacobians(qs[::-1].copy(), frame="tool", out=out, threads=2)
+    assert again is out
+    np.testing.assert_array_equal(out, panda.jacobians(qs, frame="tool")[::-1])
+
+
 def test_frames_differ(panda):
     q = np.linspace(-1, 1, 7)
     js = [panda.jacobian(q, f) for f in FRAMES]

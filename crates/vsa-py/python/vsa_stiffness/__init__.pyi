@@ -52,9 +52,15 @@ class Robot:
     def ik(self, pose: ArrayLike, seed: ArrayLike) -> F64:
         """(n,) joint values reaching the (4, 4) pose from `seed`, inside the joint limits."""
     def jacobians(
-        self, q: ArrayLike, frame: Frame = "world-aligned", threads: Optional[int] = None
+        self,
+        q: ArrayLike,
+        frame: Frame = "world-aligned",
+        threads: Optional[int] = None,
+        out: Optional[F64] = None,
     ) -> F64:
-        """(N, 6, n) Jacobians at the N rows of Q (N, n), in parallel (GIL released)."""
+        """(N, 6, n) Jacobians at the N rows of Q (N, n), in parallel (GIL released).
+
+        With `out` (C-contiguous float64 of shape (N, 6, n)) they are written into it and it is returned."""
 
 class BestStiffness:
     """The best bounded joint stiffness of `best_joint_stiffness`."""

@@ -1,12 +1,14 @@
 """Dask scaling of the stiffness atlas: 1 and 2 local worker processes against one process (measurement only).
 
-    python benches/python/bench_dask.py [--grid "0.3:0.7:16,-0.4:0.4:16,0.5"] [--representatives 10]
+    python benches/python/bench_dask.py [--grid "0.3:0.7:24,-0.4:0.4:24,0.5"] [--representatives 10]
 
 Needs the package (release build) and `pip install dask distributed`. Every worker is one process with one
 thread (`threads=1`); the points are cut at whole continuation blocks (`vsa.shard`), so every run gives the
 same atlas (checked). Prints wall times, the speedup of 2 workers over 1, the CPU time the workers spent
 (from `time.process_time` in each worker) and the machine's load average; docs/SCALING.md ("Dask") has the
-numbers of the last run.
+numbers of the last run. The default grid (576 points, 18 chunks of 32) gives each of 2 workers 9 chunks; with
+fewer chunks (the 256 points of a 16 x 16 grid: 8 chunks) the last chunks leave one worker idle and the
+speedup measured on the idle machine drops from 1.72x to 1.67x.
 """
 
 import argparse
@@ -37,7 +39,7 @@ def main():
     from distributed import Client, LocalCluster
 
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--grid", default="0.3:0.7:16,-0.4:0.4:16,0.5")
+    ap.add_argument("--grid", default="0.3:0.7:24,-0.4:0.4:24,0.5")
     ap.add_argument("--representatives", type=int, default=10)
     ap.add_argument("--block", type=int, default=32)
     ap.add_argument("--repeats", type=int, default=2)

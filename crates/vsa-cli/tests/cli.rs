@@ -2,32 +2,8 @@
 //! one line on stderr, nothing on stdout, no panic).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::process::Output;
-
-/// Runs the `vsa` binary built for this test (assert_cmd finds it).
-fn vsa(args: &[&str]) -> Output {
-    assert_cmd::Command::cargo_bin("vsa")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn fixture(rel: &str) -> String {
-    format!("{}/../../fixtures/{rel}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let mut a = args.to_vec();
-    a.push("--json");
-    let out = vsa(&a);
-    assert!(
-        out.status.success(),
-        "vsa {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+mod common;
+use common::{fixture, json, vsa};
 
 fn assert_bad_input(args: &[&str], needle: &str) {
     let out = vsa(args);

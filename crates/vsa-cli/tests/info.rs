@@ -1,15 +1,8 @@
 //! `vsa info` end to end on a small fixture with unbounded joints, a mimic joint and two tips.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::process::Output;
-
-fn vsa(args: &[&str]) -> Output {
-    assert_cmd::Command::cargo_bin("vsa")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap()
-}
+mod common;
+use common::vsa;
 
 fn fixture() -> String {
     format!(

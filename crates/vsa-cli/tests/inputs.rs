@@ -4,23 +4,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::io::Write;
-use std::process::{Output, Stdio};
+use std::process::Stdio;
 
-fn vsa(args: &[&str]) -> Output {
-    assert_cmd::Command::cargo_bin("vsa")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn fixture(rel: &str) -> String {
-    format!("{}/../../fixtures/{rel}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+mod common;
+use common::{fixture, stderr, vsa};
 
 fn refused(args: &[&str], needles: &[&str]) -> String {
     let out = vsa(args);

@@ -2,31 +2,8 @@
 //! `vsa optimize --json` (the search), the page is self-contained, and bad input exits 2.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::process::Output;
-
-fn vsa(args: &[&str]) -> Output {
-    assert_cmd::Command::cargo_bin("vsa")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn fixture(rel: &str) -> String {
-    format!("{}/../../fixtures/{rel}", env!("CARGO_MANIFEST_DIR"))
-}
-
-fn json(args: &[&str]) -> serde_json::Value {
-    let mut a = args.to_vec();
-    a.push("--json");
-    let out = vsa(&a);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
-}
+mod common;
+use common::{fixture, json, vsa};
 
 /// Writes the page and returns its HTML and scene.
 fn view(args: &[&str], name: &str) -> (String, serde_json::Value) {

@@ -1,0 +1,36 @@
+//! Helpers shared by the end-to-end tests of the `vsa` binary (each test file uses some of them).
+#![allow(dead_code, clippy::unwrap_used)]
+
+use std::process::Output;
+
+/// Runs the `vsa` binary built for this test (assert_cmd finds it).
+pub fn vsa(args: &[&str]) -> Output {
+    assert_cmd::Command::cargo_bin("vsa")
+        .unwrap()
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// The path of `rel` under the repository's `fixtures/`.
+pub fn fixture(rel: &str) -> String {
+    format!("{}/../../fixtures/{rel}", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Runs `vsa args --json`, asserts success and parses stdout.
+pub fn json(args: &[&str]) -> serde_json::Value {
+    let mut a = args.to_vec();
+    a.push("--json");
+    let out = vsa(&a);
+    assert!(
+        out.status.success(),
+        "vsa {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
+/// The stderr of a run as text.
+pub fn stderr(out: &Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}

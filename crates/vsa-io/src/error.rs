@@ -69,6 +69,14 @@ pub enum IoError {
     /// A document cannot be written as JSON.
     #[error("cannot write JSON: {0}")]
     Json(#[from] serde_json::Error),
+    /// A JSON text is not the document it should be (its line, column and what is wrong).
+    #[error("cannot read a {document} from JSON: {message}")]
+    ReadJson {
+        /// The document expected (`StiffnessDocument`, ...).
+        document: &'static str,
+        /// The JSON parser's message with the line and column.
+        message: String,
+    },
 }
 
 /// `Result` with [`IoError`].

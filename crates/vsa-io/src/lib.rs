@@ -36,6 +36,7 @@ mod finger;
 mod fk;
 mod info;
 mod joint_values;
+mod json;
 pub mod names;
 mod optimize;
 mod place;
@@ -55,6 +56,7 @@ pub use finger::FingerDocument;
 pub use fk::FkDocument;
 pub use info::{ChainInfo, InfoDocument, JointInfo, LinkInfo, MimicInfo};
 pub use joint_values::{LimitPolicy, MAX_JOINT_MAGNITUDE, check_joint_values};
+pub use json::from_json;
 pub use optimize::{ConfidenceDocument, OptimizeDocument, OptimizeRun, PoseErrorDocument};
 pub use place::{
     CandidateDocument, PlaceDocument, WaypointDocument, WaypointSpec, WaypointsFile, parse_region,

@@ -100,7 +100,7 @@ impl From<&SearchMethod> for SearchMethodName {
 }
 
 /// The stiffness algorithm that produced a solution.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum SolverMethod {
     /// Exact bounded linear least squares (n = m).
     #[serde(rename = "exact-linear")]
@@ -132,7 +132,7 @@ impl From<MethodUsed> for SolverMethod {
 }
 
 /// Why the stiffness solver stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SolverStop {
     /// A direct method finished.
@@ -157,7 +157,7 @@ impl From<StopReason> for SolverStop {
 }
 
 /// Why the posture search stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SearchStopName {
     /// The step became too small to decrease the objective.
@@ -182,7 +182,7 @@ impl From<SearchStop> for SearchStopName {
 }
 
 /// Which bound a joint stiffness sits on.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum JointBound {
     /// Strictly inside its bounds.
     #[serde(rename = "free")]
@@ -222,7 +222,7 @@ impl From<BoundState> for JointBound {
 }
 
 /// How well a principal-axis angle is defined.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum AxisDefined {
     /// Three distinct eigenvalues: the full rotation angle.
@@ -248,5 +248,33 @@ pub fn wire_name<T: Serialize>(v: &T) -> String {
     match serde_json::to_value(v) {
         Ok(serde_json::Value::String(s)) => s,
         _ => String::new(),
+    }
+}
+
+/// Why a posture search stopped taking representatives (`confidence.stop` of `vsa optimize --json`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SearchEndName {
+    /// The best stopped improving (the stopping rule fired).
+    Stalled,
+    /// Every representative up to the cap N was searched.
+    Cap,
+}
+
+impl From<vsa_nullspace::StopReason> for SearchEndName {
+    fn from(s: vsa_nullspace::StopReason) -> Self {
+        match s {
+            vsa_nullspace::StopReason::Stalled => SearchEndName::Stalled,
+            vsa_nullspace::StopReason::Cap => SearchEndName::Cap,
+        }
+    }
+}
+
+impl std::fmt::Display for SearchEndName {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            SearchEndName::Stalled => "stalled",
+            SearchEndName::Cap => "cap",
+        })
     }
 }

@@ -1,11 +1,11 @@
 //! The `optimize` document: posture and joint stiffness for the task's pose.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use vsa_kinematics::{Chain, Pose};
 use vsa_nullspace::{OptimizeOptions, OptimizeResult, ProgressHook, StiffnessTask, optimize};
 
 use crate::error::{IoError, Result};
-use crate::names::{JointBound, SearchMethodName, SearchStopName, TaskFrame};
+use crate::names::{JointBound, SearchEndName, SearchMethodName, SearchStopName, TaskFrame};
 use crate::resolve::Task;
 use crate::stiffness::ErrorsDocument;
 use crate::{check_q, matrix_rows, names_of};
@@ -24,7 +24,7 @@ pub struct OptimizeRun {
 }
 
 /// Position and rotation error of the returned posture against the pose.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PoseErrorDocument {
     /// Position error (m).
     pub position_m: f64,
@@ -33,10 +33,10 @@ pub struct PoseErrorDocument {
 }
 
 /// How sure the search is (`confidence` of `vsa optimize --json`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ConfidenceDocument {
     /// Why the search stopped: `stalled` (the best stopped improving) or `cap` (N representatives searched).
-    pub stop: &'static str,
+    pub stop: SearchEndName,
     /// Representatives searched.
     pub representatives: usize,
     /// Searches run to convergence from independent starts.
@@ -50,7 +50,7 @@ pub struct ConfidenceDocument {
 impl From<&vsa_nullspace::Confidence> for ConfidenceDocument {
     fn from(c: &vsa_nullspace::Confidence) -> Self {
         ConfidenceDocument {
-            stop: c.stop.name(),
+            stop: c.stop.into(),
             representatives: c.representatives,
             converged_searches: c.converged_searches,
             distinct_optima: c.distinct_optima,
@@ -59,12 +59,13 @@ impl From<&vsa_nullspace::Confidence> for ConfidenceDocument {
     }
 }
 
-/// Posture and stiffness for a pose (`vsa optimize --json`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// Posture and stiffness for a pose (`vsa optimize --json`); [`crate::from_json`] reads it back.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OptimizeDocument {
     /// The posture found (rad or m).
     pub q: Vec<f64>,
-    /// The joint stiffness there; `null` for rigid joints.
+    /// The joint stiffness there; `null` for rigid joints (`+inf` here).
+    #[serde(deserialize_with = "crate::json::infinite_for_null")]
     pub k: Vec<f64>,
     /// The chain's joints, in order.
     pub joint_names: Vec<String>,

@@ -1,7 +1,7 @@
 //! The `stiffness` document: the best joint stiffness at a fixed posture.
 
 use nalgebra::Matrix6xX;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use vsa_kinematics::{Chain, compute_jacobian};
 use vsa_stiffness::{
     ErrorVector, SolveOptions, StiffnessError, StiffnessSolution, StiffnessSolver,
@@ -14,7 +14,7 @@ use crate::task_space::{direction_names, rank_hint};
 use crate::{check_q, matrix_rows, names_of};
 
 /// The error vector of eq. (11) (spatial tasks only).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ErrorsDocument {
     /// Rotation between the translational principal frames (degrees; `null` when undefined).
     pub axis_t_deg: Option<f64>,
@@ -55,12 +55,13 @@ pub struct StiffnessRun {
     pub seed: u64,
 }
 
-/// Best joint stiffness at a posture (`vsa stiffness --json`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// Best joint stiffness at a posture (`vsa stiffness --json`); [`crate::from_json`] reads it back.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StiffnessDocument {
     /// The posture (rad or m).
     pub q: Vec<f64>,
-    /// Joint stiffnesses; `null` for rigid joints.
+    /// Joint stiffnesses; `null` for rigid joints (`+inf` here).
+    #[serde(deserialize_with = "crate::json::infinite_for_null")]
     pub k: Vec<f64>,
     /// The chain's joints, in order.
     pub joint_names: Vec<String>,

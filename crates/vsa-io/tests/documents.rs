@@ -115,3 +115,58 @@ fn analyze_reports_a_negative_stiffness_dof_and_limits() {
     );
     assert!(d.distance_to_limits[1].unwrap() < 0.0);
 }
+
+/// A task file with a rigid joint, for documents whose `k` holds `+inf` (`null` in JSON).
+fn with_rigid_wrist(chain: &Chain) -> (vsa_io::Task, vsa_kinematics::Pose) {
+    let text = std::fs::read_to_string(fixture("tasks/lwr4_paper_like.toml")).unwrap();
+    let text = text.replacen("[joints]", "[joints]\nrigid = [\"lwr_joint_7\"]", 1);
+    assert!(text.contains("rigid"), "the task file has a [joints] table");
+    let file = TaskFile::parse(&text, "rigid.toml").unwrap();
+    (file.resolve(chain).unwrap(), file.pose().unwrap())
+}
+
+#[test]
+fn documents_read_back_from_their_json_are_identical() {
+    use vsa_io::{OptimizeDocument, OptimizeRun, from_json};
+    let chain = lwr();
+    let (task, pose) = with_rigid_wrist(&chain);
+    let s = StiffnessDocument::compute(&chain, &Q, &task, StiffnessRun::default()).unwrap();
+    assert_eq!(s.k[6], f64::INFINITY);
+    let text = to_json(&s).unwrap();
+    assert!(text.contains("null"), "+inf is written as null");
+    let back: StiffnessDocument = from_json(&text).unwrap();
+    assert_eq!(back, s);
+    assert_eq!(to_json(&back).unwrap(), text);
+    // Every number of an optimize document comes back to the last bit (line form too).
+    let run = OptimizeRun {
+        representatives: 8,
+        ..OptimizeRun::default()
+    };
+    let o = OptimizeDocument::compute(&chain, &task, pose, &run).unwrap();
+    let line = vsa_io::to_json_line(&o).unwrap();
+    let back: OptimizeDocument = from_json(&line).unwrap();
+    assert_eq!(back, o);
+    for (a, b) in back
+        .cartesian_stiffness
+        .iter()
+        .flatten()
+        .zip(o.cartesian_stiffness.iter().flatten())
+    {
+        assert_eq!(a.to_bits(), b.to_bits());
+    }
+}
+
+#[test]
+fn a_json_text_that_is_not_the_document_names_it_and_the_place() {
+    let err = vsa_io::from_json::<StiffnessDocument>("{\"q\": [1.0,\n \"x\"]}").unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("StiffnessDocument") && msg.contains("line 2"),
+        "{msg}"
+    );
+    let err = vsa_io::from_json::<vsa_io::ConfidenceDocument>(
+        "{\"stop\": \"never\", \"representatives\": 1, \"converged_searches\": 1, \"distinct_optima\": 1, \"best_hits\": 1}",
+    )
+    .unwrap_err();
+    assert!(err.to_string().contains("never"), "{err}");
+}

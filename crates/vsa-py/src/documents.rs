@@ -9,7 +9,7 @@ use numpy::{PyArray1, PyArray2};
 use pyo3::exceptions::PyAttributeError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyTuple};
 use serde::Serialize;
 use vsa_io::{OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun};
 use vsa_nullspace::StiffnessTask;
@@ -44,7 +44,8 @@ fn rows_out<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyAr
     array2_out(py, r, c, rows.concat())
 }
 
-/// The best joint stiffness at a fixed posture (the document of `vsa stiffness --json`).
+/// The best joint stiffness at a fixed posture (the document of `vsa stiffness --json`). It pickles, every
+/// number exact.
 #[pyclass(module = "vsa_stiffness", frozen)]
 pub struct StiffnessResult {
     pub(crate) doc: StiffnessDocument,
@@ -78,6 +79,23 @@ impl StiffnessResult {
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         to_dict(py, &self.doc)
     }
+    /// Pickle support: the document's JSON (numbers exact) and the task text.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let me = slf.get();
+        let json = vsa_io::to_json_line(&me.doc).map_err(to_py)?;
+        let args = (json, me.task_text.clone()).into_pyobject(slf.py())?;
+        Ok((slf.get_type().getattr("_from_state")?, args))
+    }
+    /// Rebuilds a result from the state `__reduce__` wrote.
+    #[staticmethod]
+    fn _from_state(json: &str, task_text: String) -> PyResult<Self> {
+        Ok(StiffnessResult {
+            doc: vsa_io::from_json(json).map_err(to_py)?,
+            task_text,
+        })
+    }
     /// Any other key of the document (`errors`, `method`, `active_bounds`, `joint_names`, ...).
     fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
         field(py, &self.doc, name)
@@ -90,12 +108,16 @@ impl StiffnessResult {
     }
 }
 
-/// Posture and joint stiffness for the task's pose (the document of `vsa optimize --json`).
+/// Posture and joint stiffness for the task's pose (the document of `vsa optimize --json`). It pickles, every
+/// number exact (so `dask` and `multiprocessing` can return it).
 #[pyclass(module = "vsa_stiffness", frozen)]
 pub struct OptimizeResult {
     pub(crate) doc: OptimizeDocument,
-    /// The search itself (every local search, for the sliders of `view`).
-    pub(crate) search: vsa_nullspace::OptimizeResult,
+    /// The search itself (every local search, for the sliders of `view`); `None` after unpickling, when
+    /// `view` runs the same search again from `run` (deterministic: the same searches).
+    pub(crate) search: Option<vsa_nullspace::OptimizeResult>,
+    /// The options the search ran with.
+    pub(crate) run: OptimizeRun,
     /// The task-file text of the task it was computed for (`view` checks it).
     pub(crate) task_text: String,
 }
@@ -125,6 +147,52 @@ impl OptimizeResult {
     /// The document as a dict: the keys and numbers of `vsa optimize --json` (`elapsed_s` is this run's).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         to_dict(py, &self.doc)
+    }
+    /// Pickle support: the document's JSON (numbers exact), the task text and the search's options (the
+    /// local searches themselves are not kept: `view` of an unpickled result runs the same search again).
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let me = slf.get();
+        let json = vsa_io::to_json_line(&me.doc).map_err(to_py)?;
+        let method = vsa_io::names::wire_name(&me.run.method);
+        let r = &me.run;
+        let args = (
+            json,
+            me.task_text.clone(),
+            r.representatives,
+            method,
+            r.seed,
+            r.q0.clone(),
+        );
+        Ok((
+            slf.get_type().getattr("_from_state")?,
+            args.into_pyobject(slf.py())?,
+        ))
+    }
+    /// Rebuilds a result from the state `__reduce__` wrote.
+    #[staticmethod]
+    fn _from_state(
+        json: &str,
+        task_text: String,
+        representatives: usize,
+        method: &str,
+        seed: u64,
+        q0: Option<Vec<f64>>,
+    ) -> PyResult<Self> {
+        let method = serde_json::from_value(serde_json::Value::String(method.into()))
+            .map_err(|_| vsa_err(format!("method '{method}' is not one of paper, analytic")))?;
+        Ok(OptimizeResult {
+            doc: vsa_io::from_json(json).map_err(to_py)?,
+            search: None,
+            run: OptimizeRun {
+                q0,
+                representatives,
+                method,
+                seed,
+            },
+            task_text,
+        })
     }
     /// Any other key of the document (`errors`, `pose_error`, `representatives`, `elapsed_s`, ...).
     fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
@@ -228,7 +296,8 @@ pub fn optimize(
         .map_err(vsa_err)?;
     Ok(OptimizeResult {
         doc,
-        search,
+        search: Some(search),
+        run,
         task_text: t.text.clone(),
     })
 }

@@ -1,4 +1,4 @@
-"""Robots survive pickle (what multiprocessing and Dask use) and give identical results afterwards."""
+"""Robots and results survive pickle (what multiprocessing and Dask use) and give identical results afterwards."""
 
 import pickle
 from concurrent.futures import ThreadPoolExecutor
@@ -6,7 +6,9 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 import vsa_stiffness as vsa
-from conftest import ROBOTS
+from conftest import ROBOTS, TASKS
+
+FIXTURE_TASK = TASKS / "lwr4_paper_like.toml"
 
 
 def test_robot_round_trip(panda):
@@ -44,3 +46,43 @@ def test_one_robot_from_many_python_threads(panda):
     with ThreadPoolExecutor(4) as ex:
         got = list(ex.map(panda.jacobian, qs))
     np.testing.assert_array_equal(np.array(got), expected)
+
+
+def test_results_round_trip_with_every_number_exact(lwr4):
+    task = vsa.Task.from_toml(str(TASKS / "lwr4_paper_like.toml"))
+    q = [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0]
+    s = vsa.stiffness(lwr4, q, task)
+    s2 = pickle.loads(pickle.dumps(s))
+    assert isinstance(s2, vsa.StiffnessResult) and s2 is not s
+    assert s2.to_dict() == s.to_dict()
+    np.testing.assert_array_equal(s2.k, s.k)
+    np.testing.assert_array_equal(s2.cartesian_stiffness, s.cartesian_stiffness)
+    o = vsa.optimize(lwr4, task, representatives=8, seed=3)
+    o2 = pickle.loads(pickle.dumps(o, protocol=pickle.HIGHEST_PROTOCOL))
+    assert isinstance(o2, vsa.OptimizeResult)
+    assert o2.to_dict() == o.to_dict() and o2.objective == o.objective
+    np.testing.assert_array_equal(o2.q, o.q)
+    # The view of an unpickled result runs the same search again: the same scene, sliders included.
+    view = vsa.view(lwr4, task, o, sweep_samples=2).scene
+    assert vsa.view(lwr4, task, o2, sweep_samples=2).scene == view
+    # A different seed is a different search (the seed travels with the result).
+    other = vsa.optimize(lwr4, task, representatives=8, seed=4)
+    assert vsa.view(lwr4, task, other, sweep_samples=2).scene != view
+
+
+def test_rigid_joints_survive_pickle(lwr4):
+    text = (FIXTURE_TASK).read_text().replace("[joints]", '[joints]\nrigid = ["lwr_joint_7"]', 1)
+    task = vsa.Task.from_toml_string(text)
+    s = vsa.stiffness(lwr4, [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0], task)
+    assert s.k[6] == np.inf
+    s2 = pickle.loads(pickle.dumps(s))
+    assert s2.k[6] == np.inf and s2.to_dict() == s.to_dict()
+
+
+def test_a_corrupt_pickle_state_raises_vsa_error():
+    import pytest
+
+    with pytest.raises(vsa.VsaError, match="cannot read a StiffnessDocument from JSON"):
+        vsa.StiffnessResult._from_state('{"q": [1.0]}', "")
+    with pytest.raises(vsa.VsaError, match="method 'gradient' is not one of paper, analytic"):
+        vsa.OptimizeResult._from_state("{}", "", 8, "gradient", 0, None)

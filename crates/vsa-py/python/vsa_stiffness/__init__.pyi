@@ -131,7 +131,8 @@ class Task:
 
 class StiffnessResult:
     """The document of `vsa stiffness --json`; other keys (errors, method, active_bounds, joint_names,
-    starts, iterations, stopped_because, kkt_residual, frame, task_space) are attributes too."""
+    starts, iterations, stopped_because, kkt_residual, frame, task_space) are attributes too. It pickles,
+    every number exact."""
 
     q: F64
     k: F64
@@ -143,7 +144,8 @@ class StiffnessResult:
 class OptimizeResult:
     """The document of `vsa optimize --json`; other keys (errors, pose_error, active_bounds, joint_names,
     stopped_because, method, representatives, samples, iterations, evaluations, seed, elapsed_s, frame)
-    are attributes too."""
+    are attributes too. It pickles, every number exact; `view` of an unpickled result runs the same
+    (deterministic) search again for its sliders."""
 
     q: F64
     k: F64

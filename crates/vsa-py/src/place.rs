@@ -22,16 +22,74 @@ use crate::threads::with_threads;
 /// the waypoints (NaN unless every waypoint is reached); `relative_objective` (R, W) per waypoint (NaN:
 /// unreachable); `best` the index of the best placement (every waypoint reached, smallest worst, then
 /// smallest mean); `q`, `k` (W, n) the postures and joint stiffnesses of the waypoints at the best
-/// placement. `to_dict()` equals `vsa place --json` (`elapsed_s` aside).
+/// placement. `to_dict()` equals `vsa place --json` (`elapsed_s` aside). It pickles, every number exact.
 #[pyclass(module = "vsa_stiffness", frozen)]
 pub struct PlacementResult {
-    placement: Placement,
-    doc: PlaceDocument,
+    /// Index of the best candidate.
+    best: usize,
+    /// x (m), y (m), yaw (rad) of every candidate, row-major (R, 3).
+    placements: Vec<f64>,
+    /// Waypoints reached from each candidate (R).
+    reached: Vec<i64>,
+    /// Worst and mean relative objective of each candidate (R; NaN unless all waypoints are reached).
+    worst: Vec<f64>,
+    mean: Vec<f64>,
+    /// Relative objective of every waypoint at every candidate, row-major (R, W; NaN: unreachable).
+    relative_objective: Vec<f64>,
+    /// Waypoints W.
+    waypoints: usize,
+    /// Postures and joint stiffnesses of the waypoints at the best placement, row-major (W, n; NaN rows:
+    /// unreachable).
+    q: Vec<f64>,
+    k: Vec<f64>,
+    /// Joints n.
     dof: usize,
+    /// `vsa place --json` of this result (what `to_dict` parses).
+    doc_json: String,
 }
 
 fn opt(v: Option<f64>) -> f64 {
     v.unwrap_or(f64::NAN)
+}
+
+impl PlacementResult {
+    /// The arrays of `placement` and its document, for a chain of `dof` joints.
+    fn new(placement: &Placement, doc: &PlaceDocument, dof: usize) -> PyResult<Self> {
+        let c = &placement.candidates;
+        let per_waypoint = |f: fn(&vsa_atlas::PointSolution) -> &Vec<f64>| {
+            let mut data = Vec::new();
+            for o in &placement.best().waypoints {
+                match o.solution() {
+                    Some(s) => data.extend_from_slice(f(s)),
+                    None => data.extend(std::iter::repeat_n(f64::NAN, dof)),
+                }
+            }
+            data
+        };
+        Ok(PlacementResult {
+            best: placement.best,
+            placements: c
+                .iter()
+                .flat_map(|c| [c.placement.x, c.placement.y, c.placement.yaw])
+                .collect(),
+            reached: c.iter().map(|c| c.reached as i64).collect(),
+            worst: c.iter().map(|c| opt(c.worst)).collect(),
+            mean: c.iter().map(|c| opt(c.mean)).collect(),
+            relative_objective: c
+                .iter()
+                .flat_map(|c| c.waypoints.iter().map(|o| opt(o.relative_objective())))
+                .collect(),
+            waypoints: placement.best().waypoints.len(),
+            q: per_waypoint(|s| &s.q),
+            k: per_waypoint(|s| &s.k),
+            dof,
+            doc_json: vsa_io::to_json(doc).map_err(to_py)?,
+        })
+    }
+
+    fn candidates(&self) -> usize {
+        self.reached.len()
+    }
 }
 
 #[pymethods]
@@ -39,120 +97,130 @@ impl PlacementResult {
     /// Index of the best placement.
     #[getter]
     fn best(&self) -> usize {
-        self.placement.best
+        self.best
     }
 
     /// The best placement (x m, y m, yaw rad).
     #[getter]
     fn best_placement<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let p = self.placement.best().placement;
-        vector_out(py, &[p.x, p.y, p.yaw])
+        vector_out(py, &self.placements[3 * self.best..3 * self.best + 3])
     }
 
     /// Every candidate (R, 3): x, y (m), yaw (rad).
     #[getter]
     fn placements<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let c = &self.placement.candidates;
-        let data = c
-            .iter()
-            .flat_map(|c| [c.placement.x, c.placement.y, c.placement.yaw]);
-        array2_out(py, c.len(), 3, data.collect())
+        array2_out(py, self.candidates(), 3, self.placements.clone())
     }
 
     /// Waypoints reached from each candidate (R,).
     #[getter]
     fn reached<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        let v: Vec<i64> = self
-            .placement
-            .candidates
-            .iter()
-            .map(|c| c.reached as i64)
-            .collect();
-        PyArray1::from_vec(py, v)
+        PyArray1::from_vec(py, self.reached.clone())
     }
 
     /// Worst relative objective of each candidate (R,), NaN unless every waypoint is reached.
     #[getter]
     fn worst<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let v: Vec<f64> = self
-            .placement
-            .candidates
-            .iter()
-            .map(|c| opt(c.worst))
-            .collect();
-        PyArray1::from_vec(py, v)
+        vector_out(py, &self.worst)
     }
 
     /// Mean relative objective of each candidate (R,), NaN unless every waypoint is reached.
     #[getter]
     fn mean<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        let v: Vec<f64> = self
-            .placement
-            .candidates
-            .iter()
-            .map(|c| opt(c.mean))
-            .collect();
-        PyArray1::from_vec(py, v)
+        vector_out(py, &self.mean)
     }
 
     /// Relative objective of every waypoint at every candidate (R, W), NaN where unreachable.
     #[getter]
     fn relative_objective<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let c = &self.placement.candidates;
-        let w = c.first().map_or(0, |c| c.waypoints.len());
-        let data = c
-            .iter()
-            .flat_map(|c| c.waypoints.iter().map(|o| opt(o.relative_objective())));
-        array2_out(py, c.len(), w, data.collect())
+        let (r, w) = (self.candidates(), self.waypoints);
+        array2_out(py, r, w, self.relative_objective.clone())
     }
 
     /// Postures of the waypoints at the best placement (W, n).
     #[getter]
     fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        self.per_waypoint(py, |s| &s.q)
+        array2_out(py, self.waypoints, self.dof, self.q.clone())
     }
 
     /// Joint stiffnesses of the waypoints at the best placement (W, n).
     #[getter]
     fn k<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        self.per_waypoint(py, |s| &s.k)
+        array2_out(py, self.waypoints, self.dof, self.k.clone())
     }
 
     /// The document of `vsa place --json` as a dict.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let text = vsa_io::to_json(&self.doc).map_err(to_py)?;
-        Ok(json_loads(py, &text)?.cast_into::<PyDict>()?)
+        Ok(json_loads(py, &self.doc_json)?.cast_into::<PyDict>()?)
+    }
+
+    /// Pickle support: the arrays (numbers exact) and the document's JSON text.
+    fn __reduce__<'py>(
+        slf: &Bound<'py, Self>,
+    ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
+        let m = slf.get();
+        let arrays = (
+            m.placements.clone(),
+            m.reached.clone(),
+            m.worst.clone(),
+            m.mean.clone(),
+        );
+        let per_waypoint = (m.relative_objective.clone(), m.q.clone(), m.k.clone());
+        let shape = (m.best, m.waypoints, m.dof);
+        let args = (shape, arrays, per_waypoint, m.doc_json.clone()).into_pyobject(slf.py())?;
+        Ok((slf.get_type().getattr("_from_state")?, args))
+    }
+
+    /// Rebuilds a result from the state `__reduce__` wrote (lengths are checked).
+    #[staticmethod]
+    fn _from_state(
+        shape: (usize, usize, usize),
+        arrays: (Vec<f64>, Vec<i64>, Vec<f64>, Vec<f64>),
+        per_waypoint: (Vec<f64>, Vec<f64>, Vec<f64>),
+        doc_json: String,
+    ) -> PyResult<Self> {
+        let (best, waypoints, dof) = shape;
+        let (placements, reached, worst, mean) = arrays;
+        let (relative_objective, q, k) = per_waypoint;
+        let r = reached.len();
+        let consistent = placements.len() == 3 * r
+            && worst.len() == r
+            && mean.len() == r
+            && best < r
+            && relative_objective.len() == r * waypoints
+            && q.len() == waypoints * dof
+            && k.len() == waypoints * dof;
+        if !consistent {
+            return Err(vsa_err(
+                "PlacementResult: the pickled arrays do not fit together",
+            ));
+        }
+        Ok(PlacementResult {
+            best,
+            placements,
+            reached,
+            worst,
+            mean,
+            relative_objective,
+            waypoints,
+            q,
+            k,
+            dof,
+            doc_json,
+        })
     }
 
     fn __repr__(&self) -> String {
-        let b = self.placement.best();
+        let b = &self.placements[3 * self.best..3 * self.best + 3];
         format!(
             "PlacementResult({} candidates, best x = {}, y = {}, yaw = {} rad, worst {:.6}, mean {:.6})",
-            self.placement.candidates.len(),
-            b.placement.x,
-            b.placement.y,
-            b.placement.yaw,
-            opt(b.worst),
-            opt(b.mean)
+            self.candidates(),
+            b[0],
+            b[1],
+            b[2],
+            self.worst[self.best],
+            self.mean[self.best]
         )
-    }
-}
-
-impl PlacementResult {
-    fn per_waypoint<'py>(
-        &self,
-        py: Python<'py>,
-        f: impl Fn(&vsa_atlas::PointSolution) -> &Vec<f64>,
-    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let w = &self.placement.best().waypoints;
-        let mut data = Vec::with_capacity(w.len() * self.dof);
-        for o in w {
-            match o.solution() {
-                Some(s) => data.extend_from_slice(f(s)),
-                None => data.extend(std::iter::repeat_n(f64::NAN, self.dof)),
-            }
-        }
-        array2_out(py, w.len(), self.dof, data)
     }
 }
 
@@ -250,9 +318,5 @@ pub fn place(
         })
         .map_err(vsa_err)?;
     let doc = PlaceDocument::new(&r.chain, &placement, &run, elapsed);
-    Ok(PlacementResult {
-        placement,
-        doc,
-        dof: r.chain.dof(),
-    })
+    PlacementResult::new(&placement, &doc, r.chain.dof())
 }

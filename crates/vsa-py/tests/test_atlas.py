@@ -216,6 +216,14 @@ def test_place_gives_the_document_of_the_cli(lwr4, tmp_path):
     np.testing.assert_array_equal(r.best_placement, r.placements[best])
     np.testing.assert_array_equal(r.worst, np.max(r.relative_objective, axis=1))
     assert r.q.shape == (2, 7) and list(r.k[0]) == d["waypoints"][0]["k"]
+    # It pickles, every array and the document unchanged.
+    clone = pickle.loads(pickle.dumps(r))
+    assert clone.best == r.best and clone.to_dict() == r.to_dict() and repr(clone) == repr(r)
+    for name in ("placements", "reached", "worst", "mean", "relative_objective", "q", "k", "best_placement"):
+        np.testing.assert_array_equal(getattr(clone, name), getattr(r, name))
+    with pytest.raises(vsa.VsaError, match="the pickled arrays do not fit together"):
+        vsa.PlacementResult._from_state((9, 2, 7), ([0.0] * 3, [1], [0.1], [0.1]), ([0.1, 0.2], [0.0] * 14,
+                                                                                     [1.0] * 14), "{}")
     # The same path as Task objects (world coordinates) gives the same answer.
     tasks = []
     for pos, yaw in (([1.45, 0.1, 0.55], 0.0), ([1.40, -0.1, 0.60], 20.0)):

@@ -239,7 +239,8 @@ impl Experiment for Table1 {
             for (method, res, e, time) in r.methods() {
                 let _ = writeln!(
                     csv,
-                    "{label},{method},{},{},{},{},{},{},{time}",
+                    // Quoted: a method's name has a comma.
+                    "{label},\"{method}\",{},{},{},{},{},{},{time}",
                     e.axis_t.angle_deg.unwrap_or(f64::NAN),
                     e.axis_r.angle_deg.unwrap_or(f64::NAN),
                     e.rel_t,

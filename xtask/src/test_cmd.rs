@@ -128,6 +128,8 @@ pub fn run_all(root: &Path, opts: &Options) -> Result<()> {
             .args(["-m", "pytest", "crates/vsa-py/tests", "-q"])
             .args(&opts.pytest_args)
             .env("VSA_BIN", &vsa)
+            // This binary, for the test that runs the quick reproduction's Table I.
+            .env("VSA_XTASK", std::env::current_exe()?)
             // dask and distributed are installed above: the Dask test must run, not skip.
             .env("VSA_REQUIRE_DASK", "1"),
         "pytest crates/vsa-py/tests",

@@ -135,6 +135,15 @@ impl Work {
     }
 }
 
+/// Projects the gradient `g` as the motion `-g` of steepest descent (the feasible set may depend on the
+/// direction of motion, e.g. at a joint limit), in place.
+fn project_gradient(f: &mut impl Objective, x: &[f64], g: &mut [f64]) -> Result<()> {
+    g.iter_mut().for_each(|v| *v = -*v);
+    f.project(x, g)?;
+    g.iter_mut().for_each(|v| *v = -*v);
+    Ok(())
+}
+
 impl Bfgs {
     /// Minimises `f` from the feasible point `x` (overwritten with the final iterate). Stops when the
     /// projected gradient is below `1e-9 f` (or `f` decreased by less than `1e-5 f` over 10 iterations), when
@@ -145,7 +154,7 @@ impl Bfgs {
         let mut b = f.value_gradient(x, &mut w.g)?;
         let start = b;
         w.p.copy_from_slice(&w.g);
-        f.project(x, &mut w.p)?;
+        project_gradient(f, x, &mut w.p)?;
         let mut history: VecDeque<f64> = VecDeque::with_capacity(11);
         let mut iterations = 0;
         let mut stop = SearchStop::MaxIterations;
@@ -209,7 +218,7 @@ impl Bfgs {
                 // Armijo: sufficient decrease along d.
                 if bn <= b + 1e-4 * alpha * slope {
                     w.pn.copy_from_slice(&w.g);
-                    f.project(&w.xn, &mut w.pn)?;
+                    project_gradient(f, &w.xn, &mut w.pn)?;
                     w.update(x);
                     f.accepted();
                     x.copy_from_slice(&w.xn);

@@ -10,7 +10,9 @@ pub(crate) trait Objective {
     fn value_gradient(&mut self, x: &[f64], grad: &mut [f64]) -> Result<f64>;
     /// Moves a trial point onto the feasible set in place; `Ok(false)` if that fails (the trial is rejected).
     fn retract(&mut self, x: &mut [f64]) -> Result<bool>;
-    /// Projects `v` onto the tangent space of the feasible set at `x` (a feasible point), in place.
+    /// Projects the motion `v` onto the tangent cone of the feasible set at `x` (a feasible point), in place:
+    /// the tangent space of the manifold, without the components that would push joints at their limits out
+    /// of them.
     fn project(&mut self, x: &[f64], v: &mut [f64]) -> Result<()>;
     /// The last evaluated trial was accepted: it is the new iterate.
     fn accepted(&mut self) {}

@@ -1,14 +1,13 @@
 //! The analytic search: the exact gradient of `B` (envelope theorem) and tangent-space BFGS with Armijo
 //! backtracking ([`crate::bfgs`]) on the posture objective; and tracking, its warm-started form.
 
-use nalgebra::{Matrix6, Matrix6xX, Vector6};
-use vsa_kinematics::{Chain, IkOptions, JacobianFrame, KinematicsData, Pose, project_to_pose};
+use vsa_kinematics::{IkOptions, KinematicsData, Pose, project_to_pose};
 
+use super::projector::Projector;
 use super::{SearchEnd, StiffnessStart, check_steps, start_on_pose};
 use crate::bfgs::Bfgs;
 use crate::error::Result;
 use crate::evaluator::Evaluator;
-use crate::manifold::NullspaceBasis;
 use crate::objective::Objective;
 use crate::report::{LocalSearchResult, SearchStop};
 
@@ -37,80 +36,6 @@ impl Default for AnalyticSearchOptions {
             projection: IkOptions::projection(),
             stiffness_start: StiffnessStart::Global,
         }
-    }
-}
-
-/// `(I - J^+ J) v` at `q` (world-aligned spatial Jacobian): by a Cholesky factorisation of `J J^T` when its
-/// smallest pivot is above 1e-10 of the largest diagonal entry, else with the orthonormal SVD nullspace basis.
-/// The factorisation of the last posture is kept: the search projects two vectors (the new gradient, then the
-/// quasi-Newton direction) at every accepted posture. Allocates nothing after construction.
-struct Projector {
-    q: Vec<f64>,
-    j: Matrix6xX<f64>,
-    chol: Option<nalgebra::Cholesky<f64, nalgebra::U6>>,
-    basis: NullspaceBasis,
-    coords: Vec<f64>,
-}
-
-impl Projector {
-    fn new(n: usize) -> Self {
-        Projector {
-            q: Vec::with_capacity(n),
-            j: Matrix6xX::zeros(n),
-            chol: None,
-            basis: NullspaceBasis::new(n),
-            coords: vec![0.0; n],
-        }
-    }
-
-    /// Factorises `J J^T` at `q` unless it is the last posture.
-    fn load(&mut self, chain: &Chain, data: &mut KinematicsData, q: &[f64]) -> Result<()> {
-        if self.q == q {
-            return Ok(());
-        }
-        let j = vsa_kinematics::compute_jacobian(chain, data, q, JacobianFrame::WorldAligned)?;
-        self.j.copy_from(j);
-        let n = self.j.ncols();
-        let jjt = Matrix6::from_fn(|a, b| (0..n).map(|i| self.j[(a, i)] * self.j[(b, i)]).sum());
-        let diag_max = (0..6).map(|i| jjt[(i, i)]).fold(0.0, f64::max);
-        self.chol = jjt.cholesky().filter(|ch| {
-            let l = ch.l_dirty();
-            let dmin = (0..6)
-                .map(|i| l[(i, i)] * l[(i, i)])
-                .fold(f64::INFINITY, f64::min);
-            dmin > 1e-10 * diag_max
-        });
-        self.q.clear();
-        self.q.extend_from_slice(q);
-        Ok(())
-    }
-
-    fn project(
-        &mut self,
-        chain: &Chain,
-        data: &mut KinematicsData,
-        q: &[f64],
-        v: &mut [f64],
-    ) -> Result<()> {
-        self.load(chain, data, q)?;
-        let n = v.len();
-        if let Some(ch) = &self.chol {
-            let jv = Vector6::from_fn(|r, _| (0..n).map(|i| self.j[(r, i)] * v[i]).sum());
-            let y = ch.solve(&jv);
-            for (i, x) in v.iter_mut().enumerate() {
-                *x -= self.j.column(i).dot(&y);
-            }
-            return Ok(());
-        }
-        let basis = self.basis.compute(chain, data, q)?;
-        let r = basis.ncols();
-        for c in 0..r {
-            self.coords[c] = (0..n).map(|i| basis[(i, c)] * v[i]).sum();
-        }
-        for (i, x) in v.iter_mut().enumerate() {
-            *x = (0..r).map(|c| basis[(i, c)] * self.coords[c]).sum();
-        }
-        Ok(())
     }
 }
 

@@ -3,6 +3,7 @@
 
 mod analytic;
 mod paper;
+mod projector;
 
 pub use analytic::{AnalyticSearchOptions, local_search_analytic, track};
 pub use paper::{PaperSearchOptions, local_search_paper};

@@ -103,10 +103,10 @@ fn default_search_finds_the_best_known_optimum_on_10_dof() {
 }
 
 /// The 13-DoF humanoid-like chain (a 7-D self-motion manifold) is not solved to 1 % by the default search
-/// (0 of 10 tasks within 1 % of the best known optimum, median ratio 1.24 when this test was written; the
-/// long runs need 2000 representatives): this pins today's quality so that it does not get worse, and checks
-/// that the confidence report says so where the result is not the best known one (no second search reached
-/// the best).
+/// (2 of 10 tasks within 1 % of the best known optimum, median ratio 1.11, worst 1.57 when this test was
+/// written; the long runs need 2000 representatives): this pins today's quality so that it does not get
+/// worse, and checks that the confidence report says so where the result is not the best known one (no
+/// second search reached the best).
 #[test]
 fn default_search_on_13_dof_is_pinned_and_says_when_it_is_unsure() {
     let chain = robot("humanoid13", "r_lwr_flange");
@@ -115,7 +115,7 @@ fn default_search_on_13_dof_is_pinned_and_says_when_it_is_unsure() {
     ratios.sort_by(f64::total_cmp);
     let median = 0.5 * (ratios[4] + ratios[5]);
     assert!(
-        median <= 1.3 && ratios[9] <= 1.7,
+        median <= 1.15 && ratios[9] <= 1.6,
         "13 DoF: ratios {ratios:?}"
     );
     for (ratio, c) in &q {
@@ -137,6 +137,7 @@ fn stopping_rule_is_nested_and_reported() {
     let stall = Stopping::Stall {
         batch: 8,
         patience: 1,
+        hits: 0,
     };
     let run = |cap: usize, stopping: Stopping| {
         optimize(
@@ -180,10 +181,28 @@ fn stopping_rule_is_nested_and_reported() {
         Stopping::Stall {
             batch: 8,
             patience: 3,
+            hits: 0,
         },
     );
     assert!(patient.confidence.representatives > r.confidence.representatives);
     assert!(patient.best.objective <= r.best.objective);
+    // Enough searches reaching the best stop the search after the first batch that has them; without the
+    // rule the same searches continue (the larger run contains the smaller one).
+    let confirmed = run(
+        60,
+        Stopping::Stall {
+            batch: 8,
+            patience: 3,
+            hits: 2,
+        },
+    );
+    assert_eq!(confirmed.confidence.stop, StopReason::Confirmed);
+    assert!(confirmed.confidence.best_hits >= 2);
+    assert!(confirmed.confidence.representatives < patient.confidence.representatives);
+    assert_eq!(
+        confirmed.searches[..],
+        patient.searches[..confirmed.searches.len()]
+    );
     let all = run(60, Stopping::All);
     assert_eq!(all.confidence.stop, StopReason::Cap);
     assert_eq!(all.confidence.representatives, 60);
@@ -192,10 +211,12 @@ fn stopping_rule_is_nested_and_reported() {
         Stopping::Stall {
             batch: 0,
             patience: 1,
+            hits: 3,
         },
         Stopping::Stall {
             batch: 4,
             patience: 0,
+            hits: 3,
         },
     ] {
         let e = optimize(

@@ -85,7 +85,7 @@ pub(crate) fn adaptive(
     chain: &Chain,
     task: &StiffnessTask,
     options: &OptimizeOptions,
-    (batch, patience): (usize, usize),
+    (batch, patience, hits): (usize, usize, usize),
     tracker: &Tracker<'_>,
 ) -> Result<AdaptiveRun> {
     let cap = options.representatives;
@@ -144,6 +144,10 @@ pub(crate) fn adaptive(
             .map(|r| r.objective)
             .fold(f64::INFINITY, f64::min);
         history.push(best);
+        if hits > 0 && best_hits(&run, best) >= hits {
+            run.stop = StopReason::Confirmed;
+            break;
+        }
         let k = history.len();
         if k > patience && best >= history[k - 1 - patience] * (1.0 - Confidence::STALL) {
             run.stop = StopReason::Stalled;
@@ -152,6 +156,14 @@ pub(crate) fn adaptive(
     }
     run.samples = pool.pool.len();
     Ok(run)
+}
+
+/// Converged searches of `run` that ended within [`Confidence::SAME_OPTIMUM`] of `best`.
+fn best_hits(run: &AdaptiveRun, best: f64) -> usize {
+    run.converged
+        .iter()
+        .filter(|&&i| Confidence::same_optimum(best, run.searches[i].objective))
+        .count()
 }
 
 /// Runs the finalists of the current prefix that have not run yet to convergence (global inner solve).

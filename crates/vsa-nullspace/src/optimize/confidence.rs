@@ -6,16 +6,20 @@
 pub enum StopReason {
     /// The stopping rule of [`Stopping::Stall`](super::Stopping::Stall): the best `B` stopped improving.
     Stalled,
+    /// The rule of [`Stopping::Stall`](super::Stopping::Stall) with `hits`: enough converged searches from
+    /// independent starts reached the best `B`.
+    Confirmed,
     /// Every representative up to the cap `N` was searched (with [`Stopping::All`](super::Stopping::All),
     /// always).
     Cap,
 }
 
 impl StopReason {
-    /// The name used on the command line and in documents (`stalled`, `cap`).
+    /// The name used on the command line and in documents (`stalled`, `confirmed`, `cap`).
     pub fn name(self) -> &'static str {
         match self {
             StopReason::Stalled => "stalled",
+            StopReason::Confirmed => "confirmed",
             StopReason::Cap => "cap",
         }
     }
@@ -52,10 +56,15 @@ impl Confidence {
     /// [`Stopping::Stall`](super::Stopping::Stall).
     pub const STALL: f64 = 1e-4;
 
+    /// Whether `a` and `c` count as the same optimum (within [`Confidence::SAME_OPTIMUM`], relative).
+    pub(crate) fn same_optimum(a: f64, c: f64) -> bool {
+        (c - a).abs() <= Self::SAME_OPTIMUM * a.abs().max(c.abs())
+    }
+
     /// The confidence of the final values `b` of converged searches.
     pub(crate) fn of(b: &mut [f64], stop: StopReason, representatives: usize) -> Self {
         b.sort_by(f64::total_cmp);
-        let same = |a: f64, c: f64| (c - a).abs() <= Self::SAME_OPTIMUM * a.abs().max(c.abs());
+        let same = Self::same_optimum;
         let distinct =
             b.windows(2).filter(|w| !same(w[0], w[1])).count() + usize::from(!b.is_empty());
         let best_hits = b.iter().filter(|&&x| same(b[0], x)).count();

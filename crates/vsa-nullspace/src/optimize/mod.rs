@@ -37,15 +37,19 @@ pub enum Stopping {
         batch: usize,
         /// Batches without improvement before stopping (at least 1).
         patience: usize,
+        /// Stop also after a batch when at least this many converged searches (from independent starts)
+        /// ended within [`Confidence::SAME_OPTIMUM`] of the best `B` ([`StopReason::Confirmed`]); 0 never.
+        hits: usize,
     },
 }
 
 impl Default for Stopping {
-    /// `Stall { batch: 50, patience: 1 }`.
+    /// `Stall { batch: 50, patience: 1, hits: 3 }`.
     fn default() -> Self {
         Stopping::Stall {
             batch: 50,
             patience: 1,
+            hits: 3,
         }
     }
 }
@@ -63,7 +67,8 @@ pub struct OptimizeOptions {
     /// Where the samples start from (default [`SampleSpace::Joints`]; [`SampleSpace::Arm`] samples the arm's
     /// space of a chain on a planar base).
     pub sample_space: SampleSpace,
-    /// When to stop adding representatives (default [`Stopping::Stall`] with batches of 50, patience 1).
+    /// When to stop adding representatives (default [`Stopping::Stall`] with batches of 50, patience 1, 3
+    /// hits).
     pub stopping: Stopping,
     /// The local search and its options (default [`SearchMethod::Analytic`] with default options).
     pub method: SearchMethod,
@@ -331,7 +336,11 @@ pub fn optimize(
     let tracker = Tracker::new(&options.progress, cap + (cap / 10).max(4).min(cap));
     let run = match options.stopping {
         Stopping::All => search_all(chain, task, options, &tracker)?,
-        Stopping::Stall { batch, patience } => {
+        Stopping::Stall {
+            batch,
+            patience,
+            hits,
+        } => {
             if batch == 0 || patience == 0 {
                 return Err(NullspaceError::InvalidOption {
                     name: "stopping (batch, patience)",
@@ -339,7 +348,7 @@ pub fn optimize(
                     reason: "batch and patience must be at least 1",
                 });
             }
-            let r = adaptive::adaptive(chain, task, options, (batch, patience), &tracker)?;
+            let r = adaptive::adaptive(chain, task, options, (batch, patience, hits), &tracker)?;
             Searched {
                 representatives: r.representatives,
                 searches: r.searches,

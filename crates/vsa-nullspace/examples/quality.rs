@@ -1,0 +1,108 @@
+//! Quality and time of posture-search variants on the seeded tasks of the quality test: per variant and
+//! fixture, how many of `random_task(chain, 0..10)` end within 1 % of the best known `B`
+//! (`fixtures/reference/posture_best_known.json`), the median and worst ratio, and the mean wall time per task.
+//!
+//! Run with `cargo run --release -p vsa-nullspace --features bench-support --example quality -- [variant..]`
+//! (variants: `default`, `paper`, `screened`; default: all three).
+
+use std::time::Instant;
+
+use vsa_kinematics::Chain;
+use vsa_nullspace::bench_support::random_task;
+use vsa_nullspace::{OptimizeOptions, optimize};
+
+fn best_known(text: &str, urdf: &str) -> Vec<f64> {
+    let Some(at) = text.find(&format!("\"urdf\": \"{urdf}\"")) else {
+        return Vec::new();
+    };
+    let list = &text[at..];
+    let key = "\"best_known\": [";
+    let open = list.find(key).map_or(0, |i| i + key.len());
+    let close = open + list[open..].find(']').unwrap_or(0);
+    list[open..close]
+        .split(',')
+        .filter_map(|x| x.trim().parse().ok())
+        .collect()
+}
+
+fn options(variant: &str) -> Option<OptimizeOptions> {
+    Some(match variant {
+        "default" => OptimizeOptions::default(),
+        "paper" => OptimizeOptions::paper(100),
+        "screened" => OptimizeOptions::screened(100),
+        _ => return None,
+    })
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let text =
+        std::fs::read_to_string(format!("{root}/fixtures/reference/posture_best_known.json"))?;
+    let mut variants: Vec<String> = std::env::args().skip(1).collect();
+    if variants.is_empty() {
+        variants = vec!["paper".into(), "screened".into(), "default".into()];
+    }
+    let only = std::env::var("VSA_QUALITY_CHAINS").unwrap_or_default();
+    for (name, tip) in [
+        ("lwr4", "lwr_flange"),
+        ("lwr4_on_base", "lwr_flange"),
+        ("humanoid13", "r_lwr_flange"),
+    ] {
+        if !only.is_empty() && !only.contains(name) {
+            continue;
+        }
+        let urdf = format!("fixtures/robots/{name}.urdf");
+        let chain = Chain::from_urdf_file(format!("{root}/{urdf}"), None, tip)?;
+        let mut known = best_known(&text, &urdf);
+        if known.is_empty() {
+            // No stored reference: the best of a long screened run and the paper's procedure.
+            for seed in 0..10u64 {
+                let task = random_task(&chain, seed)?;
+                let long = OptimizeOptions {
+                    representatives: 400,
+                    finalists: 40,
+                    stopping: vsa_nullspace::Stopping::All,
+                    ..OptimizeOptions::default()
+                };
+                let a = optimize(&chain, &task, &long)?.best.objective;
+                let b = optimize(&chain, &task, &OptimizeOptions::paper(100))?
+                    .best
+                    .objective;
+                known.push(a.min(b));
+            }
+        }
+        for v in &variants {
+            let Some(opt) = options(v) else {
+                eprintln!("unknown variant {v}");
+                continue;
+            };
+            let mut ratios = Vec::new();
+            let mut secs = 0.0;
+            for (seed, b) in known.iter().enumerate() {
+                let task = random_task(&chain, seed as u64)?;
+                let t = Instant::now();
+                let r = optimize(&chain, &task, &opt)?;
+                secs += t.elapsed().as_secs_f64();
+                ratios.push(r.best.objective / b);
+                if std::env::var_os("VSA_QUALITY_VERBOSE").is_some() {
+                    println!(
+                        "  {name} {v} task {seed}: {:.4} {:?}",
+                        r.best.objective / b,
+                        r.confidence
+                    );
+                }
+            }
+            let hits = ratios.iter().filter(|&&x| x <= 1.01).count();
+            let mut s = ratios.clone();
+            s.sort_by(f64::total_cmp);
+            let median = 0.5 * (s[4] + s[5]);
+            println!(
+                "{name:>13} {v:>10}: {hits}/10 within 1 %, median {median:.4}, worst {:.4}, best {:.4}, {:.1} ms/task",
+                s[9],
+                s[0],
+                secs * 100.0
+            );
+        }
+    }
+    Ok(())
+}

@@ -257,6 +257,8 @@ pub fn wire_name<T: Serialize>(v: &T) -> String {
 pub enum SearchEndName {
     /// The best stopped improving (the stopping rule fired).
     Stalled,
+    /// Enough converged searches reached the best (the stopping rule fired).
+    Confirmed,
     /// Every representative up to the cap N was searched.
     Cap,
 }
@@ -265,6 +267,7 @@ impl From<vsa_nullspace::StopReason> for SearchEndName {
     fn from(s: vsa_nullspace::StopReason) -> Self {
         match s {
             vsa_nullspace::StopReason::Stalled => SearchEndName::Stalled,
+            vsa_nullspace::StopReason::Confirmed => SearchEndName::Confirmed,
             vsa_nullspace::StopReason::Cap => SearchEndName::Cap,
         }
     }
@@ -274,6 +277,7 @@ impl std::fmt::Display for SearchEndName {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(match self {
             SearchEndName::Stalled => "stalled",
+            SearchEndName::Confirmed => "confirmed",
             SearchEndName::Cap => "cap",
         })
     }

@@ -35,7 +35,8 @@ pub struct PoseErrorDocument {
 /// How sure the search is (`confidence` of `vsa optimize --json`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ConfidenceDocument {
-    /// Why the search stopped: `stalled` (the best stopped improving) or `cap` (N representatives searched).
+    /// Why the search stopped: `stalled` (the best stopped improving), `confirmed` (enough converged searches
+    /// reached the best) or `cap` (N representatives searched).
     pub stop: SearchEndName,
     /// Representatives searched.
     pub representatives: usize,

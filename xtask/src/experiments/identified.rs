@@ -231,6 +231,50 @@ fn table(d: &IdentifiedData) -> String {
     s
 }
 
+/// The coordinates of [`space`], for the sensitivity sentence (the table in `xtask/src/identify/space.rs`).
+const COORDINATES: [&str; space::DIM] = [
+    "the tool's distance from the shoulder",
+    "the tool's elevation",
+    "the tool's roll",
+    "the tool's pitch",
+    "the tool's yaw",
+    "the principal frame's roll",
+    "the principal frame's pitch",
+    "the principal frame's yaw",
+    "the smallest eigenvalue",
+    "the ratio of the 2nd to the 1st eigenvalue",
+    "the ratio of the 3rd to the 2nd eigenvalue",
+    "k_max relative to the eigenvalues",
+    "k_max / k_min",
+    "the mount offset",
+];
+
+/// How the search's measure changes around the closest scenario when one coordinate moves by 2 % of its range
+/// (`around[i]`: the worse of the two moves of coordinate i; `at`: the measure at the scenario).
+fn sensitivity(around: &[f64], at: f64) -> String {
+    let values = || around.iter().copied().enumerate();
+    let (Some((lo_i, lo)), Some((hi_i, hi))) = (
+        values().min_by(|a, b| a.1.total_cmp(&b.1)),
+        values().max_by(|a, b| a.1.total_cmp(&b.1)),
+    ) else {
+        return String::new();
+    };
+    let name = |i: usize| COORDINATES.get(i).copied().unwrap_or("?");
+    let minimum = if lo > at {
+        "every such move makes it worse: a local minimum of the search"
+    } else {
+        "some move makes it better: not a local minimum at this step"
+    };
+    format!(
+        " How sensitive the numbers are around it: the search's measure (the root mean square of ln(1 + e) over \
+         the ten normalised entry errors e, at the search's effort) is {at:.2} there and {lo:.2} ({}) to {hi:.2} \
+         ({}) when one of the {} coordinates moves by 2 % of its range; {minimum}.",
+        name(lo_i),
+        name(hi_i),
+        around.len()
+    )
+}
+
 fn conclusion(d: &IdentifiedData) -> String {
     let Some(b) = best(&d.doc) else {
         return "No scenario could be evaluated.\n\n".into();
@@ -242,13 +286,7 @@ fn conclusion(d: &IdentifiedData) -> String {
         .find(|m| m.best.first().is_some_and(|c| std::ptr::eq(c, b)));
     let worst = b.entry_errors.iter().fold(0.0f64, |m, &x| m.max(x));
     let sens = map.map_or(String::new(), |m| {
-        let lo = m.sensitivity.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = m.sensitivity.iter().copied().fold(0.0f64, f64::max);
-        format!(
-            " Around it the search distance is rough: moving one coordinate by 2 % of its range gives {lo:.2} to \
-             {hi:.2} against its {:.2}.",
-            b.search_distance
-        )
+        sensitivity(&m.sensitivity, b.search_distance)
     });
     let implication = match b.verdict.as_str() {
         "reproduced" => "Every entry of Table I is within 1 deg or 10 % of the paper's: this space contains a set-up \
@@ -278,6 +316,21 @@ fn conclusion(d: &IdentifiedData) -> String {
 mod tests {
     use super::*;
     use crate::identify::distance::entry_errors;
+
+    #[test]
+    fn the_sensitivity_sentence_names_the_extremes_and_whether_it_is_a_local_minimum() {
+        let mut around = vec![3.0; space::DIM];
+        around[8] = 2.5;
+        around[13] = 4.5;
+        let s = sensitivity(&around, 2.0);
+        assert!(
+            s.contains("2.00 there and 2.50 (the smallest eigenvalue) to 4.50 (the mount offset)")
+        );
+        assert!(s.contains("a local minimum"), "{s}");
+        let s = sensitivity(&around, 2.6);
+        assert!(s.contains("not a local minimum"), "{s}");
+        assert_eq!(sensitivity(&[], 1.0), "");
+    }
 
     /// The committed identification is self-consistent: every candidate's distance, entry errors and verdict
     /// follow from its ten numbers, candidates are sorted, and the scenario decodes from its box coordinates.

@@ -1,38 +1,70 @@
 //! The stiffness atlas: the best posture search of one task at every one of many tool poses.
 
 use vsa_kinematics::{Chain, Pose};
-use vsa_nullspace::{OptimizeOptions, StiffnessTask};
+use vsa_nullspace::{
+    AnalyticSearchOptions, OptimizeOptions, SampleSpace, SearchMethod, StiffnessTask, Stopping,
+};
 
 use crate::continuation::Item;
 use crate::engine::{self, Continuation, Progress};
 use crate::error::{AtlasError, Result};
 use crate::point::{PointOutcome, ToolPoint};
+use crate::reach::Reachability;
 
 /// Options of [`atlas`] and of the placement study (`place`), with documented defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AtlasOptions {
-    /// The posture search at every point ([`vsa_nullspace::optimize`]); default: its defaults with `N = 10`
-    /// representatives. Its `seed` is the same at every point, so a point's own search depends only on the
-    /// point.
+    /// The posture search at every point ([`vsa_nullspace::optimize`]); default
+    /// [`AtlasOptions::point_search`] with `N = 10` representatives. Its `seed` is the same at every point,
+    /// so a point's own search depends only on the point.
     pub optimize: OptimizeOptions,
     /// How neighbouring points help each other (default [`Continuation::default`]: blocks of 64, 3
     /// neighbours).
     pub continuation: Continuation,
+    /// How a pose is found out of reach (default [`Reachability::default`]: a probe first, 1 cm residual).
+    pub reachability: Reachability,
 }
 
 impl Default for AtlasOptions {
     fn default() -> Self {
         AtlasOptions {
-            optimize: OptimizeOptions {
-                representatives: 10,
-                ..OptimizeOptions::default()
-            },
+            optimize: AtlasOptions::point_search(10),
             continuation: Continuation::default(),
+            reachability: Reachability::default(),
         }
     }
 }
 
 impl AtlasOptions {
+    /// The search of one point of an atlas with `n` representatives: a cheaper one than
+    /// [`vsa_nullspace::optimize`]'s defaults (which serve a single pose), because in an atlas the
+    /// continuation brings every point the postures its neighbours converged to. All `n` representatives
+    /// ([`Stopping::All`]) from `2 n` manifold samples uniform in the joints, the analytic search with 10
+    /// screening iterations, and 2 finalists per prefix to convergence (nested, so that more
+    /// representatives never give a worse point). Every field is set here, so an atlas does not change when
+    /// the single-pose defaults do. docs/PERFORMANCE.md (the atlas) gives the cost and the quality against the
+    /// single-pose defaults.
+    pub fn point_search(n: usize) -> OptimizeOptions {
+        OptimizeOptions {
+            representatives: n,
+            samples: 0,
+            sample_space: SampleSpace::Joints,
+            stopping: Stopping::All,
+            method: SearchMethod::Analytic(AnalyticSearchOptions {
+                initial_step: 0.1,
+                min_step: 1e-4,
+                max_iterations: 100,
+                projection: vsa_kinematics::IkOptions::projection(),
+                stiffness_start: vsa_nullspace::StiffnessStart::Global,
+            }),
+            seed: 0,
+            q0: None,
+            screen_iterations: 10,
+            finalists: 2,
+            progress: vsa_nullspace::ProgressHook::default(),
+        }
+    }
+
     /// Errors for options that cannot run (no representative, a block of 0 points).
     pub(crate) fn check(&self) -> Result<()> {
         if self.optimize.representatives == 0 {
@@ -134,16 +166,12 @@ pub fn atlas_with_progress(
             group: 0,
         })
         .collect();
-    let outcomes = engine::run(
-        chain,
-        &items,
-        (&options.optimize, options.continuation),
-        progress,
-    )
-    .map_err(|(index, source)| AtlasError::Point {
-        what: "tool point".into(),
-        index,
-        source,
+    let outcomes = engine::run(chain, &items, options, progress).map_err(|(index, source)| {
+        AtlasError::Point {
+            what: "tool point".into(),
+            index,
+            source,
+        }
     })?;
     let entries = items
         .into_iter()

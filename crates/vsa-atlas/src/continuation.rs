@@ -34,7 +34,7 @@ fn relative(state: &PointState, item: &Item) -> f64 {
 }
 
 /// The `count` nearest of `among` to point `j` (ties by index).
-fn nearest(items: &[Item], j: usize, among: &[usize], count: usize) -> Vec<usize> {
+pub(crate) fn nearest(items: &[Item], j: usize, among: &[usize], count: usize) -> Vec<usize> {
     let mut d: Vec<(f64, usize)> = among
         .iter()
         .map(|&i| (distance(&items[j].task.pose, &items[i].task.pose), i))

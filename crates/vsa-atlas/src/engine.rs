@@ -6,11 +6,13 @@ use std::ops::Range;
 
 use rayon::prelude::*;
 use vsa_kinematics::Chain;
-use vsa_nullspace::{NullspaceError, OptimizeOptions};
+use vsa_nullspace::NullspaceError;
 
+use crate::atlas::AtlasOptions;
 use crate::continuation::{Item, outcome, sweep};
 use crate::own::{PointState, own_search};
 use crate::point::PointOutcome;
+use crate::reach::early_unreachable;
 
 /// How the points of a computation help each other.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -83,20 +85,26 @@ fn blocks(items: &[Item], size: usize) -> Vec<Range<usize>> {
     out
 }
 
-/// One block: own searches (in parallel), then the sweeps.
+/// One block: the reachability probes, the own searches of the points not found unreachable by them (in
+/// parallel), then the sweeps.
 fn solve_block(
     chain: &Chain,
     items: &[Item],
     range: Range<usize>,
-    options: (&OptimizeOptions, Continuation),
+    options: &AtlasOptions,
     progress: &dyn Progress,
 ) -> Result<Vec<PointOutcome>, (usize, NullspaceError)> {
-    let (optimize, continuation) = options;
+    let (optimize, continuation) = (&options.optimize, options.continuation);
     let part = &items[range.clone()];
+    let early = early_unreachable(chain, part, optimize, options.reachability);
     let states: Vec<Result<PointState, NullspaceError>> = part
         .par_iter()
-        .map(|item| {
-            let s = own_search(chain, &item.task, optimize);
+        .zip(early)
+        .map(|(item, early)| {
+            let s = match early {
+                Some(unreached) => Ok(PointState::unreachable(unreached)),
+                None => own_search(chain, &item.task, optimize),
+            };
             progress.advance(1);
             s
         })
@@ -120,10 +128,10 @@ fn solve_block(
 pub(crate) fn run(
     chain: &Chain,
     items: &[Item],
-    options: (&OptimizeOptions, Continuation),
+    options: &AtlasOptions,
     progress: &dyn Progress,
 ) -> Result<Vec<PointOutcome>, (usize, NullspaceError)> {
-    let size = options.1.block().max(1);
+    let size = options.continuation.block().max(1);
     let parts: Vec<Result<Vec<PointOutcome>, (usize, NullspaceError)>> = blocks(items, size)
         .into_par_iter()
         .map(|r| solve_block(chain, items, r, options, progress))

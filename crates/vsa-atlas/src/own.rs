@@ -43,6 +43,17 @@ pub(crate) struct PointState {
     pub converged: Vec<f64>,
 }
 
+impl PointState {
+    /// A point found unreachable without a search.
+    pub(crate) fn unreachable(unreached: Unreached) -> Self {
+        PointState {
+            best: None,
+            unreached,
+            converged: Vec::new(),
+        }
+    }
+}
+
 /// Whether a search ended at a local minimum (not at its iteration cap).
 pub(crate) fn converged(r: &LocalSearchResult) -> bool {
     !matches!(r.stop, SearchStop::MaxIterations)
@@ -73,15 +84,11 @@ pub(crate) fn own_search(
             tries,
             position_error,
             rotation_error,
-        }) => Ok(PointState {
-            best: None,
-            unreached: Unreached {
-                tries,
-                position_error,
-                rotation_error,
-            },
-            converged: Vec::new(),
-        }),
+        }) => Ok(PointState::unreachable(Unreached {
+            tries,
+            position_error,
+            rotation_error,
+        })),
         Err(e) => Err(e),
     }
 }

@@ -175,17 +175,12 @@ pub fn place_with_progress(
             });
         }
     }
-    let outcomes = engine::run(
-        chain,
-        &items,
-        (&options.optimize, options.continuation),
-        progress,
-    )
-    .map_err(|(i, source)| AtlasError::Point {
-        what: format!("waypoint {} at placement", i / region.len()),
-        index: i % region.len(),
-        source,
-    })?;
+    let outcomes =
+        engine::run(chain, &items, options, progress).map_err(|(i, source)| AtlasError::Point {
+            what: format!("waypoint {} at placement", i / region.len()),
+            index: i % region.len(),
+            source,
+        })?;
     let mut per: Vec<Vec<PointOutcome>> = vec![Vec::with_capacity(waypoints.len()); region.len()];
     for (i, o) in outcomes.into_iter().enumerate() {
         per[i % region.len()].push(o);

@@ -5,8 +5,8 @@
 mod common;
 
 use vsa_atlas::{
-    AtlasError, AtlasOptions, Continuation, Grid, GridAxis, Origin, PointOutcome, ToolPoint, atlas,
-    shard,
+    AtlasError, AtlasOptions, Continuation, Grid, GridAxis, Origin, PointOutcome, Reachability,
+    SEEDS, ToolPoint, atlas, shard,
 };
 use vsa_nullspace::OptimizeOptions;
 use vsa_nullspace::bench_support::random_task;
@@ -36,6 +36,7 @@ fn options(continuation: Continuation) -> AtlasOptions {
             ..AtlasOptions::default().optimize
         },
         continuation,
+        ..AtlasOptions::default()
     }
 }
 
@@ -164,6 +165,7 @@ fn more_nested_representatives_never_give_a_worse_point() {
                     ..OptimizeOptions::default()
                 },
                 continuation: Continuation::Off,
+                ..AtlasOptions::default()
             };
             let a = atlas(&chain, &task, &points, &opts).unwrap();
             for (i, e) in a.entries.iter().enumerate() {
@@ -210,6 +212,40 @@ fn every_point_reports_its_errors_posture_and_residual() {
     assert!(u.tries > 0 && u.position_error > 1.0);
     assert!((a.entries[3].pose.rotation.matrix() - turned.matrix()).norm() < 1e-15);
     assert_ne!(a.entries[3].outcome, a.entries[0].outcome);
+}
+
+#[test]
+fn the_probe_finds_poses_far_out_of_reach_with_a_few_ik_attempts() {
+    let chain = common::lwr4();
+    let task = common::task(&chain, [0.45, 0.15, 0.45]);
+    let mut points = grid7();
+    points.truncate(3);
+    // 3 m and 1.5 m away: far beyond the arm's reach of about 1.1 m.
+    points.push(ToolPoint::from([3.0, 0.0, 0.45]));
+    points.push(ToolPoint::from([1.5, 0.0, 0.45]));
+    let run = |reachability| {
+        let opts = AtlasOptions {
+            reachability,
+            ..options(Continuation::default())
+        };
+        atlas(&chain, &task, &points, &opts).unwrap().entries
+    };
+    let (probe, search) = (run(Reachability::default()), run(Reachability::Search));
+    // The reachable points do not depend on how the others were found out of reach.
+    assert_eq!(probe[..3], search[..3]);
+    for i in 3..5 {
+        let (PointOutcome::Unreachable(p), PointOutcome::Unreachable(s)) =
+            (&probe[i].outcome, &search[i].outcome)
+        else {
+            panic!("point {i} is out of reach");
+        };
+        // At most 10 random attempts and one per reached neighbour, against 10 per sample wanted (2 N).
+        assert!(p.tries <= 10 + SEEDS, "point {i}: {} tries", p.tries);
+        assert_eq!(s.tries, 10 * 2 * 6, "point {i}");
+        assert!(p.position_error > 0.3 && s.position_error > 0.3);
+    }
+    // A residual threshold above the miss: every point runs its search.
+    assert_eq!(run(Reachability::Probe { residual: 10.0 }), search);
 }
 
 #[test]

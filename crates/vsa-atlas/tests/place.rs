@@ -16,6 +16,7 @@ fn options(continuation: Continuation) -> AtlasOptions {
             ..OptimizeOptions::default()
         },
         continuation,
+        ..AtlasOptions::default()
     }
 }
 

@@ -260,10 +260,12 @@ fn sensitivity(around: &[f64], at: f64) -> String {
         return String::new();
     };
     let name = |i: usize| COORDINATES.get(i).copied().unwrap_or("?");
+    // `around` keeps the worse of the two moves of each coordinate: it can show that the scenario is not a
+    // local minimum (both moves of some coordinate are no worse), never that it is one.
     let minimum = if lo > at {
-        "every such move makes it worse: a local minimum of the search"
+        "each value is the worse of a coordinate's two moves, so whether the other move improves it is not known"
     } else {
-        "some move makes it better: not a local minimum at this step"
+        "both moves of that coordinate are no worse: not a local minimum at this step"
     };
     format!(
         " How sensitive the numbers are around it: the search's measure (the root mean square of ln(1 + e) over \
@@ -318,7 +320,7 @@ mod tests {
     use crate::identify::distance::entry_errors;
 
     #[test]
-    fn the_sensitivity_sentence_names_the_extremes_and_whether_it_is_a_local_minimum() {
+    fn the_sensitivity_sentence_names_the_extremes_and_claims_no_minimum_it_cannot_show() {
         let mut around = vec![3.0; space::DIM];
         around[8] = 2.5;
         around[13] = 4.5;
@@ -326,7 +328,10 @@ mod tests {
         assert!(
             s.contains("2.00 there and 2.50 (the smallest eigenvalue) to 4.50 (the mount offset)")
         );
-        assert!(s.contains("a local minimum"), "{s}");
+        assert!(
+            s.contains("not known") && !s.contains("a local minimum"),
+            "{s}"
+        );
         let s = sensitivity(&around, 2.6);
         assert!(s.contains("not a local minimum"), "{s}");
         assert_eq!(sensitivity(&[], 1.0), "");

@@ -3,7 +3,7 @@
 //! The binding's own type extraction would raise `TypeError` for a list of ints or a non-contiguous view;
 //! the users of this package pass all of those. So every array argument goes through [`floats`]: a
 //! C-contiguous `float64` numpy array is read in place (no copy), anything else is converted once with
-//! `numpy.asarray(x, dtype=float64, order="C")`, and a failure of that conversion, a wrong shape or a
+//! `numpy.require(x, float64, ["C", "A", "E"])` (C order, aligned, a base-class array), and a failure of that conversion, a wrong shape or a
 //! non-finite entry becomes a `VsaError` naming the argument.
 
 use nalgebra::DMatrix;
@@ -53,15 +53,47 @@ fn shape_text(shape: &[usize]) -> String {
     }
 }
 
+/// `out`-style argument `what` checked: a C-contiguous, aligned, writeable float64 array of exactly `shape`.
+pub fn output_array3<'py>(
+    out: &Bound<'py, PyAny>,
+    what: &str,
+    shape: [usize; 3],
+) -> PyResult<Bound<'py, PyArray3<f64>>> {
+    let wanted = shape_text(&shape);
+    let array = out.cast::<PyArray3<f64>>().map_err(|_| {
+        vsa_err(format!(
+            "{what} must be a float64 numpy array of shape {wanted}"
+        ))
+    })?;
+    if array.shape() != shape {
+        return Err(vsa_err(format!(
+            "{what} has shape {} but the result needs {wanted}",
+            shape_text(array.shape())
+        )));
+    }
+    if !usable(array) {
+        return Err(vsa_err(format!(
+            "{what} must be C-contiguous and aligned (numpy.empty({wanted}), order 'C')"
+        )));
+    }
+    Ok(array.clone())
+}
+
+/// C-contiguous with aligned float64 data: what a slice can be taken of.
+fn usable<D: numpy::ndarray::Dimension>(a: &Bound<'_, numpy::PyArray<f64, D>>) -> bool {
+    a.is_c_contiguous() && (a.data() as usize).is_multiple_of(std::mem::align_of::<f64>())
+}
+
 /// Reads `obj` as a float64 array of any shape (entries may be infinite or NaN); `what` names it in errors.
 pub fn floats_any<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<Floats<'py>> {
     let array = match obj.cast::<PyArrayDyn<f64>>() {
-        Ok(a) if a.is_c_contiguous() => a.clone(),
+        Ok(a) if usable(a) => a.clone(),
         _ => {
-            static ASARRAY: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
-            let f = ASARRAY.import(obj.py(), "numpy", "asarray")?;
+            // A base-class, C-contiguous, aligned float64 array (a copy only where needed).
+            static REQUIRE: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+            let f = REQUIRE.import(obj.py(), "numpy", "require")?;
             let converted = f
-                .call1((obj, "float64", "C"))
+                .call1((obj, "float64", ["C", "A", "E"]))
                 .map_err(|e| vsa_err(format!("{what} is not an array of numbers ({e})")))?;
             converted
                 .cast_into::<PyArrayDyn<f64>>()

@@ -91,10 +91,9 @@ impl StiffnessResult {
     /// Rebuilds a result from the state `__reduce__` wrote.
     #[staticmethod]
     fn _from_state(json: &str, task_text: String) -> PyResult<Self> {
-        Ok(StiffnessResult {
-            doc: vsa_io::from_json(json).map_err(to_py)?,
-            task_text,
-        })
+        let doc = vsa_io::from_json(json).map_err(to_py)?;
+        crate::pickle::check_stiffness_document(&doc)?;
+        Ok(StiffnessResult { doc, task_text })
     }
     /// Any other key of the document (`errors`, `method`, `active_bounds`, `joint_names`, ...).
     fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
@@ -182,8 +181,10 @@ impl OptimizeResult {
     ) -> PyResult<Self> {
         let method = serde_json::from_value(serde_json::Value::String(method.into()))
             .map_err(|_| vsa_err(format!("method '{method}' is not one of paper, analytic")))?;
+        let doc = vsa_io::from_json(json).map_err(to_py)?;
+        crate::pickle::check_optimize_document(&doc)?;
         Ok(OptimizeResult {
-            doc: vsa_io::from_json(json).map_err(to_py)?,
+            doc,
             search: None,
             run: OptimizeRun {
                 q0,

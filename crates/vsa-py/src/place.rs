@@ -183,13 +183,14 @@ impl PlacementResult {
         let (placements, reached, worst, mean) = arrays;
         let (relative_objective, q, k) = per_waypoint;
         let r = reached.len();
-        let consistent = placements.len() == 3 * r
+        let size = |a: usize, b: usize, len: usize| a.checked_mul(b) == Some(len);
+        let consistent = size(3, r, placements.len())
             && worst.len() == r
             && mean.len() == r
             && best < r
-            && relative_objective.len() == r * waypoints
-            && q.len() == waypoints * dof
-            && k.len() == waypoints * dof;
+            && size(r, waypoints, relative_objective.len())
+            && size(waypoints, dof, q.len())
+            && size(waypoints, dof, k.len());
         if !consistent {
             return Err(vsa_err(
                 "PlacementResult: the pickled arrays do not fit together",

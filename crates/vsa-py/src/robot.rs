@@ -2,13 +2,13 @@
 
 use std::sync::Mutex;
 
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
 use vsa_kinematics::{Chain, IkOptions, JacobianFrame, KinematicsData};
 
-use crate::convert::{array2_out, array3_out, floats, pose_out, vector_out};
+use crate::convert::{array2_out, array3_out, floats, output_array3, pose_out, vector_out};
 use crate::error::{to_py, vsa_err};
 use crate::threads::with_threads;
 
@@ -41,6 +41,13 @@ fn write_rows(j: &nalgebra::Matrix6xX<f64>, out: &mut [f64]) {
     }
 }
 
+/// Whether two slices share memory (views of one buffer that numpy's borrow check does not see, such as two
+/// memory maps of one file).
+fn overlap(a: &[f64], b: &[f64]) -> bool {
+    let (a, b) = (a.as_ptr_range(), b.as_ptr_range());
+    a.start < b.end && b.start < a.end
+}
+
 /// The Jacobians of the configurations in `qs` (rows of n values) into `out` (6 n values per row).
 fn fill_jacobians(
     chain: &Chain,
@@ -55,34 +62,6 @@ fn fill_jacobians(
         write_rows(j, o);
     }
     Ok(())
-}
-
-/// `out` of `jacobians` checked: a C-contiguous, writeable float64 array of exactly `shape`.
-fn output_array<'py>(
-    out: &Bound<'py, PyAny>,
-    shape: [usize; 3],
-) -> PyResult<Bound<'py, PyArray3<f64>>> {
-    let array = out.cast::<PyArray3<f64>>().map_err(|_| {
-        vsa_err(format!(
-            "out must be a float64 numpy array of shape ({}, {}, {})",
-            shape[0], shape[1], shape[2]
-        ))
-    })?;
-    if array.shape() != shape {
-        return Err(vsa_err(format!(
-            "out has shape {:?} but the Jacobians need ({}, {}, {})",
-            array.shape(),
-            shape[0],
-            shape[1],
-            shape[2]
-        )));
-    }
-    if !array.is_c_contiguous() {
-        return Err(vsa_err(
-            "out must be C-contiguous (numpy.empty(..., order='C'))",
-        ));
-    }
-    Ok(array.clone())
 }
 
 /// A robot arm: the serial chain of movable joints from a base link to a tip link of a URDF.
@@ -332,9 +311,10 @@ impl Robot {
     /// Jacobians at many configurations: `Q` of shape (N, n) gives (N, 6, n), with the GIL released; in
     /// parallel on `threads` threads (default: all cores) when N is large enough for threads to pay off
     /// (small batches run on the calling thread). Same `frame` names as `jacobian`; the result does not
-    /// depend on `threads`. With `out` (a C-contiguous, writeable float64 array of shape (N, 6, n)) the
-    /// Jacobians are written into it and it is returned: a loop that calls this repeatedly then reuses
-    /// memory the process has already touched instead of a fresh array each time.
+    /// depend on `threads`. With `out` (a C-contiguous, aligned, writeable float64 array of shape (N, 6, n),
+    /// not sharing memory with `Q`) the Jacobians are written into it and it is returned: a loop that calls
+    /// this repeatedly then reuses memory the process has already touched instead of a fresh array each
+    /// time. Other Python threads must not use `out` during the call (the GIL is released).
     #[pyo3(name = "jacobians", signature = (q, frame="world-aligned", threads=None, out=None))]
     fn jacobians_py<'py>(
         &self,
@@ -361,19 +341,24 @@ impl Robot {
             return Err(vsa_err("threads must be at least 1"));
         }
         let array = match out {
-            Some(o) => output_array(o, [count, 6, n])?,
+            Some(o) => output_array3(o, "out", [count, 6, n])?,
             // A zeroed numpy array (calloc: no pass over it).
             None => PyArray3::<f64>::zeros(py, [count, 6, n], false),
         };
         let input = qs.slice()?;
         {
             // The output is lent to the workers as one mutable slice while the GIL is released.
-            let mut guard = array
-                .try_readwrite()
-                .map_err(|e| vsa_err(format!("out cannot be written: {e}")))?;
+            let mut guard = array.try_readwrite().map_err(|e| {
+                vsa_err(format!(
+                    "out cannot be written ({e}): it is read-only, Q itself or a view of Q"
+                ))
+            })?;
             let out = guard
                 .as_slice_mut()
-                .map_err(|e| vsa_err(format!("out is not C-contiguous: {e}")))?;
+                .map_err(|e| vsa_err(format!("internal: out: {e}")))?;
+            if overlap(out, input) {
+                return Err(vsa_err("out shares memory with Q: pass a separate array"));
+            }
             let chain = &self.chain;
             let sequential = count < PARALLEL_MIN_BATCH || threads == Some(1);
             if sequential {

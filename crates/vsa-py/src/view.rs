@@ -276,14 +276,19 @@ pub fn view(
             posture(r, &resolved, &res.doc.q, &res.doc.k)?
         }
         Some(obj) if obj.is_instance_of::<OptimizeResult>() => {
-            let mut o = view_options(r, "result", options)?;
+            let o = view_options(r, "result", options)?;
             let res = obj.cast::<OptimizeResult>()?.get();
             check_same("result", &res.task_text, &res.doc.joint_names, r, t)?;
-            if res.search.is_none() {
-                // An unpickled result: the same search again, from its own options.
-                o.run = res.run.clone();
-            }
-            searched(py, r, t, &resolved, res.search.as_ref(), &o)?
+            let rerun;
+            let search = match &res.search {
+                Some(s) => s,
+                None => {
+                    // An unpickled result: the same search again, from its own options.
+                    rerun = crate::pickle::rerun_search(py, r, t, &resolved, res, o.threads)?;
+                    &rerun
+                }
+            };
+            searched(py, r, t, &resolved, Some(search), &o)?
         }
         Some(obj) => {
             let o = view_options(r, "posture", options)?;

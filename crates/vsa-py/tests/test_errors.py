@@ -66,20 +66,55 @@ def test_bad_configuration_batches(panda):
         panda.jacobians(np.zeros((2, 7)), threads=0)
 
 
+def unaligned(shape):
+    """A C-contiguous, writeable float64 array whose data is not 8-byte aligned."""
+    raw = np.zeros(8 * int(np.prod(shape)) + 1, dtype=np.uint8)
+    a = raw[1:].view(np.float64).reshape(shape)
+    assert a.flags.c_contiguous and not a.flags.aligned
+    return a
+
+
 def test_bad_output_buffers(panda):
     qs = np.zeros((4, 7))
-    with raises(r"out has shape \[4, 6, 6\] but the Jacobians need \(4, 6, 7\)"):
+    with raises(r"out has shape \(4, 6, 6\) but the result needs \(4, 6, 7\)"):
         panda.jacobians(qs, out=np.empty((4, 6, 6)))
     with raises(r"out must be a float64 numpy array of shape \(4, 6, 7\)"):
         panda.jacobians(qs, out=np.empty((4, 6, 7), dtype=np.float32))
     with raises(r"out must be a float64 numpy array of shape \(4, 6, 7\)"):
         panda.jacobians(qs, out=[[0.0] * 7] * 4)
-    with raises("out must be C-contiguous"):
+    with raises("out must be C-contiguous and aligned"):
         panda.jacobians(qs, out=np.empty((4, 7, 6)).transpose(0, 2, 1))
+    with raises("out must be C-contiguous and aligned"):
+        panda.jacobians(qs, out=unaligned((4, 6, 7)))
     frozen = np.empty((4, 6, 7))
     frozen.flags.writeable = False
     with raises("out cannot be written"):
         panda.jacobians(qs, out=frozen)
+
+
+def test_output_that_shares_memory_with_the_configurations_is_refused(panda):
+    # Overlapping views of the same array: numpy's borrow check sees it.
+    buf = np.zeros(4 * 42 + 4 * 7)
+    with raises("out cannot be written .*Q itself or a view of Q"):
+        panda.jacobians(buf[140:168].reshape(4, 7), out=buf[:168].reshape(4, 6, 7))
+    # Disjoint parts of one array are fine.
+    q = buf[-28:].reshape(4, 7)
+    np.testing.assert_array_equal(panda.jacobians(q, out=buf[:168].reshape(4, 6, 7)), panda.jacobians(q.copy()))
+    # Two arrays over one buffer with different bases: the address ranges are compared.
+    raw = bytearray(8 * (4 * 42))
+    out = np.frombuffer(raw, dtype=np.float64).reshape(4, 6, 7)
+    q = np.frombuffer(raw, dtype=np.float64)[140:168].reshape(4, 7)
+    with raises("out shares memory with Q"):
+        panda.jacobians(q, out=out)
+
+
+def test_unaligned_configurations_are_read_correctly(panda):
+    rng = np.random.default_rng(5)
+    qs = rng.uniform(panda.lower, panda.upper, size=(6, 7))
+    odd = unaligned((6, 7))
+    odd[:] = qs
+    np.testing.assert_array_equal(panda.jacobians(odd), panda.jacobians(qs))
+    np.testing.assert_array_equal(panda.jacobian(unaligned((7,)) + qs[0]), panda.jacobian(qs[0]))
 
 
 def test_bad_urdf_files(tmp_path):

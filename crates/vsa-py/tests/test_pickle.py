@@ -1,9 +1,11 @@
 """Robots and results survive pickle (what multiprocessing and Dask use) and give identical results afterwards."""
 
+import json
 import pickle
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
+import pytest
 
 import vsa_stiffness as vsa
 from conftest import ROBOTS, TASKS
@@ -79,10 +81,40 @@ def test_rigid_joints_survive_pickle(lwr4):
     assert s2.k[6] == np.inf and s2.to_dict() == s.to_dict()
 
 
-def test_a_corrupt_pickle_state_raises_vsa_error():
-    import pytest
+def test_the_search_options_travel_with_the_result(lwr4):
+    task = vsa.Task.from_toml(str(FIXTURE_TASK))
+    q0 = vsa.optimize(lwr4, task, representatives=2).q + 0.05  # near the pose, so it projects onto it
+    for kwargs in ({"method": "paper", "representatives": 4}, {"q0": q0, "representatives": 4, "seed": 2}):
+        o = vsa.optimize(lwr4, task, **kwargs)
+        o2 = pickle.loads(pickle.dumps(o))
+        assert o2.to_dict() == o.to_dict()
+        assert vsa.view(lwr4, task, o2, sweep_samples=0).scene == vsa.view(lwr4, task, o, sweep_samples=0).scene
 
+
+def test_a_stale_or_corrupt_pickle_state_raises_vsa_error(lwr4):
     with pytest.raises(vsa.VsaError, match="cannot read a StiffnessDocument from JSON"):
         vsa.StiffnessResult._from_state('{"q": [1.0]}', "")
     with pytest.raises(vsa.VsaError, match="method 'gradient' is not one of paper, analytic"):
         vsa.OptimizeResult._from_state("{}", "", 8, "gradient", 0, None)
+    task = vsa.Task.from_toml(str(FIXTURE_TASK))
+    s = vsa.stiffness(lwr4, [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0], task)
+    ctor, (text, task_text) = s.__reduce__()
+    d = json.loads(text)
+    d["k"] = d["k"][:5]
+    with pytest.raises(vsa.VsaError, match="StiffnessResult: the pickled document does not fit together: k has 5"):
+        ctor(json.dumps(d), task_text)
+    # A result whose search no longer ends where the document says (another version, an edited pickle): the
+    # view says so instead of showing other postures.
+    o = vsa.optimize(lwr4, task, representatives=4)
+    ctor, state = o.__reduce__()
+    d = json.loads(state[0])
+    d["objective"] *= 1.0 + 1e-12
+    stale = ctor(json.dumps(d), *state[1:])
+    with pytest.raises(vsa.VsaError, match="its search, run again for the view, ends elsewhere"):
+        vsa.view(lwr4, task, stale)
+    d["cartesian_stiffness"] = d["cartesian_stiffness"][:5]
+    with pytest.raises(vsa.VsaError, match="cartesian_stiffness is not 6 x 6"):
+        ctor(json.dumps(d), *state[1:])
+    with pytest.raises(vsa.VsaError, match="the pickled arrays do not fit together"):
+        vsa.PlacementResult._from_state((0, 2**63, 2), ([0.0] * 3, [1], [0.1], [0.1]), ([0.1] * 2, [0.0] * 4,
+                                                                                        [1.0] * 4), "{}")

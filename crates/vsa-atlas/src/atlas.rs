@@ -36,20 +36,29 @@ impl Default for AtlasOptions {
 }
 
 impl AtlasOptions {
+    /// Representatives per batch of [`AtlasOptions::point_search`].
+    pub const BATCH: usize = 10;
+
     /// The search of one point of an atlas with `n` representatives: a cheaper one than
     /// [`vsa_nullspace::optimize`]'s defaults (which serve a single pose), because in an atlas the
-    /// continuation brings every point the postures its neighbours converged to. All `n` representatives
-    /// ([`Stopping::All`]) from `2 n` manifold samples uniform in the joints, the analytic search with 10
-    /// screening iterations, and 2 finalists per prefix to convergence (nested, so that more
-    /// representatives never give a worse point). Every field is set here, so an atlas does not change when
-    /// the single-pose defaults do. docs/PERFORMANCE.md (the atlas) gives the cost and the quality against the
-    /// single-pose defaults.
+    /// continuation brings every point the postures its neighbours converged to. All `n` representatives, in
+    /// batches of [`AtlasOptions::BATCH`] drawn from [`AtlasOptions::BATCH`] x 2 new manifold samples each
+    /// (uniform in the joints), so the representatives of a smaller `n` are the first ones of a larger `n`;
+    /// the analytic search with 10 screening iterations, then 2 finalists per prefix to convergence (nested,
+    /// so that more representatives never give a worse point). Every field is set here, so an atlas does not
+    /// change when the single-pose defaults do. docs/PERFORMANCE.md (the atlas) gives the cost and the
+    /// quality against the single-pose defaults.
     pub fn point_search(n: usize) -> OptimizeOptions {
         OptimizeOptions {
             representatives: n,
             samples: 0,
             sample_space: SampleSpace::Joints,
-            stopping: Stopping::All,
+            // No stopping rule: `patience` is never reached and `hits` is off.
+            stopping: Stopping::Stall {
+                batch: AtlasOptions::BATCH,
+                patience: usize::MAX,
+                hits: 0,
+            },
             method: SearchMethod::Analytic(AnalyticSearchOptions {
                 initial_step: 0.1,
                 min_step: 1e-4,
@@ -63,6 +72,11 @@ impl AtlasOptions {
             finalists: 2,
             progress: vsa_nullspace::ProgressHook::default(),
         }
+    }
+
+    /// The parts the engine runs with.
+    pub(crate) fn parts(&self) -> engine::Options<'_> {
+        (&self.optimize, self.continuation, self.reachability)
     }
 
     /// Errors for options that cannot run (no representative, a block of 0 points).
@@ -166,13 +180,14 @@ pub fn atlas_with_progress(
             group: 0,
         })
         .collect();
-    let outcomes = engine::run(chain, &items, options, progress).map_err(|(index, source)| {
-        AtlasError::Point {
-            what: "tool point".into(),
-            index,
-            source,
-        }
-    })?;
+    let outcomes =
+        engine::run(chain, &items, options.parts(), progress).map_err(|(index, source)| {
+            AtlasError::Point {
+                what: "tool point".into(),
+                index,
+                source,
+            }
+        })?;
     let entries = items
         .into_iter()
         .zip(outcomes)

@@ -6,13 +6,15 @@ use std::ops::Range;
 
 use rayon::prelude::*;
 use vsa_kinematics::Chain;
-use vsa_nullspace::NullspaceError;
+use vsa_nullspace::{NullspaceError, OptimizeOptions};
 
-use crate::atlas::AtlasOptions;
 use crate::continuation::{Item, outcome, sweep};
 use crate::own::{PointState, own_search};
 use crate::point::PointOutcome;
-use crate::reach::early_unreachable;
+use crate::reach::{Reachability, early_unreachable};
+
+/// What [`run`] needs of the atlas options: the search at each point, the continuation, the reachability.
+pub(crate) type Options<'a> = (&'a OptimizeOptions, Continuation, Reachability);
 
 /// How the points of a computation help each other.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -91,12 +93,12 @@ fn solve_block(
     chain: &Chain,
     items: &[Item],
     range: Range<usize>,
-    options: &AtlasOptions,
+    options: Options<'_>,
     progress: &dyn Progress,
 ) -> Result<Vec<PointOutcome>, (usize, NullspaceError)> {
-    let (optimize, continuation) = (&options.optimize, options.continuation);
+    let (optimize, continuation, reachability) = options;
     let part = &items[range.clone()];
-    let early = early_unreachable(chain, part, optimize, options.reachability);
+    let early = early_unreachable(chain, part, optimize, reachability);
     let states: Vec<Result<PointState, NullspaceError>> = part
         .par_iter()
         .zip(early)
@@ -128,10 +130,10 @@ fn solve_block(
 pub(crate) fn run(
     chain: &Chain,
     items: &[Item],
-    options: &AtlasOptions,
+    options: Options<'_>,
     progress: &dyn Progress,
 ) -> Result<Vec<PointOutcome>, (usize, NullspaceError)> {
-    let size = options.continuation.block().max(1);
+    let size = options.1.block().max(1);
     let parts: Vec<Result<Vec<PointOutcome>, (usize, NullspaceError)>> = blocks(items, size)
         .into_par_iter()
         .map(|r| solve_block(chain, items, r, options, progress))

@@ -176,10 +176,12 @@ pub fn place_with_progress(
         }
     }
     let outcomes =
-        engine::run(chain, &items, options, progress).map_err(|(i, source)| AtlasError::Point {
-            what: format!("waypoint {} at placement", i / region.len()),
-            index: i % region.len(),
-            source,
+        engine::run(chain, &items, options.parts(), progress).map_err(|(i, source)| {
+            AtlasError::Point {
+                what: format!("waypoint {} at placement", i / region.len()),
+                index: i % region.len(),
+                source,
+            }
         })?;
     let mut per: Vec<Vec<PointOutcome>> = vec![Vec::with_capacity(waypoints.len()); region.len()];
     for (i, o) in outcomes.into_iter().enumerate() {

@@ -149,6 +149,14 @@ fn continuation_makes_the_10_dof_atlas_flat_over_the_base_range() {
 
 #[test]
 fn more_nested_representatives_never_give_a_worse_point() {
+    // The single-pose search with a fixed sample set, and the atlas's own search (batches of 10 from a
+    // growing sample pool; N = 20 is two batches).
+    let single = |n| OptimizeOptions {
+        representatives: n,
+        samples: 20,
+        ..OptimizeOptions::default()
+    };
+    let searches: [&dyn Fn(usize) -> OptimizeOptions; 2] = [&single, &AtlasOptions::point_search];
     for (chain, seed) in [(common::lwr4(), 2), (common::lwr4_on_base(), 1)] {
         let task = random_task(&chain, seed).unwrap();
         let p = task.pose.translation.vector;
@@ -156,27 +164,25 @@ fn more_nested_representatives_never_give_a_worse_point() {
             .iter()
             .map(|d| ToolPoint::from([p.x + d, p.y, p.z]))
             .collect();
-        let mut last = vec![f64::INFINITY; points.len()];
-        for n in [2, 5, 10] {
-            let opts = AtlasOptions {
-                optimize: OptimizeOptions {
-                    representatives: n,
-                    samples: 20,
-                    ..OptimizeOptions::default()
-                },
-                continuation: Continuation::Off,
-                ..AtlasOptions::default()
-            };
-            let a = atlas(&chain, &task, &points, &opts).unwrap();
-            for (i, e) in a.entries.iter().enumerate() {
-                let b = e.outcome.solution().map_or(f64::INFINITY, |s| s.objective);
-                assert!(
-                    b <= last[i],
-                    "{} DoF, N = {n}, point {i}: {b} > {}",
-                    chain.dof(),
-                    last[i]
-                );
-                last[i] = b;
+        for (s, search) in searches.iter().enumerate() {
+            let mut last = vec![f64::INFINITY; points.len()];
+            for n in [2, 5, 10, 20] {
+                let opts = AtlasOptions {
+                    optimize: search(n),
+                    continuation: Continuation::Off,
+                    ..AtlasOptions::default()
+                };
+                let a = atlas(&chain, &task, &points, &opts).unwrap();
+                for (i, e) in a.entries.iter().enumerate() {
+                    let b = e.outcome.solution().map_or(f64::INFINITY, |s| s.objective);
+                    assert!(
+                        b <= last[i],
+                        "{} DoF, search {s}, N = {n}, point {i}: {b} > {}",
+                        chain.dof(),
+                        last[i]
+                    );
+                    last[i] = b;
+                }
             }
         }
     }
@@ -239,9 +245,10 @@ fn the_probe_finds_poses_far_out_of_reach_with_a_few_ik_attempts() {
         else {
             panic!("point {i} is out of reach");
         };
-        // At most 10 random attempts and one per reached neighbour, against 10 per sample wanted (2 N).
+        // At most 10 random attempts and one per reached neighbour, against 10 per sample wanted (2 per
+        // representative of the first batch).
         assert!(p.tries <= 10 + SEEDS, "point {i}: {} tries", p.tries);
-        assert_eq!(s.tries, 10 * 2 * 6, "point {i}");
+        assert_eq!(s.tries, 10 * 2 * AtlasOptions::BATCH, "point {i}");
         assert!(p.position_error > 0.3 && s.position_error > 0.3);
     }
     // A residual threshold above the miss: every point runs its search.

@@ -106,7 +106,9 @@ proptest! {
         prop_assert_eq!(sol.method, MethodUsed::ExactLinear);
         // Forward error of recovering k from K = J^-T diag(k*) J^-1 in floating point: K carries rounding
         // errors of about eps ||J^-1||^2 max(k*), which reach k as eps cond(J)^2 max(k*) (near the UR5's wrist
-        // singularity, q5 = 0, cond(J) is 1e4 and more). Away from singularities this is below 1e-6 k*.
+        // singularity, q5 = 0, cond(J) is 1e4 and more). Away from singularities this is below 1e-6 k*, so
+        // the test is tight there; next to one the bound is loose (the shrunk case: cond 5.7e5, error 2e-5 k*
+        // against a bound of 0.36 k*), and `near_singular_posture_methods_agree` checks those postures.
         let sv = j.clone().svd(false, false).singular_values;
         let cond = sv.max() / sv.min();
         let k_max = k_star.iter().cloned().fold(0.0, f64::max);

@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
-"""Recompute the reproduction's Table I from the URDF, q and k alone, with numpy and nothing of this project.
+"""Recompute the reproduction's Table I from the URDF, the scenario file, q and k, with numpy alone.
 
     python3 scripts/recompute_table1.py target/reproduce/table1_rows.json
 
 For every row of `table1_rows.json` (`cargo xtask reproduce` writes it beside `table1.json`): parse the URDF
 with xml.etree, walk the chain from the base (the row's `base` or the root link) to `tip`, compute the forward
 kinematics and the Jacobian; check q against the URDF's limits, k against its bounds and the tool against the
-row's target pose; compute eq. (4), K_C = (J diag(1/k) J^T)^-1 in the row's frame (`tool`: tool axes,
+target pose of the row's scenario file (the task, K_CD, the bounds and G are rebuilt from that file by
+table1_scenario.py and checked against the row); compute eq. (4), K_C = (J diag(1/k) J^T)^-1 in the row's frame (`tool`: tool axes,
 `world`: base axes, both at the tool point) against `obtained_stiffness`, the error vector of eq. (11) against
 `errors`, and B / ||K_CD||_G with the row's weights G. Then check the Table I numbers made from the rows:
 `table1.json` (relative B of both searches, pose error), `table1.csv` and the Table I rows of `report.md`.
@@ -32,6 +33,9 @@ import sys
 import xml.etree.ElementTree as ET
 
 import numpy as np
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))  # its companion module below
+import table1_scenario  # noqa: E402
 
 MATRIX_RTOL = 1e-9
 NUMBER_TOL = 1e-6
@@ -255,6 +259,25 @@ def _fmt(v):
     return "undefined" if v is None else f"{v:.12g}" if isinstance(v, float) else str(v)
 
 
+def task_of(row, root, checks, name):
+    """The row's task rebuilt from its scenario file (table1_scenario.py), each part checked against what the
+    row states; the row's own values only where the scenario cannot be read (Python < 3.11)."""
+    stored = {"kd": np.asarray(row["desired_stiffness"], float), "k_min": np.asarray(row["k_min"], float),
+              "k_max": np.asarray(row["k_max"], float), "position": np.asarray(row["pose"]["position"], float),
+              "rotation": np.asarray(row["pose"]["rotation"], float), "g": np.asarray(row["weights"], float)}
+    try:
+        rebuilt = table1_scenario.rebuild(root, row, rpy_matrix)
+    except (OSError, KeyError, ValueError) as e:
+        raise Bad(f"{name}: scenario {row.get('scenario')!r}: {e}") from e
+    if rebuilt is None:
+        print(f"note: Python {sys.version.split()[0]} has no tomllib: the task of {name} is the row's own")
+        return stored
+    task = dict(zip(("kd", "k_min", "k_max", "position", "rotation", "g"), rebuilt))
+    for key, value in task.items():
+        checks.matrix(f"{name}: {key} from {row['scenario']}", np.atleast_2d(value), np.atleast_2d(stored[key]))
+    return task
+
+
 def recompute_row(row, root, checks):
     """Checks one row; returns its recomputed numbers (the errors, relative B, the position error)."""
     name = f"{row['system']} / {row['method']}"
@@ -264,11 +287,12 @@ def recompute_row(row, root, checks):
     outside = [j["name"] for j, qi in zip(movable, q) if j["limits"] and not j["limits"][0] <= qi <= j["limits"][1]]
     checks.claim(f"{name}: q inside the URDF's joint limits", f"outside: {', '.join(outside) or 'none'}",
                  not outside, f"{len(movable)} joints")
-    lo, hi = np.asarray(row["k_min"], float), np.asarray(row["k_max"], float)
+    task = task_of(row, root, checks, name)
+    lo, hi = task["k_min"], task["k_max"]
     checks.claim(f"{name}: k in [k_min, k_max]", f"{k.min():.6g} .. {k.max():.6g}",
                  len(k) == len(q) and bool(np.all((lo <= k) & (k <= hi))), f"[{lo.min():g}, {hi.max():g}]")
     t, jac = kinematics(chain, q)
-    target_p, target_r = np.asarray(row["pose"]["position"]), np.asarray(row["pose"]["rotation"])
+    target_p, target_r = task["position"], task["rotation"]
     pos_err = float(np.linalg.norm(t[:3, 3] - target_p))
     rot_err = rotation_angle(target_r.T @ t[:3, :3])
     checks.claim(f"{name}: tool position error (m)", pos_err, pos_err <= POSE_TOL, f"<= {POSE_TOL:g}")
@@ -280,7 +304,7 @@ def recompute_row(row, root, checks):
         raise Bad(f"{name}: frame {row['frame']!r} (expected \"tool\" or \"world\")")
     kc, cond = stiffness(jac, k)
     checks.matrix(f"{name}: K_C of eq. (4), cond(J C J^T) {cond:.1e}", kc, row["obtained_stiffness"])
-    kd = np.asarray(row["desired_stiffness"], float)
+    kd = task["kd"]
     errors = error_vector(kd, kc)
     for key, value in errors.items():
         if key not in row["errors"]:
@@ -289,7 +313,7 @@ def recompute_row(row, root, checks):
             checks.claim(f"{name}: {key}", value, value == row["errors"][key], row["errors"][key])
         else:
             checks.number(f"{name}: {key}", value, row["errors"][key], NUMBER_TOL)
-    g = np.asarray(row["weights"], float)
+    g = task["g"]
     errors["relative_B"] = weighted_norm(g, kc - kd) / weighted_norm(g, kd)
     errors["pose_error"] = pos_err
     return errors

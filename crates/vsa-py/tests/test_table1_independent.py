@@ -1,6 +1,6 @@
 """Table I recomputed by a tool that shares no code with the project: `scripts/recompute_table1.py` (numpy and
 the standard library only) reads `table1_rows.json` of the quick reproduction's Table I, recomputes every
-number from the URDF, q and k, and must agree with the stored rows, table1.json, table1.csv and report.md;
+number from the URDF, the scenario file, q and k, and must agree with the stored rows, table1.json, table1.csv and report.md;
 any changed input or stored number must make it fail. Its own kinematics are checked against the Pinocchio
 reference files."""
 
@@ -108,6 +108,11 @@ def _value_edit(name, delta):
     # One joint angle of the 10-DoF row: the tool leaves the target pose.
     ("table1_rows.json", _row_edit(2, "q", _scale_item(4, 1 + 1e-6)), "10 DoF / ours (analytic, screened): tool"),
     ("table1_rows.json", _row_edit(1, "errors", _scale_key("rel_r", 1 + 1e-4)), "7 DoF / ours, paper's FD search: rel_r"),
+    # The task the row states must be the scenario file's (K_CD from its axes and eigenvalues, G of eq. 17).
+    ("table1_rows.json", _row_edit(3, "desired_stiffness", lambda row, f: row[f][0].__setitem__(0, row[f][0][0] * 1.01)),
+     "10 DoF / ours, paper's FD search: kd from"),
+    ("table1_rows.json", _row_edit(0, "weights", lambda row, f: row[f][3].__setitem__(3, 1.0)),
+     "7 DoF / ours (analytic, screened): g from"),
     ("table1.json", _value_edit("dof10.relative_B", 1e-5), "table1.json dof10.relative_B"),
     # The first number of the 10-DoF analytic row (D_T^Rot) gains a leading digit.
     ("table1.csv", lambda t: t.replace(f"\n{ROW10},", f"\n{ROW10},1"),

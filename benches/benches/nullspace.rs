@@ -11,7 +11,7 @@ use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use nalgebra::{Rotation3, Vector3};
 use vsa_kinematics::Chain;
 use vsa_nullspace::bench_support::random_task;
-use vsa_nullspace::{Evaluator, OptimizeOptions, StiffnessTask, optimize, track};
+use vsa_nullspace::{Evaluator, OptimizeOptions, StiffnessTask, Stopping, optimize, track};
 use vsa_stiffness::CartesianStiffness;
 
 fn robot(name: &str, tip: &str) -> Chain {
@@ -54,7 +54,8 @@ fn global(c: &mut Criterion) {
 }
 
 /// The default search (adaptive batches with the stopping rule, cap 400) on 2 threads, over the ten tasks
-/// of the quality test in turn.
+/// of the quality test in turn; for 7 DoF also without the `hits` rule (the default before it), to compare
+/// in the same run.
 fn default_search(c: &mut Criterion) {
     let mut g = c.benchmark_group("optimize_default");
     g.sample_size(10).measurement_time(Duration::from_secs(10));
@@ -74,6 +75,22 @@ fn default_search(c: &mut Criterion) {
                 p.install(|| black_box(optimize(&chain, &tasks[i], &opts).unwrap()))
             })
         });
+        if label == "n7" {
+            let no_hits = OptimizeOptions {
+                stopping: Stopping::Stall {
+                    batch: 50,
+                    patience: 1,
+                    hits: 0,
+                },
+                ..OptimizeOptions::default()
+            };
+            g.bench_function("n7_without_hits_2threads", |b| {
+                b.iter(|| {
+                    i = (i + 1) % tasks.len();
+                    p.install(|| black_box(optimize(&chain, &tasks[i], &no_hits).unwrap()))
+                })
+            });
+        }
     }
     g.finish();
 }

@@ -3,13 +3,13 @@
 //! (`fixtures/reference/posture_best_known.json`), the median and worst ratio, and the mean wall time per task.
 //!
 //! Run with `cargo run --release -p vsa-nullspace --features bench-support --example quality -- [variant..]`
-//! (variants: `default`, `paper`, `screened`; default: all three).
+//! (variants: see `options`; default: `paper`, `screened` and `default`).
 
 use std::time::Instant;
 
 use vsa_kinematics::Chain;
 use vsa_nullspace::bench_support::random_task;
-use vsa_nullspace::{OptimizeOptions, optimize};
+use vsa_nullspace::{OptimizeOptions, SampleSpace, Stopping, optimize};
 
 fn best_known(text: &str, urdf: &str) -> Vec<f64> {
     let Some(at) = text.find(&format!("\"urdf\": \"{urdf}\"")) else {
@@ -25,13 +25,60 @@ fn best_known(text: &str, urdf: &str) -> Vec<f64> {
         .collect()
 }
 
+/// `default`, `paper`, `screened`, or `default` followed by changes: `+f20` (20 finalists per prefix),
+/// `+s20` (20 screening iterations), `+p2` (patience 2), `+b100` (batches of 100), `+h0` (hits 0), `+n800`
+/// (cap 800), `+arm` (samples in the arm's space), `+all` (no stopping rule).
 fn options(variant: &str) -> Option<OptimizeOptions> {
-    Some(match variant {
+    let mut parts = variant.split('+');
+    let mut o = match parts.next()? {
         "default" => OptimizeOptions::default(),
         "paper" => OptimizeOptions::paper(100),
         "screened" => OptimizeOptions::screened(100),
         _ => return None,
-    })
+    };
+    for p in parts {
+        let (key, num) = p.split_at(1);
+        let value: usize = num.parse().unwrap_or(0);
+        let stall = |o: &OptimizeOptions| match o.stopping {
+            Stopping::Stall {
+                batch,
+                patience,
+                hits,
+            } => (batch, patience, hits),
+            Stopping::All => (50, 1, 3),
+        };
+        let (batch, patience, hits) = stall(&o);
+        match (key, p) {
+            (_, "arm") => o.sample_space = SampleSpace::Arm,
+            (_, "all") => o.stopping = Stopping::All,
+            ("f", _) => o.finalists = value,
+            ("s", _) => o.screen_iterations = value,
+            ("n", _) => o.representatives = value,
+            ("p", _) => {
+                o.stopping = Stopping::Stall {
+                    batch,
+                    patience: value,
+                    hits,
+                }
+            }
+            ("b", _) => {
+                o.stopping = Stopping::Stall {
+                    batch: value,
+                    patience,
+                    hits,
+                }
+            }
+            ("h", _) => {
+                o.stopping = Stopping::Stall {
+                    batch,
+                    patience,
+                    hits: value,
+                }
+            }
+            _ => return None,
+        }
+    }
+    Some(o)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -61,7 +108,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 let long = OptimizeOptions {
                     representatives: 400,
                     finalists: 40,
-                    stopping: vsa_nullspace::Stopping::All,
+                    stopping: Stopping::All,
                     ..OptimizeOptions::default()
                 };
                 let a = optimize(&chain, &task, &long)?.best.objective;

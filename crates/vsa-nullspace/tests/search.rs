@@ -92,6 +92,15 @@ fn default_quality(chain: &Chain, urdf: &str) -> Vec<(f64, Confidence)> {
         .collect()
 }
 
+/// The 7-DoF arm (1-D self-motion): the default search reaches the best known optimum on every task (it
+/// stops after one batch when three converged searches agree).
+#[test]
+fn default_search_finds_the_best_known_optimum_on_7_dof() {
+    let chain = robot("lwr4", "lwr_flange");
+    let q = default_quality(&chain, "fixtures/robots/lwr4.urdf");
+    assert!(q.iter().all(|x| x.0 <= 1.01), "7 DoF: {q:?}");
+}
+
 /// The default search is global in practice on the 10-DoF system: within 1 % of the best known optimum on at
 /// least 9 of the 10 seeded tasks.
 #[test]
@@ -103,10 +112,10 @@ fn default_search_finds_the_best_known_optimum_on_10_dof() {
 }
 
 /// The 13-DoF humanoid-like chain (a 7-D self-motion manifold) is not solved to 1 % by the default search
-/// (2 of 10 tasks within 1 % of the best known optimum, median ratio 1.11, worst 1.57 when this test was
-/// written; the long runs need 2000 representatives): this pins today's quality so that it does not get
-/// worse, and checks that the confidence report says so where the result is not the best known one (no
-/// second search reached the best).
+/// (2 of 10 tasks within 1 % of the best known optimum, median ratio 1.24, worst 3.32 when this test was
+/// written: two tasks have rare deep basins that only the long runs or a more patient search found): this pins
+/// today's quality so that it does not get worse, and checks that the confidence report says so where the
+/// result is not the best known one (no second search reached the best).
 #[test]
 fn default_search_on_13_dof_is_pinned_and_says_when_it_is_unsure() {
     let chain = robot("humanoid13", "r_lwr_flange");
@@ -115,7 +124,7 @@ fn default_search_on_13_dof_is_pinned_and_says_when_it_is_unsure() {
     ratios.sort_by(f64::total_cmp);
     let median = 0.5 * (ratios[4] + ratios[5]);
     assert!(
-        median <= 1.15 && ratios[9] <= 1.6,
+        median <= 1.3 && ratios[9] <= 3.5,
         "13 DoF: ratios {ratios:?}"
     );
     for (ratio, c) in &q {

@@ -34,3 +34,16 @@ pub fn json(args: &[&str]) -> serde_json::Value {
 pub fn stderr(out: &Output) -> String {
     String::from_utf8_lossy(&out.stderr).into_owned()
 }
+
+/// Asserts that `vsa args` exits 2 with nothing on stdout, no panic, and a message that mentions `needle`.
+pub fn assert_bad_input(args: &[&str], needle: &str) {
+    let out = vsa(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "vsa {args:?}: {err}");
+    assert!(out.stdout.is_empty(), "vsa {args:?} wrote to stdout");
+    assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        err.to_lowercase().contains(&needle.to_lowercase()),
+        "vsa {args:?}: '{err}' does not mention '{needle}'"
+    );
+}

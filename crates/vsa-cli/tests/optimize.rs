@@ -1,0 +1,229 @@
+//! `vsa optimize` and `vsa batch` end to end: the posture on the pose, consistent with `fk` and `stiffness`;
+//! bad input (exit 2, a named cause); batch order and bad lines.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+mod common;
+use common::{assert_bad_input, fixture, json, vsa};
+
+fn write_temp(name: &str, text: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("vsa-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn optimize_returns_a_posture_on_the_pose_consistent_with_fk_and_stiffness() {
+    let urdf = fixture("robots/lwr4.urdf");
+    let task = fixture("tasks/lwr4_paper_like.toml");
+    let base = [
+        "optimize",
+        "--urdf",
+        &urdf,
+        "--tip",
+        "lwr_flange",
+        "--task",
+        &task,
+        "--representatives",
+        "12",
+        "--seed",
+        "3",
+    ];
+    let out = json(&base);
+    for key in [
+        "q",
+        "k",
+        "objective",
+        "errors",
+        "pose_error",
+        "stopped_because",
+        "elapsed_s",
+    ] {
+        assert!(out.get(key).is_some(), "missing key {key}");
+    }
+    let q: Vec<f64> = serde_json::from_value(out["q"].clone()).unwrap();
+    let k: Vec<f64> = serde_json::from_value(out["k"].clone()).unwrap();
+    assert_eq!(q.len(), 7);
+    assert!(k.iter().all(|&x| (10.0..=1e4).contains(&x)), "{k:?}");
+    assert!(out["pose_error"]["position_m"].as_f64().unwrap() <= 1e-9);
+    assert!(out["pose_error"]["rotation_rad"].as_f64().unwrap() <= 1e-9);
+    for key in ["axis_t_deg", "axis_r_deg", "rel_t", "rel_r", "coupling"] {
+        assert!(out["errors"].get(key).is_some(), "errors.{key}");
+    }
+    // The returned posture reaches the task's pose (position [0.45, 0.1, 0.55], tool z down).
+    let qs: Vec<String> = q.iter().map(|x| format!("{x}")).collect();
+    let qarg = format!("--q={}", qs.join(","));
+    let fk = json(&["fk", "--urdf", &urdf, "--tip", "lwr_flange", &qarg]);
+    let p: Vec<f64> = serde_json::from_value(fk["position"].clone()).unwrap();
+    for (a, b) in p.iter().zip([0.45, 0.1, 0.55]) {
+        assert!((a - b).abs() < 1e-9, "position {p:?}");
+    }
+    let r: Vec<Vec<f64>> = serde_json::from_value(fk["rotation"].clone()).unwrap();
+    assert!((r[2][2] + 1.0).abs() < 1e-9, "tool z is not down: {r:?}");
+    // The stiffness at that posture (global solve) is not better than what optimize reports.
+    let st = json(&[
+        "stiffness",
+        "--urdf",
+        &urdf,
+        "--tip",
+        "lwr_flange",
+        &qarg,
+        "--task",
+        &task,
+    ]);
+    let (b_opt, b_st) = (
+        out["objective"].as_f64().unwrap(),
+        st["objective"].as_f64().unwrap(),
+    );
+    assert!(
+        b_opt <= b_st * (1.0 + 1e-9) + 1e-9,
+        "optimize {b_opt} vs stiffness {b_st}"
+    );
+    // Deterministic for any thread count; the paper's method runs too and is not better here.
+    let mut one = base.to_vec();
+    one.extend(["--threads", "1"]);
+    let out1 = json(&one);
+    assert_eq!(out1["q"], out["q"]);
+    assert_eq!(out1["objective"], out["objective"]);
+    let mut paper = base.to_vec();
+    paper.extend(["--method", "paper"]);
+    let outp = json(&paper);
+    assert_eq!(outp["method"], "paper");
+    assert!(outp["pose_error"]["position_m"].as_f64().unwrap() <= 1e-9);
+    // Human-readable output.
+    let text = vsa(&base);
+    assert!(text.status.success());
+    let s = String::from_utf8_lossy(&text.stdout);
+    assert!(s.contains("objective") && s.contains("lwr_joint_7"), "{s}");
+}
+
+#[test]
+fn optimize_bad_input_exits_2() {
+    let urdf = fixture("robots/lwr4.urdf");
+    let task = fixture("tasks/lwr4_paper_like.toml");
+    let t = |extra: &[&str]| {
+        let mut a = vec![
+            "optimize",
+            "--urdf",
+            urdf.as_str(),
+            "--tip",
+            "lwr_flange",
+            "--task",
+        ];
+        a.extend_from_slice(extra);
+        a.into_iter().map(String::from).collect::<Vec<_>>()
+    };
+    let run = |args: Vec<String>, needle: &str| {
+        let refs: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        assert_bad_input(&refs, needle);
+    };
+    run(t(&[&task, "--representatives", "0"]), "representatives");
+    run(t(&[&task, "--method", "newton"]), "'newton' for '--method");
+    run(t(&[&task, "--threads", "0"]), "--threads");
+    run(t(&[&task, "--q0", "0,0,0"]), "--q0 has 3 values");
+    run(
+        t(&[&task, "--q0=0,0,0,-2.5,0,0,nan"]),
+        "not a finite number",
+    );
+    let text = std::fs::read_to_string(&task).unwrap();
+    let far = write_temp(
+        "far.toml",
+        &text.replace("position = [0.45, 0.1, 0.55]", "position = [2.5, 0.0, 0.5]"),
+    );
+    run(t(&[&far]), "reaches the pose");
+    let nopose = write_temp(
+        "nopose.toml",
+        &text
+            .replace("[pose]", "")
+            .replace("position = [0.45, 0.1, 0.55]", "")
+            .replace("rotation_rpy_deg = [180.0, 0.0, 0.0]", ""),
+    );
+    run(t(&[&nopose]), "[pose] is missing");
+    let badq = write_temp(
+        "badquat.toml",
+        &text.replace(
+            "rotation_rpy_deg = [180.0, 0.0, 0.0]",
+            "quaternion_wxyz = [1.0, 1.0, 0.0, 0.0]",
+        ),
+    );
+    run(t(&[&badq]), "quaternion_wxyz");
+    let planar = fixture("tasks/finger_planar.toml");
+    let out = vsa(&t(&[&planar]).iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn batch_keeps_order_reports_bad_lines_and_goes_on() {
+    let urdf = fixture("robots/lwr4.urdf");
+    let task = fixture("tasks/lwr4_paper_like.toml");
+    let good_opt = serde_json::json!({"id": "opt", "urdf": urdf, "tip": "lwr_flange", "task": task,
+        "representatives": 6});
+    let good_fk = serde_json::json!({"id": 7, "command": "fk", "urdf": urdf, "tip": "lwr_flange",
+        "q": [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0], "frame": "tool"});
+    let good_st = serde_json::json!({"id": "st", "command": "stiffness", "urdf": urdf, "tip": "lwr_flange",
+        "q": [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0], "task_toml": std::fs::read_to_string(&task).unwrap()});
+    let bad_tip =
+        serde_json::json!({"id": "bad", "command": "fk", "urdf": urdf, "tip": "nope", "q": [0.0]});
+    let bad_key = serde_json::json!({"id": "key", "urdf": urdf, "tip": "lwr_flange", "task": task, "colour": 1});
+    let input = format!("{good_opt}\n{{not json\n\n{good_fk}\n{bad_tip}\n{good_st}\n{bad_key}\n");
+    let run = |input: &str, threads: &str| {
+        assert_cmd::Command::cargo_bin("vsa")
+            .unwrap()
+            .args(["batch", "--threads", threads])
+            .write_stdin(input.to_string())
+            .output()
+            .unwrap()
+    };
+    let out = run(&input, "2");
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "a failed line makes the exit code 2"
+    );
+    let recs: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let lines: Vec<u64> = recs.iter().map(|r| r["line"].as_u64().unwrap()).collect();
+    assert_eq!(
+        lines,
+        vec![1, 2, 4, 5, 6, 7],
+        "input order, blank line skipped"
+    );
+    let oks: Vec<bool> = recs.iter().map(|r| r["ok"].as_bool().unwrap()).collect();
+    assert_eq!(oks, vec![true, false, true, false, true, false]);
+    assert_eq!(recs[0]["id"], "opt");
+    assert!(
+        recs[0]["result"]["pose_error"]["position_m"]
+            .as_f64()
+            .unwrap()
+            <= 1e-9
+    );
+    assert_eq!(recs[2]["result"]["frame"], "tool");
+    assert!(recs[3]["error"].as_str().unwrap().contains("nope"));
+    assert!(recs[4]["result"]["objective"].as_f64().unwrap() > 0.0);
+    assert!(recs[5]["error"].as_str().unwrap().contains("colour"));
+    // The same records with one thread.
+    let strip = |o: &std::process::Output| -> Vec<serde_json::Value> {
+        String::from_utf8_lossy(&o.stdout)
+            .lines()
+            .map(|l| {
+                let mut v: serde_json::Value = serde_json::from_str(l).unwrap();
+                if let Some(r) = v.get_mut("result").and_then(|r| r.as_object_mut()) {
+                    r.remove("elapsed_s");
+                }
+                v
+            })
+            .collect()
+    };
+    let out1 = run(&input, "1");
+    assert_eq!(
+        strip(&out1),
+        strip(&out),
+        "identical records apart from the wall time"
+    );
+    // All good: exit 0.
+    let ok = run(&format!("{good_fk}\n{good_st}\n"), "2");
+    assert!(ok.status.success());
+}

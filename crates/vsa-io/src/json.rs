@@ -6,6 +6,7 @@
 
 use serde::Deserialize;
 use serde::de::{DeserializeOwned, Deserializer};
+use serde::ser::{Error as _, SerializeSeq, Serializer};
 
 use crate::error::{IoError, Result};
 
@@ -32,4 +33,25 @@ pub(crate) fn infinite_for_null<'de, D: Deserializer<'de>>(
         .into_iter()
         .map(|v| v.unwrap_or(f64::INFINITY))
         .collect())
+}
+
+/// Writes joint stiffnesses with `+inf` (a rigid joint) as `null`; NaN or `-inf` is an error rather than a
+/// `null` that would read back as `+inf`.
+pub(crate) fn null_for_infinite<S: Serializer>(
+    k: &[f64],
+    s: S,
+) -> std::result::Result<S::Ok, S::Error> {
+    let mut seq = s.serialize_seq(Some(k.len()))?;
+    for (i, &x) in k.iter().enumerate() {
+        if x.is_finite() {
+            seq.serialize_element(&x)?;
+        } else if x == f64::INFINITY {
+            seq.serialize_element(&Option::<f64>::None)?;
+        } else {
+            return Err(S::Error::custom(format!(
+                "k[{i}] is {x}: a joint stiffness is a finite number or +inf (rigid)"
+            )));
+        }
+    }
+    seq.end()
 }

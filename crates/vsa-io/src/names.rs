@@ -275,10 +275,6 @@ impl From<vsa_nullspace::StopReason> for SearchEndName {
 
 impl std::fmt::Display for SearchEndName {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(match self {
-            SearchEndName::Stalled => "stalled",
-            SearchEndName::Confirmed => "confirmed",
-            SearchEndName::Cap => "cap",
-        })
+        f.write_str(&wire_name(self))
     }
 }

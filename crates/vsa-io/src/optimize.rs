@@ -66,7 +66,10 @@ pub struct OptimizeDocument {
     /// The posture found (rad or m).
     pub q: Vec<f64>,
     /// The joint stiffness there; `null` for rigid joints (`+inf` here).
-    #[serde(deserialize_with = "crate::json::infinite_for_null")]
+    #[serde(
+        serialize_with = "crate::json::null_for_infinite",
+        deserialize_with = "crate::json::infinite_for_null"
+    )]
     pub k: Vec<f64>,
     /// The chain's joints, in order.
     pub joint_names: Vec<String>,

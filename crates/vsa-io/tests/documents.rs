@@ -170,3 +170,37 @@ fn a_json_text_that_is_not_the_document_names_it_and_the_place() {
     .unwrap_err();
     assert!(err.to_string().contains("never"), "{err}");
 }
+
+#[test]
+fn hard_decimal_numbers_and_non_finite_stiffnesses() {
+    use vsa_io::{PoseErrorDocument, from_json};
+    // Numbers whose shortest decimal form a plain (not correctly rounding) parser reads one bit off.
+    for x in [
+        0.09144338512092887,
+        1.5777777777770001,
+        2.2250738585072014e-308,
+        5e-324,
+    ] {
+        let d = PoseErrorDocument {
+            position_m: x,
+            rotation_rad: -x,
+        };
+        let back: PoseErrorDocument = from_json(&to_json(&d).unwrap()).unwrap();
+        assert_eq!(back.position_m.to_bits(), x.to_bits(), "{x:e}");
+        assert_eq!(back.rotation_rad.to_bits(), (-x).to_bits(), "{x:e}");
+    }
+    // A NaN stiffness is not written as a null that would read back as +inf (rigid).
+    let chain = lwr();
+    let task = TaskFile::load(&fixture("tasks/lwr4_paper_like.toml"))
+        .unwrap()
+        .resolve(&chain)
+        .unwrap();
+    let mut s = StiffnessDocument::compute(&chain, &Q, &task, StiffnessRun::default()).unwrap();
+    s.k[2] = f64::NAN;
+    let err = to_json(&s).unwrap_err().to_string();
+    assert!(err.contains("k[2] is NaN"), "{err}");
+    assert_eq!(
+        vsa_io::names::SearchEndName::Confirmed.to_string(),
+        vsa_io::names::wire_name(&vsa_io::names::SearchEndName::Confirmed)
+    );
+}

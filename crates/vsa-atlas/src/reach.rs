@@ -20,8 +20,9 @@ pub enum Reachability {
     /// most ten IK attempts from the search's seeded random postures). A point whose probe fails with a
     /// position residual of at least `residual` (m) is then tried by IK from the probe postures of the
     /// [`SEEDS`] nearest probed-reachable points of its block (none when its neighbours are out of reach
-    /// too); if that fails as well, it is unreachable without a search. Every other point runs its search,
-    /// so a pose near the edge of the workspace (a small residual) gets the whole sampling.
+    /// too; with [`crate::Continuation::Off`] a block is one point, so the residual alone decides); if that
+    /// fails as well, it is unreachable without a search. Every other point runs its search, so a pose near
+    /// the edge of the workspace (a small residual) gets the whole sampling.
     Probe {
         /// Smallest position residual (m) of a failed probe that allows the early verdict.
         residual: f64,

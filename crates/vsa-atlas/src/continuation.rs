@@ -64,15 +64,13 @@ fn try_neighbour(
     if rel_n >= rel_j * (1.0 - IMPROVEMENT) {
         return;
     }
-    let Some(start) = states[n].best.as_ref().map(|c| c.q.clone()) else {
+    let Some((start, k)) = states[n].best.as_ref().map(|c| (c.q.clone(), c.k.clone())) else {
         return;
     };
-    let Ok(found) = search_from(chain, &items[j].task, &[start], method) else {
+    let Some(r) = neighbour_search(chain, &items[j].task, (&start, &k), method) else {
         return;
     };
-    let Some(r) = found.first() else {
-        return;
-    };
+    let r = &r;
     let s = &mut states[j];
     if converged(r) {
         s.converged.push(r.objective);
@@ -85,6 +83,28 @@ fn try_neighbour(
             },
         ));
     }
+}
+
+/// The search of a point from a neighbour's converged posture and stiffness `(q, k)`: the analytic search
+/// with its inner stiffness solve warm-started from `k` (the neighbour's branch of the inner problem, a few
+/// centimetres away; [`outcome`] gives the final best the global solve), or `method` from `q` as
+/// [`search_from`] runs it.
+fn neighbour_search(
+    chain: &Chain,
+    task: &StiffnessTask,
+    (q, k): (&[f64], &[f64]),
+    method: &SearchMethod,
+) -> Option<vsa_nullspace::LocalSearchResult> {
+    if let SearchMethod::Analytic(o) = method {
+        let mut eval = Evaluator::new(chain, task).ok()?;
+        eval.set_warm_stiffness(k).ok()?;
+        let opts = vsa_nullspace::AnalyticSearchOptions {
+            stiffness_start: vsa_nullspace::StiffnessStart::Warm,
+            ..*o
+        };
+        return vsa_nullspace::local_search_analytic(&mut eval, q, &opts).ok();
+    }
+    search_from(chain, task, &[q.to_vec()], method).ok()?.pop()
 }
 
 /// The forward and the backward sweep over one block (`states[i]` belongs to `items[i]`), each point trying its `neighbours` nearest earlier (then later) points.

@@ -4,7 +4,7 @@
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use vsa_io::names::SearchMethodName;
-use vsa_io::{OptimizeRun, StiffnessDocument, StiffnessRun};
+use vsa_io::{OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun};
 use vsa_view::{EmbedOptions, OptimizeSceneOptions, Scene, SelfMotion, ViewError};
 
 use crate::documents::{OptimizeResult, StiffnessResult, json_loads, stiffness_task};
@@ -284,7 +284,7 @@ pub fn view(
                 Some(s) => s,
                 None => {
                     // An unpickled result: the same search again, from its own options.
-                    rerun = crate::pickle::rerun_search(py, r, t, &resolved, res, o.threads)?;
+                    rerun = rerun_search(py, r, t, &resolved, res, o.threads)?;
                     &rerun
                 }
             };
@@ -311,4 +311,35 @@ pub fn view(
         .detach(|| vsa_view::render_html(&scene))
         .map_err(view_err)?;
     Ok(View { scene, html })
+}
+
+/// The search of an unpickled `optimize` result, run again from its own options (deterministic for any
+/// thread count). Errors unless it ends at the document's posture and objective to the last bit: a result
+/// computed by another version of the package (or on another machine) would otherwise show other postures.
+fn rerun_search(
+    py: Python<'_>,
+    r: &Robot,
+    t: &Task,
+    task: &vsa_io::Task,
+    res: &OptimizeResult,
+    threads: Option<usize>,
+) -> PyResult<vsa_nullspace::OptimizeResult> {
+    let ns_task = stiffness_task(task, t.file.pose().map_err(to_py)?);
+    let options = OptimizeDocument::options(&res.run);
+    let search = py
+        .detach(|| {
+            with_threads(threads, || {
+                vsa_nullspace::optimize(&r.chain, &ns_task, &options).map_err(|e| e.to_string())
+            })
+        })
+        .map_err(vsa_err)?;
+    if search.best.q != res.doc.q || search.best.objective != res.doc.objective {
+        return Err(vsa_err(format!(
+            "view: this OptimizeResult was unpickled, and its search, run again for the view, ends elsewhere \
+             (B = {} against {}): the result was computed by another version of vsa_stiffness or on another \
+             machine; run optimize again",
+            search.best.objective, res.doc.objective
+        )));
+    }
+    Ok(search)
 }

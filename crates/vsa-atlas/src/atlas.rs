@@ -79,7 +79,8 @@ impl AtlasOptions {
         (&self.optimize, self.continuation, self.reachability)
     }
 
-    /// Errors for options that cannot run (no representative, a block of 0 points).
+    /// Errors for options that cannot run (no representative, a block of 0 points, a probe residual that is
+    /// negative or not a number).
     pub(crate) fn check(&self) -> Result<()> {
         if self.optimize.representatives == 0 {
             return Err(AtlasError::InvalidOption {
@@ -93,6 +94,15 @@ impl AtlasOptions {
                 name: "continuation block size",
                 value: 0.0,
                 reason: "must be at least 1",
+            });
+        }
+        if let Reachability::Probe { residual } = self.reachability
+            && !(residual.is_finite() && residual >= 0.0)
+        {
+            return Err(AtlasError::InvalidOption {
+                name: "reachability probe residual",
+                value: residual,
+                reason: "must be a finite distance >= 0 (m)",
             });
         }
         Ok(())

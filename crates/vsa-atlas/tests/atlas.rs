@@ -285,6 +285,16 @@ fn bad_input_is_an_error_naming_what_is_wrong() {
         ..AtlasOptions::default()
     };
     assert!(atlas(&chain, &task, &grid7(), &no_reps).is_err());
+    for residual in [f64::NAN, -0.01, f64::INFINITY] {
+        let probe = AtlasOptions {
+            reachability: Reachability::Probe { residual },
+            ..AtlasOptions::default()
+        };
+        let err = atlas(&chain, &task, &grid7(), &probe)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("reachability probe residual"), "{err}");
+    }
     let wrong = common::task(&common::lwr4_on_base(), [0.45, 0.15, 0.45]);
     assert!(atlas(&chain, &wrong, &grid7(), &opts).is_err());
     assert!(GridAxis::new("x", 0.0, 1.0, 0).is_err());

@@ -3,19 +3,9 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::path::{Path, PathBuf};
-use std::process::Output;
 
-fn vsa(args: &[&str]) -> Output {
-    assert_cmd::Command::cargo_bin("vsa")
-        .unwrap()
-        .args(args)
-        .output()
-        .unwrap()
-}
-
-fn fixture(rel: &str) -> String {
-    format!("{}/../../fixtures/{rel}", env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+use common::{fixture, vsa};
 
 /// A fresh directory for one test's files.
 fn scratch(name: &str) -> PathBuf {

@@ -23,7 +23,7 @@
 //!   [`representatives`], a local search from each in parallel, the best kept, error vector at the end).
 //!
 //! The helpers of the reproduction suite and the benchmarks (random task set, profiles, the study of `B`
-//! versus `N`) are in [`bench_support`], behind the `bench-support` cargo feature.
+//! versus `N`) are in the module `bench_support`, behind the `bench-support` cargo feature.
 
 #[cfg(feature = "bench-support")]
 pub mod bench_support;

@@ -91,6 +91,10 @@ impl Projector {
             }
             v.copy_from_slice(&self.orig);
         }
+        // Not reached (each round holds a joint, and holding all n fails the fit above); should it be, the
+        // plain projection rather than the raw motion.
+        self.free.fill(true);
+        self.project_free(v);
         Ok(())
     }
 

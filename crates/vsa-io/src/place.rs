@@ -12,7 +12,9 @@ use vsa_nullspace::StiffnessTask;
 use crate::atlas::parse_axis;
 use crate::error::{IoError, Result};
 use crate::stiffness::ErrorsDocument;
-use crate::task::{JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightsSpec, one_line};
+use crate::task::{
+    JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightsSpec, parse_toml, read_text,
+};
 
 /// One `[[waypoint]]`: a tool pose in world coordinates, optionally with its own desired stiffness.
 #[derive(Debug, Clone, Deserialize)]
@@ -52,21 +54,14 @@ pub struct WaypointsFile {
 impl WaypointsFile {
     /// Parses TOML text; `source` names the file in every later message.
     pub fn parse(text: &str, source: &str) -> Result<Self> {
-        let mut w: WaypointsFile = toml::from_str(text).map_err(|e| IoError::Parse {
-            file: source.to_string(),
-            message: one_line(&e),
-        })?;
+        let mut w: WaypointsFile = parse_toml(text, source)?;
         w.source = source.to_string();
         Ok(w)
     }
 
     /// Reads and parses a waypoints file.
     pub fn load(path: &Path) -> Result<Self> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| IoError::Read {
-            file: file.clone(),
-            source,
-        })?;
+        let (text, file) = read_text(path)?;
         Self::parse(&text, &file)
     }
 

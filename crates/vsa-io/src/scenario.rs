@@ -5,8 +5,10 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::error::{IoError, Result};
-use crate::task::{JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightsSpec, one_line};
+use crate::error::Result;
+use crate::task::{
+    JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightsSpec, parse_toml, read_text,
+};
 
 /// `[search]` of a scenario.
 #[derive(Debug, Clone, Deserialize)]
@@ -50,15 +52,8 @@ pub struct ScenarioFile {
 impl ScenarioFile {
     /// Reads and parses a scenario file.
     pub fn load(path: &Path) -> Result<Self> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| IoError::Read {
-            file: file.clone(),
-            source,
-        })?;
-        let mut s: ScenarioFile = toml::from_str(&text).map_err(|e| IoError::Parse {
-            file: file.clone(),
-            message: one_line(&e),
-        })?;
+        let (text, file) = read_text(path)?;
+        let mut s: ScenarioFile = parse_toml(&text, &file)?;
         s.source = file;
         Ok(s)
     }

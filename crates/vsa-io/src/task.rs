@@ -122,34 +122,41 @@ fn default_k_max() -> f64 {
     1e5
 }
 
-/// The TOML parser's message on one line, prefixed by nothing (the caller adds the file).
-pub(crate) fn one_line(e: &toml::de::Error) -> String {
-    e.to_string()
-        .trim()
-        .lines()
-        .map(str::trim_end)
-        .collect::<Vec<_>>()
-        .join(" ")
+/// Parses TOML `text` into `T`; a syntax or schema error names `source` and carries the parser's message on
+/// one line (with its line and key). Shared by task, waypoints and scenario files.
+pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &str) -> Result<T> {
+    toml::from_str(text).map_err(|e: toml::de::Error| IoError::Parse {
+        file: source.to_string(),
+        message: e
+            .to_string()
+            .trim()
+            .lines()
+            .map(str::trim_end)
+            .collect::<Vec<_>>()
+            .join(" "),
+    })
+}
+
+/// The text of the file at `path` and its name for messages.
+pub(crate) fn read_text(path: &Path) -> Result<(String, String)> {
+    let file = path.display().to_string();
+    match std::fs::read_to_string(path) {
+        Ok(text) => Ok((text, file)),
+        Err(source) => Err(IoError::Read { file, source }),
+    }
 }
 
 impl TaskFile {
     /// Parses TOML text; `source` names the file in every later message.
     pub fn parse(text: &str, source: &str) -> Result<Self> {
-        let mut t: TaskFile = toml::from_str(text).map_err(|e| IoError::Parse {
-            file: source.to_string(),
-            message: one_line(&e),
-        })?;
+        let mut t: TaskFile = parse_toml(text, source)?;
         t.source = source.to_string();
         Ok(t)
     }
 
     /// Reads and parses a task file.
     pub fn load(path: &Path) -> Result<Self> {
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| IoError::Read {
-            file: file.clone(),
-            source,
-        })?;
+        let (text, file) = read_text(path)?;
         Self::parse(&text, &file)
     }
 

@@ -44,6 +44,12 @@ fn rows_out<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyAr
     array2_out(py, r, c, rows.concat())
 }
 
+/// The local search named `name` as the CLI spells it (`paper`, `analytic`).
+pub(crate) fn search_method(name: &str) -> PyResult<vsa_io::names::SearchMethodName> {
+    serde_json::from_value(serde_json::Value::String(name.into()))
+        .map_err(|_| vsa_err(format!("method '{name}' is not one of paper, analytic")))
+}
+
 /// The best joint stiffness at a fixed posture (the document of `vsa stiffness --json`). It pickles, every
 /// number exact.
 #[pyclass(module = "vsa_stiffness", frozen)]
@@ -179,8 +185,7 @@ impl OptimizeResult {
         seed: u64,
         q0: Option<Vec<f64>>,
     ) -> PyResult<Self> {
-        let method = serde_json::from_value(serde_json::Value::String(method.into()))
-            .map_err(|_| vsa_err(format!("method '{method}' is not one of paper, analytic")))?;
+        let method = search_method(method)?;
         let doc = vsa_io::from_json(json).map_err(to_py)?;
         crate::pickle::check_optimize_document(&doc)?;
         Ok(OptimizeResult {
@@ -259,8 +264,7 @@ pub fn optimize(
     q0: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<OptimizeResult> {
     let (r, t) = (robot.get(), task.get());
-    let method = serde_json::from_value(serde_json::Value::String(method.into()))
-        .map_err(|_| vsa_err(format!("method '{method}' is not one of paper, analytic")))?;
+    let method = search_method(method)?;
     let q0 = q0.map(|v| joint_vector(r, v, "q0")).transpose()?;
     let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
     if resolved.space.dim() != 6 {

@@ -142,10 +142,7 @@ fn view_options(r: &Robot, kind: &str, kw: Option<&Bound<'_, PyDict>>) -> PyResu
                 let name: String = v
                     .extract()
                     .map_err(|_| vsa_err("view: method must be a string"))?;
-                o.run.method = serde_json::from_value(serde_json::Value::String(name.clone()))
-                    .map_err(|_| {
-                        vsa_err(format!("method '{name}' is not one of paper, analytic"))
-                    })?;
+                o.run.method = crate::documents::search_method(&name)?;
             }
             "q0" => o.run.q0 = Some(crate::documents::joint_vector(r, &v, "q0")?),
             "seed" => o.run.seed = int_arg(&v, &key)?,

@@ -16,8 +16,8 @@ use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_m
 use nalgebra::{Vector3, Vector6};
 use vsa_control::{Controller, Measurement, TwoLayerController, TwoLayerOptions};
 use vsa_kinematics::{
-    AbaData, Chain, ChainBuilder, DynamicsData, JacobianFrame, TaskSpace, aba_with_tool_wrench,
-    compute_jacobian, forward_dynamics_with_tool_wrench, forward_kinematics,
+    AbaData, Chain, DynamicsData, JacobianFrame, TaskSpace, aba_with_tool_wrench, compute_jacobian,
+    forward_dynamics_with_tool_wrench, forward_kinematics,
 };
 use vsa_plant::{ActuatorCommand, ActuatorParams, HandPush, Integrator, Plant};
 use vsa_stiffness::{JointStiffnessBounds, cartesian_stiffness};
@@ -29,29 +29,14 @@ const BASE_Q0: [f64; 3] = [0.1, -0.1, 0.2];
 const ARM_K: [f64; 7] = [60.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0];
 const BASE_K: [f64; 3] = [5000.0, 5000.0, 2000.0];
 
+/// A fixture chain (the benches' inputs are known to load).
 fn fixture(name: &str) -> Chain {
-    let path = format!(
-        "{}/../fixtures/robots/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    Chain::from_urdf_file(path, None, "lwr_flange").unwrap()
+    vsa_benches::chains::lwr_fixture(name).unwrap()
 }
 
-/// The last `n` joints of `full` (with their bodies and the tip offset) as a chain of its own.
+/// The last `n` joints of `full` as a chain of its own.
 fn last_joints(full: &Chain, n: usize) -> Chain {
-    let mut b = ChainBuilder::new(format!("last {n}"));
-    for j in &full.joints()[full.dof() - n..] {
-        b = b
-            .joint(
-                j.name.clone(),
-                j.kind,
-                j.origin,
-                j.axis.into_inner(),
-                j.limits,
-            )
-            .inertia(j.inertia);
-    }
-    b.fixed(*full.tip_offset()).build().unwrap()
+    vsa_benches::chains::last_joints(full, n).unwrap()
 }
 
 /// The start posture, stiffnesses and a test wrench of an `n`-joint tail of the LWR4 on its base.

@@ -14,8 +14,8 @@ use std::time::Instant;
 
 use nalgebra::Vector6;
 use vsa_kinematics::{
-    AbaData, Chain, ChainBuilder, DynamicsData, aba_with_tool_wrench,
-    forward_dynamics_with_tool_wrench, forward_kinematics,
+    AbaData, Chain, DynamicsData, aba_with_tool_wrench, forward_dynamics_with_tool_wrench,
+    forward_kinematics,
 };
 use vsa_plant::{ActuatorCommand, ActuatorParams, Integrator, Plant};
 
@@ -24,28 +24,14 @@ const K10: [f64; 10] = [
     5000.0, 5000.0, 2000.0, 60.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0,
 ];
 
+/// A fixture chain (the benches' inputs are known to load).
 fn fixture(name: &str) -> Chain {
-    let path = format!(
-        "{}/../fixtures/robots/{name}.urdf",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    Chain::from_urdf_file(path, None, "lwr_flange").unwrap()
+    vsa_benches::chains::lwr_fixture(name).unwrap()
 }
 
+/// The last `n` joints of `full` as a chain of its own.
 fn last_joints(full: &Chain, n: usize) -> Chain {
-    let mut b = ChainBuilder::new(format!("last {n}"));
-    for j in &full.joints()[full.dof() - n..] {
-        b = b
-            .joint(
-                j.name.clone(),
-                j.kind,
-                j.origin,
-                j.axis.into_inner(),
-                j.limits,
-            )
-            .inertia(j.inertia);
-    }
-    b.fixed(*full.tip_offset()).build().unwrap()
+    vsa_benches::chains::last_joints(full, n).unwrap()
 }
 
 /// Seconds per call of `f`: the minimum over `batches` batches of `reps` calls.

@@ -79,7 +79,7 @@ fn default_search(c: &mut Criterion) {
             let no_hits = OptimizeOptions {
                 stopping: Stopping::Stall {
                     batch: 50,
-                    patience: 1,
+                    patience: 2,
                     hits: 0,
                 },
                 ..OptimizeOptions::default()

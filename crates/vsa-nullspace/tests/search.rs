@@ -112,25 +112,30 @@ fn default_search_finds_the_best_known_optimum_on_10_dof() {
 }
 
 /// The 13-DoF humanoid-like chain (a 7-D self-motion manifold) is not solved to 1 % by the default search
-/// (2 of 10 tasks within 1 % of the best known optimum, median ratio 1.24, worst 3.32 when this test was
-/// written: two tasks have rare deep basins that only the long runs or a more patient search found): this pins
-/// today's quality so that it does not get worse, and checks that the confidence report says so where the
-/// result is not the best known one (no second search reached the best).
+/// (3 of 10 tasks within 1 % of the best known optimum, median ratio 1.10, worst 3.04 when this test was
+/// written with patience 2: task 6 has a rare deep basin that only the long runs found): this pins today's
+/// quality so that it does not get worse, and checks what the confidence report says where the result is not
+/// the best known one: never `confirmed` (fewer than the 3 agreeing searches of the `hits` rule; with
+/// patience 2 task 2 ends with two searches at the same optimum 15 % above the best known one), and most
+/// converged searches end in optima of their own.
 #[test]
 fn default_search_on_13_dof_is_pinned_and_says_when_it_is_unsure() {
+    use vsa_nullspace::StopReason;
     let chain = robot("humanoid13", "r_lwr_flange");
     let q = default_quality(&chain, "fixtures/robots/humanoid13.urdf");
     let mut ratios: Vec<f64> = q.iter().map(|x| x.0).collect();
     ratios.sort_by(f64::total_cmp);
     let median = 0.5 * (ratios[4] + ratios[5]);
+    let hits = ratios.iter().filter(|&&r| r <= 1.01).count();
     assert!(
-        median <= 1.3 && ratios[9] <= 3.5,
+        hits >= 3 && median <= 1.15 && ratios[9] <= 3.1,
         "13 DoF: ratios {ratios:?}"
     );
     for (ratio, c) in &q {
         if *ratio > 1.01 {
-            assert_eq!(c.best_hits, 1, "ratio {ratio}: {c:?}");
-            assert!(c.distinct_optima * 4 >= c.converged_searches * 3, "{c:?}");
+            assert_eq!(c.stop, StopReason::Stalled, "ratio {ratio}: {c:?}");
+            assert!(c.best_hits < 3, "ratio {ratio}: {c:?}");
+            assert!(c.distinct_optima * 3 >= c.converged_searches * 2, "{c:?}");
         }
     }
 }

@@ -44,11 +44,11 @@ pub enum Stopping {
 }
 
 impl Default for Stopping {
-    /// `Stall { batch: 50, patience: 1, hits: 3 }`.
+    /// `Stall { batch: 50, patience: 2, hits: 3 }`.
     fn default() -> Self {
         Stopping::Stall {
             batch: 50,
-            patience: 1,
+            patience: 2,
             hits: 3,
         }
     }
@@ -67,7 +67,7 @@ pub struct OptimizeOptions {
     /// Where the samples start from (default [`SampleSpace::Joints`]; [`SampleSpace::Arm`] samples the arm's
     /// space of a chain on a planar base).
     pub sample_space: SampleSpace,
-    /// When to stop adding representatives (default [`Stopping::Stall`] with batches of 50, patience 1, 3
+    /// When to stop adding representatives (default [`Stopping::Stall`] with batches of 50, patience 2, 3
     /// hits).
     pub stopping: Stopping,
     /// The local search and its options (default [`SearchMethod::Analytic`] with default options).

@@ -98,6 +98,45 @@ fn optimize_returns_a_posture_on_the_pose_consistent_with_fk_and_stiffness() {
     assert!(s.contains("objective") && s.contains("lwr_joint_7"), "{s}");
 }
 
+/// On the 10-DoF system the stopping rule decides how many representatives are searched: more patience
+/// searches more (here up to the cap) and never ends worse; the document says which patience ran.
+#[test]
+fn optimize_patience_searches_more_and_never_ends_worse() {
+    let urdf = fixture("robots/lwr4_on_base.urdf");
+    let task = fixture("tasks/lwr4_paper_like.toml");
+    let run = |extra: &[&str]| {
+        let mut a = vec![
+            "optimize",
+            "--urdf",
+            urdf.as_str(),
+            "--tip",
+            "lwr_flange",
+            "--task",
+            task.as_str(),
+        ];
+        a.extend_from_slice(extra);
+        json(&a)
+    };
+    let (quick, patient, default) = (
+        run(&["--representatives", "200", "--patience", "1"]),
+        run(&["--representatives", "200", "--patience", "3"]),
+        run(&["--representatives", "200"]),
+    );
+    assert_eq!(quick["patience"], 1);
+    assert_eq!(patient["patience"], 3);
+    assert_eq!(default["patience"], 2);
+    assert_eq!(quick["confidence"]["stop"], "stalled");
+    let searched = |d: &serde_json::Value| d["representatives"].as_u64().unwrap();
+    assert!(
+        searched(&patient) > searched(&quick),
+        "{patient} vs {quick}"
+    );
+    let b = |d: &serde_json::Value| d["objective"].as_f64().unwrap();
+    assert!(b(&patient) <= b(&quick) && b(&default) <= b(&quick));
+    let paper = run(&["--method", "paper", "--representatives", "2"]);
+    assert!(paper["patience"].is_null(), "{paper}");
+}
+
 #[test]
 fn optimize_bad_input_exits_2() {
     let urdf = fixture("robots/lwr4.urdf");
@@ -121,6 +160,14 @@ fn optimize_bad_input_exits_2() {
     run(t(&[&task, "--representatives", "0"]), "representatives");
     run(t(&[&task, "--method", "newton"]), "'newton' for '--method");
     run(t(&[&task, "--threads", "0"]), "--threads");
+    run(
+        t(&[&task, "--patience", "0"]),
+        "patience = 0: must be at least 1",
+    );
+    run(
+        t(&[&task, "--method", "paper", "--patience", "2"]),
+        "applies to the analytic search only",
+    );
     run(t(&[&task, "--q0", "0,0,0"]), "--q0 has 3 values");
     run(
         t(&[&task, "--q0=0,0,0,-2.5,0,0,nan"]),
@@ -158,7 +205,7 @@ fn batch_keeps_order_reports_bad_lines_and_goes_on() {
     let urdf = fixture("robots/lwr4.urdf");
     let task = fixture("tasks/lwr4_paper_like.toml");
     let good_opt = serde_json::json!({"id": "opt", "urdf": urdf, "tip": "lwr_flange", "task": task,
-        "representatives": 6});
+        "representatives": 6, "patience": 3});
     let good_fk = serde_json::json!({"id": 7, "command": "fk", "urdf": urdf, "tip": "lwr_flange",
         "q": [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0], "frame": "tool"});
     let good_st = serde_json::json!({"id": "st", "command": "stiffness", "urdf": urdf, "tip": "lwr_flange",
@@ -194,6 +241,7 @@ fn batch_keeps_order_reports_bad_lines_and_goes_on() {
     let oks: Vec<bool> = recs.iter().map(|r| r["ok"].as_bool().unwrap()).collect();
     assert_eq!(oks, vec![true, false, true, false, true, false]);
     assert_eq!(recs[0]["id"], "opt");
+    assert_eq!(recs[0]["result"]["patience"], 3);
     assert!(
         recs[0]["result"]["pose_error"]["position_m"]
             .as_f64()

@@ -139,6 +139,22 @@ fn bad_posture_length_exits_2_with_a_message() {
     assert_eq!(out.status.code(), Some(2));
     assert!(out.stdout.is_empty());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--q"));
+    // The search's patience is read (and checked) as by `vsa optimize`.
+    let out = vsa(&[
+        "view",
+        "--urdf",
+        &urdf,
+        "--tip",
+        "lwr_flange",
+        "--task",
+        &task,
+        "--patience",
+        "0",
+        "--out",
+        "/tmp/x.html",
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("patience = 0"));
 }
 
 #[test]

@@ -2,7 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 use vsa_kinematics::{Chain, Pose};
-use vsa_nullspace::{OptimizeOptions, OptimizeResult, ProgressHook, StiffnessTask, optimize};
+use vsa_nullspace::{
+    OptimizeOptions, OptimizeResult, ProgressHook, StiffnessTask, Stopping, optimize,
+};
 
 use crate::error::{IoError, Result};
 use crate::names::{JointBound, SearchEndName, SearchMethodName, SearchStopName, TaskFrame};
@@ -21,6 +23,31 @@ pub struct OptimizeRun {
     pub method: SearchMethodName,
     /// Seed of the manifold sampling.
     pub seed: u64,
+    /// Batches of 50 representatives without improvement of the best `B` before the analytic search stops
+    /// (`None`: the library's default, 2). More patience searches a superset of the same representatives, so
+    /// the best `B` never gets worse. Only for the analytic search (the paper's searches all N).
+    pub patience: Option<usize>,
+}
+
+impl OptimizeRun {
+    /// Checks the options that do not depend on the robot: `patience` is at least 1 and only given for the
+    /// analytic search.
+    pub fn check(&self) -> Result<()> {
+        match (self.patience, self.method) {
+            (Some(0), _) => Err(IoError::Input {
+                message:
+                    "patience = 0: must be at least 1 (batches without improvement before stopping)"
+                        .into(),
+            }),
+            (Some(p), SearchMethodName::Paper) => Err(IoError::Input {
+                message: format!(
+                    "patience = {p}: applies to the analytic search only (the paper's search runs all N \
+                     representatives)"
+                ),
+            }),
+            _ => Ok(()),
+        }
+    }
 }
 
 /// Position and rotation error of the returned posture against the pose.
@@ -97,6 +124,10 @@ pub struct OptimizeDocument {
     pub evaluations: usize,
     /// The seed.
     pub seed: u64,
+    /// Batches without improvement the analytic search waited before stopping; `null` for the paper's search
+    /// (it runs all N).
+    #[serde(default)]
+    pub patience: Option<usize>,
     /// Wall time of the search (s); the one field that differs between identical runs.
     pub elapsed_s: f64,
     /// The frame of the stiffness.
@@ -135,17 +166,29 @@ impl OptimizeDocument {
             iterations: b.iterations,
             evaluations: result.searches.iter().map(|x| x.evaluations).sum(),
             seed: run.seed,
+            patience: match Self::options(run).stopping {
+                Stopping::Stall { patience, .. } => Some(patience),
+                Stopping::All => None,
+            },
             elapsed_s,
             frame: task.frame,
             confidence: (&result.confidence).into(),
         }
     }
 
-    /// The library's options for `run` (the paper's method without screening, as `OptimizeOptions::paper`).
+    /// The library's options for `run` (the paper's method without screening, as `OptimizeOptions::paper`;
+    /// the analytic search with `run.patience` if given). [`OptimizeRun::check`] says whether `run` is valid.
     pub fn options(run: &OptimizeRun) -> OptimizeOptions {
         let base = match run.method {
             SearchMethodName::Paper => OptimizeOptions::paper(run.representatives),
-            SearchMethodName::Analytic => OptimizeOptions::default(),
+            SearchMethodName::Analytic => {
+                let mut o = OptimizeOptions::default();
+                if let (Some(p), Stopping::Stall { patience, .. }) = (run.patience, &mut o.stopping)
+                {
+                    *patience = p;
+                }
+                o
+            }
         };
         OptimizeOptions {
             representatives: run.representatives,
@@ -179,6 +222,7 @@ impl OptimizeDocument {
                 ),
             });
         }
+        run.check()?;
         if let Some(q0) = &run.q0 {
             check_q(chain, q0, "q0")?;
         }

@@ -204,3 +204,41 @@ fn hard_decimal_numbers_and_non_finite_stiffnesses() {
         vsa_io::names::wire_name(&vsa_io::names::SearchEndName::Confirmed)
     );
 }
+
+/// `patience` reaches the library's stopping rule; 0, or a patience for the paper's search (which runs all N),
+/// is refused with the value named.
+#[test]
+fn optimize_run_patience_reaches_the_stopping_rule_and_bad_values_are_refused() {
+    use vsa_io::names::SearchMethodName;
+    use vsa_io::{OptimizeDocument, OptimizeRun};
+    use vsa_nullspace::Stopping;
+    let patience_of = |run: &OptimizeRun| match OptimizeDocument::options(run).stopping {
+        Stopping::Stall { patience, .. } => Some(patience),
+        Stopping::All => None,
+    };
+    let run = |method, patience| OptimizeRun {
+        representatives: 8,
+        method,
+        patience,
+        ..OptimizeRun::default()
+    };
+    let analytic = SearchMethodName::Analytic;
+    assert_eq!(patience_of(&run(analytic, Some(5))), Some(5));
+    assert_eq!(patience_of(&run(analytic, None)), Some(2));
+    assert_eq!(patience_of(&run(SearchMethodName::Paper, None)), None);
+    assert!(run(analytic, Some(1)).check().is_ok());
+    let zero = run(analytic, Some(0)).check().unwrap_err().to_string();
+    assert!(zero.contains("patience = 0"), "{zero}");
+    let paper = run(SearchMethodName::Paper, Some(3))
+        .check()
+        .unwrap_err()
+        .to_string();
+    assert!(
+        paper.contains("patience = 3") && paper.contains("analytic"),
+        "{paper}"
+    );
+    // The document computes nothing for a refused run.
+    let chain = lwr();
+    let (task, pose) = with_rigid_wrist(&chain);
+    assert!(OptimizeDocument::compute(&chain, &task, pose, &run(analytic, Some(0))).is_err());
+}

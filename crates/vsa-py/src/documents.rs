@@ -169,14 +169,17 @@ impl OptimizeResult {
             method,
             r.seed,
             r.q0.clone(),
+            r.patience,
         );
         Ok((
             slf.get_type().getattr("_from_state")?,
             args.into_pyobject(slf.py())?,
         ))
     }
-    /// Rebuilds a result from the state `__reduce__` wrote.
+    /// Rebuilds a result from the state `__reduce__` wrote (`patience` is absent in pickles written before
+    /// it existed: the default then).
     #[staticmethod]
+    #[pyo3(signature = (json, task_text, representatives, method, seed, q0, patience=None))]
     fn _from_state(
         json: &str,
         task_text: String,
@@ -184,6 +187,7 @@ impl OptimizeResult {
         method: &str,
         seed: u64,
         q0: Option<Vec<f64>>,
+        patience: Option<usize>,
     ) -> PyResult<Self> {
         let method = search_method(method)?;
         let doc = vsa_io::from_json(json).map_err(to_py)?;
@@ -196,6 +200,7 @@ impl OptimizeResult {
                 representatives,
                 method,
                 seed,
+                patience,
             },
             task_text,
         })
@@ -251,20 +256,23 @@ pub fn stiffness(
 /// Posture and joint stiffness of `robot` for the pose and stiffness of `task` (as `vsa optimize`): a
 /// search over `representatives` postures of the self-motion manifold with `method` (`"analytic"` or
 /// `"paper"`), seeded by `seed`, on `threads` threads (default: all cores; the result does not depend on
-/// it), optionally also from posture `q0`.
+/// it), optionally also from posture `q0`. `patience` (analytic search only, default 2): batches of 50
+/// representatives without improvement of the best before the search stops; more patience never ends worse.
+/// `threads` and `patience` are keyword arguments (`options`).
 #[pyfunction]
-#[pyo3(signature = (robot, task, representatives=100, method="analytic", seed=0, threads=None, q0=None))]
+#[pyo3(signature = (robot, task, representatives=100, method="analytic", seed=0, q0=None, **options))]
 pub fn optimize(
     robot: &Bound<'_, Robot>,
     task: &Bound<'_, Task>,
     representatives: usize,
     method: &str,
     seed: u64,
-    threads: Option<usize>,
     q0: Option<&Bound<'_, PyAny>>,
+    options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<OptimizeResult> {
     let (r, t) = (robot.get(), task.get());
     let method = search_method(method)?;
+    let (threads, patience) = crate::keywords::threads_and_patience(options)?;
     let q0 = q0.map(|v| joint_vector(r, v, "q0")).transpose()?;
     let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
     if resolved.space.dim() != 6 {
@@ -282,7 +290,9 @@ pub fn optimize(
         representatives,
         method,
         seed,
+        patience,
     };
+    run.check().map_err(to_py)?;
     // `OptimizeDocument::compute` without dropping the search: the document is built from the same
     // library result, which `view` needs for its sliders.
     let (doc, search) = robot

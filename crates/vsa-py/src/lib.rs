@@ -16,6 +16,7 @@ mod columns;
 mod convert;
 mod documents;
 mod error;
+mod keywords;
 mod pickle;
 mod place;
 mod robot;

@@ -73,9 +73,10 @@ impl View {
 }
 
 /// The keyword arguments of `view`, and which kind of view each applies to.
-const VIEW_OPTIONS: [(&str, &str); 8] = [
+const VIEW_OPTIONS: [(&str, &str); 9] = [
     ("representatives", "search"),
     ("method", "search"),
+    ("patience", "search"),
     ("q0", "search"),
     ("seed", "search posture"),
     ("threads", "search result"),
@@ -109,6 +110,7 @@ fn view_options(r: &Robot, kind: &str, kw: Option<&Bound<'_, PyDict>>) -> PyResu
             representatives: 20,
             method: SearchMethodName::Analytic,
             seed: 0,
+            patience: None,
         },
         starts: 0,
         threads: None,
@@ -146,6 +148,7 @@ fn view_options(r: &Robot, kind: &str, kw: Option<&Bound<'_, PyDict>>) -> PyResu
             }
             "q0" => o.run.q0 = Some(crate::documents::joint_vector(r, &v, "q0")?),
             "seed" => o.run.seed = int_arg(&v, &key)?,
+            "patience" => o.run.patience = Some(int_arg(&v, &key)?),
             "threads" => o.threads = Some(int_arg(&v, &key)?),
             "sweep_samples" => samples = int_arg(&v, &key)?,
             "sweep_step" => {
@@ -156,6 +159,7 @@ fn view_options(r: &Robot, kind: &str, kw: Option<&Bound<'_, PyDict>>) -> PyResu
             _ => o.starts = int_arg(&v, &key)?,
         }
     }
+    o.run.check().map_err(to_py)?;
     o.self_motion = match samples {
         0 => SelfMotion::Skip,
         n => SelfMotion::Sweep {

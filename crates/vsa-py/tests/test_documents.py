@@ -228,6 +228,14 @@ def test_bad_solve_inputs(lwr4, task):
         vsa.optimize(lwr4, task, method="newton")
     with pytest.raises(vsa.VsaError, match="threads must be at least 1"):
         vsa.optimize(lwr4, task, representatives=2, threads=0)
+    with pytest.raises(vsa.VsaError, match="patience = 0: must be at least 1"):
+        vsa.optimize(lwr4, task, representatives=2, patience=0)
+    with pytest.raises(vsa.VsaError, match="applies to the analytic search only"):
+        vsa.optimize(lwr4, task, representatives=2, method="paper", patience=2)
+    with pytest.raises(vsa.VsaError, match="patience must be a non-negative integer"):
+        vsa.optimize(lwr4, task, representatives=2, patience=1.5)
+    with pytest.raises(vsa.VsaError, match=r"unknown argument 'patiense' \(keyword arguments: threads, patience\)"):
+        vsa.optimize(lwr4, task, representatives=2, patiense=2)
     with pytest.raises(vsa.VsaError, match="q0 has 2 values"):
         vsa.optimize(lwr4, task, representatives=2, q0=[0.0, 0.0])
     with pytest.raises(vsa.VsaError, match="representatives"):
@@ -236,3 +244,16 @@ def test_bad_solve_inputs(lwr4, task):
     far[:3, 3] = [3.0, 0.0, 0.5]
     with pytest.raises(vsa.VsaError):
         vsa.optimize(lwr4, vsa.Task(np.eye(6) * 100.0, pose=far), representatives=2)
+
+
+def test_patience_searches_more_and_never_ends_worse():
+    # On the 10-DoF system the stopping rule decides how many representatives are searched.
+    robot = vsa.Robot.from_urdf(str(ROBOTS / "lwr4_on_base.urdf"), tip="lwr_flange")
+    task = vsa.Task.from_toml(str(TASKS / "lwr4_paper_like.toml"))
+    quick = vsa.optimize(robot, task, representatives=200, patience=1)
+    patient = vsa.optimize(robot, task, representatives=200, patience=3)
+    default = vsa.optimize(robot, task, representatives=200)
+    assert (quick.patience, patient.patience, default.patience) == (1, 3, 2)
+    assert patient.representatives > quick.representatives
+    assert patient.objective <= quick.objective and default.objective <= quick.objective
+    assert vsa.optimize(robot, task, representatives=2, method="paper").patience is None

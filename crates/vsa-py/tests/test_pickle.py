@@ -89,6 +89,13 @@ def test_the_search_options_travel_with_the_result(lwr4):
         o2 = pickle.loads(pickle.dumps(o))
         assert o2.to_dict() == o.to_dict()
         assert vsa.view(lwr4, task, o2, sweep_samples=0).scene == vsa.view(lwr4, task, o, sweep_samples=0).scene
+    # The patience too: on the 10-DoF system it decides how far the search goes, and the view of the unpickled
+    # result runs the same search again (it raises unless that ends at the same posture and B to the bit).
+    base = vsa.Robot.from_urdf(str(ROBOTS / "lwr4_on_base.urdf"), tip="lwr_flange")
+    o = vsa.optimize(base, task, representatives=200, patience=1)
+    o2 = pickle.loads(pickle.dumps(o))
+    assert o2.patience == 1 and o2.to_dict() == o.to_dict()
+    assert vsa.view(base, task, o2, sweep_samples=0).scene == vsa.view(base, task, o, sweep_samples=0).scene
 
 
 def test_a_stale_or_corrupt_pickle_state_raises_vsa_error(lwr4):

@@ -66,6 +66,8 @@ struct BatchLine {
     #[serde(default)]
     seed: u64,
     #[serde(default)]
+    patience: Option<usize>,
+    #[serde(default)]
     starts: usize,
     #[serde(default)]
     frame: FkFrame,
@@ -159,6 +161,7 @@ fn batch_one(text: &str) -> CliResult<LineResult> {
                 representatives: line.representatives,
                 method: line.method,
                 seed: line.seed,
+                patience: line.patience,
             };
             let file = line.task()?;
             let task = resolve(&file)?;

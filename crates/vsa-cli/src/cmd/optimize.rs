@@ -32,6 +32,11 @@ pub struct OptimizeArgs {
     /// Local search.
     #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic)]
     method: SearchMethodName,
+    /// Analytic search: batches of 50 without improvement of the best before it stops (default 2). Raise it
+    /// when the confidence line says the best was reached by one search only: more patience searches more
+    /// representatives (up to N) and never ends worse.
+    #[arg(long)]
+    patience: Option<usize>,
     /// Seed of the manifold sampling.
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -99,6 +104,7 @@ pub fn run(a: &OptimizeArgs) -> CliResult<()> {
         representatives: a.representatives,
         method: a.method,
         seed: a.seed,
+        patience: a.patience,
     };
     let progress = Progress::choose(a.progress);
     let doc = with_threads(a.threads, || {

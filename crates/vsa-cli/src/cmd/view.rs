@@ -40,6 +40,9 @@ pub struct ViewArgs {
     /// Search: local search method.
     #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic)]
     method: SearchMethodName,
+    /// Search: batches without improvement before the analytic search stops (as `vsa optimize`).
+    #[arg(long)]
+    patience: Option<usize>,
     /// Seed of the manifold sampling (search) or of the random starts (--q).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -119,7 +122,9 @@ fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResul
         representatives: a.representatives,
         method: a.method,
         seed: a.seed,
+        patience: a.patience,
     };
+    run.check()?;
     let ns_task = stiffness_task(task, file.pose()?);
     let self_motion = match a.sweep_samples {
         0 => SelfMotion::Skip,

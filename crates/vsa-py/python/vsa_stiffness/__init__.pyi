@@ -143,7 +143,7 @@ class StiffnessResult:
 
 class OptimizeResult:
     """The document of `vsa optimize --json`; other keys (errors, pose_error, active_bounds, joint_names,
-    stopped_because, method, representatives, samples, iterations, evaluations, seed, elapsed_s, frame)
+    stopped_because, method, representatives, samples, iterations, evaluations, seed, patience, elapsed_s, frame)
     are attributes too. It pickles, every number exact; `view` of an unpickled result runs the same
     (deterministic) search again for its sliders."""
 
@@ -165,10 +165,15 @@ def optimize(
     representatives: int = 100,
     method: Literal["analytic", "paper"] = "analytic",
     seed: int = 0,
-    threads: Optional[int] = None,
     q0: Optional[ArrayLike] = None,
+    *,
+    threads: Optional[int] = None,
+    patience: Optional[int] = None,
 ) -> OptimizeResult:
-    """Posture and joint stiffness for the task's pose (as `vsa optimize`); same result for any threads."""
+    """Posture and joint stiffness for the task's pose (as `vsa optimize`); same result for any threads.
+
+    `patience` (analytic search only, default 2): batches of 50 representatives without improvement of the
+    best before the search stops; more patience searches more and never ends worse."""
 
 class View:
     """A 3-D view (the page of `vsa view`): robot skeleton, desired and obtained stiffness ellipsoids, the
@@ -194,6 +199,7 @@ def view(
     *,
     representatives: int = 20,
     method: Literal["analytic", "paper"] = "analytic",
+    patience: Optional[int] = None,
     seed: int = 0,
     threads: Optional[int] = None,
     q0: Optional[ArrayLike] = None,

@@ -1,0 +1,83 @@
+//! How rare the best basins of the 13-DoF quality tasks are: per task, the analytic search to convergence
+//! (global inner solve, no screening) from each of `N` farthest-point representatives, and how many of those
+//! searches end within 1 % of the best known `B` (`fixtures/reference/posture_best_known.json`), with their
+//! rank under the screening of the default search (10 cheap iterations). A basin that one search in several
+//! hundred reaches cannot be found reliably by any multi-start budget of a few dozen full searches.
+//!
+//! Run with `cargo run --release -p vsa-nullspace --features bench-support --example basin_rarity -- [N]
+//! [chain]` (default 400 representatives, `humanoid13`; about 15 s on two cores).
+
+use vsa_kinematics::Chain;
+use vsa_nullspace::bench_support::random_task;
+use vsa_nullspace::{OptimizeOptions, SearchMethod, representatives, search_from};
+
+/// The best known values of `urdf` in the reference file's text.
+fn best_known(text: &str, urdf: &str) -> Vec<f64> {
+    let Some(at) = text.find(&format!("\"urdf\": \"{urdf}\"")) else {
+        return Vec::new();
+    };
+    let list = &text[at..];
+    let key = "\"best_known\": [";
+    let open = list.find(key).map_or(0, |i| i + key.len());
+    let close = open + list[open..].find(']').unwrap_or(0);
+    list[open..close]
+        .split(',')
+        .filter_map(|x| x.trim().parse().ok())
+        .collect()
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+    let mut args = std::env::args().skip(1);
+    let n: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(400);
+    let name = args.next().unwrap_or_else(|| "humanoid13".into());
+    let tip = if name == "humanoid13" {
+        "r_lwr_flange"
+    } else {
+        "lwr_flange"
+    };
+    let urdf = format!("fixtures/robots/{name}.urdf");
+    let chain = Chain::from_urdf_file(format!("{root}/{urdf}"), None, tip)?;
+    let text =
+        std::fs::read_to_string(format!("{root}/fixtures/reference/posture_best_known.json"))?;
+    let known = best_known(&text, &urdf);
+    let screen = match SearchMethod::default() {
+        SearchMethod::Analytic(mut o) => {
+            o.max_iterations = 10;
+            SearchMethod::Analytic(o)
+        }
+        other => other,
+    };
+    println!("{name}: {n} representatives per task, full analytic search from each");
+    for (seed, b) in known.iter().enumerate() {
+        let task = random_task(&chain, seed as u64)?;
+        let options = OptimizeOptions {
+            representatives: n,
+            ..OptimizeOptions::default()
+        };
+        let (reps, _) = representatives(&chain, &task, &options)?;
+        let full = search_from(&chain, &task, &reps, &SearchMethod::default())?;
+        let screened = search_from(&chain, &task, &reps, &screen)?;
+        let mut order: Vec<usize> = (0..reps.len()).collect();
+        order.sort_by(|&i, &j| screened[i].objective.total_cmp(&screened[j].objective));
+        let hits: Vec<String> = (0..reps.len())
+            .filter(|&i| full[i].objective <= 1.01 * b)
+            .map(|i| {
+                let rank = order.iter().position(|&j| j == i).unwrap_or(0) + 1;
+                format!("#{i} (screened rank {rank})")
+            })
+            .collect();
+        let mut ratios: Vec<f64> = full.iter().map(|r| r.objective / b).collect();
+        ratios.sort_by(f64::total_cmp);
+        println!(
+            "  task {seed}: {} of {} searches within 1 % of the best known: [{}]; best {:.4}, 10 % quantile {:.3}, median {:.3}",
+            hits.len(),
+            reps.len(),
+            hits.join(", "),
+            ratios[0],
+            ratios[ratios.len() / 10],
+            ratios[ratios.len() / 2]
+        );
+    }
+    Ok(())
+}

@@ -217,7 +217,8 @@ impl Experiment for Fig4 {
              {table}\n\
              The paper says 10-100 representatives suffice. The paper's procedure has the median within 1 % of \
              the best known optimum from N = {n_med} and every task within 5 % from N = {n_all}. The default \
-             search (adaptive batches of 50 representatives until the best stops improving, cap 400) is within \
+             search (adaptive batches of 50 representatives until two batches in a row do not improve the best or \
+             three converged searches agree on it, cap 400) is within \
              1 % on {hits} of the {} tasks (worst {worst:.4}) in {:.0} ms per task.\n\n![Fig. 4](fig4.png)\n\n",
             d.curves.len(),
             d.file,

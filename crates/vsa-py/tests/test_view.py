@@ -128,6 +128,12 @@ def test_bad_view_input_raises_vsa_error(lwr4, panda, task, tmp_path):
         vsa.view(lwr4, task, representatives=4, sweep_step=-0.1)
     with raises("threads must be at least 1"):
         vsa.view(lwr4, task, representatives=4, threads=0)
+    with raises("patience = 0: must be at least 1"):
+        vsa.view(lwr4, task, representatives=4, patience=0)
+    with raises("patience = 2: applies to the analytic search only"):
+        vsa.view(lwr4, task, representatives=4, method="paper", patience=2)
+    with raises("patience does not apply to the view of a posture"):
+        vsa.view(lwr4, task, Q, patience=2)
     planar = vsa.Task(np.diag([100.0, 200.0, 5.0]), task_space=["vx", "vy", "wz"])
     with raises("view needs a spatial"):
         vsa.view(lwr4, planar, Q)

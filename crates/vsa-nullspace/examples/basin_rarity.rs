@@ -5,7 +5,8 @@
 //! hundred reaches cannot be found reliably by any multi-start budget of a few dozen full searches.
 //!
 //! Run with `cargo run --release -p vsa-nullspace --features bench-support --example basin_rarity -- [N]
-//! [chain]` (default 400 representatives, `humanoid13`; about 15 s on two cores).
+//! [chain] [first step]` (default 400 representatives, `humanoid13`, the search's default first step of 0.1
+//! rad; about 15 s on two cores).
 
 use vsa_kinematics::Chain;
 use vsa_nullspace::bench_support::random_task;
@@ -31,6 +32,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut args = std::env::args().skip(1);
     let n: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(400);
     let name = args.next().unwrap_or_else(|| "humanoid13".into());
+    let first_step: Option<f64> = args.next().and_then(|s| s.parse().ok());
     let tip = if name == "humanoid13" {
         "r_lwr_flange"
     } else {
@@ -41,14 +43,24 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let text =
         std::fs::read_to_string(format!("{root}/fixtures/reference/posture_best_known.json"))?;
     let known = best_known(&text, &urdf);
-    let screen = match SearchMethod::default() {
+    let mut method = SearchMethod::default();
+    if let (SearchMethod::Analytic(o), Some(step)) = (&mut method, first_step) {
+        o.initial_step = step;
+    }
+    let screen = match method {
         SearchMethod::Analytic(mut o) => {
             o.max_iterations = 10;
             SearchMethod::Analytic(o)
         }
         other => other,
     };
-    println!("{name}: {n} representatives per task, full analytic search from each");
+    let step = match method {
+        SearchMethod::Analytic(o) => o.initial_step,
+        SearchMethod::Paper(o) => o.initial_step,
+    };
+    println!(
+        "{name}: {n} representatives per task, full analytic search from each (first step {step} rad)"
+    );
     for (seed, b) in known.iter().enumerate() {
         let task = random_task(&chain, seed as u64)?;
         let options = OptimizeOptions {
@@ -56,7 +68,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ..OptimizeOptions::default()
         };
         let (reps, _) = representatives(&chain, &task, &options)?;
-        let full = search_from(&chain, &task, &reps, &SearchMethod::default())?;
+        let full = search_from(&chain, &task, &reps, &method)?;
         let screened = search_from(&chain, &task, &reps, &screen)?;
         let mut order: Vec<usize> = (0..reps.len()).collect();
         order.sort_by(|&i, &j| screened[i].objective.total_cmp(&screened[j].objective));

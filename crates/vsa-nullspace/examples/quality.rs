@@ -27,7 +27,7 @@ fn best_known(text: &str, urdf: &str) -> Vec<f64> {
 
 /// `default`, `paper`, `screened`, or `default` followed by changes: `+f20` (20 finalists per prefix),
 /// `+s20` (20 screening iterations), `+p2` (patience 2), `+b100` (batches of 100), `+h0` (hits 0), `+n800`
-/// (cap 800), `+arm` (samples in the arm's space), `+all` (no stopping rule).
+/// (cap 800), `+i10` (first step of the local search 1.0 rad, in tenths), `+arm` (samples in the arm's space), `+all` (no stopping rule).
 fn options(variant: &str) -> Option<OptimizeOptions> {
     let mut parts = variant.split('+');
     let mut o = match parts.next()? {
@@ -54,6 +54,11 @@ fn options(variant: &str) -> Option<OptimizeOptions> {
             ("f", _) => o.finalists = value,
             ("s", _) => o.screen_iterations = value,
             ("n", _) => o.representatives = value,
+            ("i", _) => {
+                if let vsa_nullspace::SearchMethod::Analytic(a) = &mut o.method {
+                    a.initial_step = value as f64 / 10.0;
+                }
+            }
             ("p", _) => {
                 o.stopping = Stopping::Stall {
                     batch,

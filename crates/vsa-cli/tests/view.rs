@@ -139,22 +139,31 @@ fn bad_posture_length_exits_2_with_a_message() {
     assert_eq!(out.status.code(), Some(2));
     assert!(out.stdout.is_empty());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--q"));
-    // The search's patience is read (and checked) as by `vsa optimize`.
-    let out = vsa(&[
-        "view",
-        "--urdf",
-        &urdf,
-        "--tip",
-        "lwr_flange",
-        "--task",
-        &task,
-        "--patience",
-        "0",
-        "--out",
-        "/tmp/x.html",
-    ]);
+    // The search's patience is read (and checked) as by `vsa optimize`; with a posture there is no search.
+    let page = std::env::temp_dir().join(format!("vsa-view-patience-{}.html", std::process::id()));
+    let page = page.display().to_string();
+    let with = |extra: &[&str]| {
+        let mut a = vec![
+            "view",
+            "--urdf",
+            urdf.as_str(),
+            "--tip",
+            "lwr_flange",
+            "--task",
+            task.as_str(),
+            "--out",
+            page.as_str(),
+        ];
+        a.extend_from_slice(extra);
+        vsa(&a)
+    };
+    let out = with(&["--patience", "0"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("patience = 0"));
+    let out = with(&["--q=0,0.5,0,-1,0,0.5,0", "--patience", "2"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--patience"));
+    assert!(!std::path::Path::new(&page).exists());
 }
 
 #[test]

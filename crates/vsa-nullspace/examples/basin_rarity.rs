@@ -1,8 +1,10 @@
 //! How rare the best basins of the 13-DoF quality tasks are: per task, the analytic search to convergence
 //! (global inner solve, no screening) from each of `N` farthest-point representatives, and how many of those
 //! searches end within 1 % of the best known `B` (`fixtures/reference/posture_best_known.json`), with their
-//! rank under the screening of the default search (10 cheap iterations). A basin that one search in several
-//! hundred reaches cannot be found reliably by any multi-start budget of a few dozen full searches.
+//! rank after 10 iterations of the same search from every representative (a stand-in for the default's
+//! screening, which runs 10 iterations with the cheaper local inner solve on representatives from a growing
+//! pool). A basin that one search in several hundred reaches cannot be found reliably by any multi-start
+//! budget of a few dozen full searches.
 //!
 //! Run with `cargo run --release -p vsa-nullspace --features bench-support --example basin_rarity -- [N]
 //! [chain] [first step]` (default 400 representatives, `humanoid13`, the search's default first step of 0.1
@@ -30,9 +32,20 @@ fn best_known(text: &str, urdf: &str) -> Vec<f64> {
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
     let mut args = std::env::args().skip(1);
-    let n: usize = args.next().and_then(|s| s.parse().ok()).unwrap_or(400);
+    let n: usize = match args.next() {
+        None => 400,
+        Some(s) => s
+            .parse()
+            .map_err(|_| format!("N = {s}: not a number of representatives"))?,
+    };
     let name = args.next().unwrap_or_else(|| "humanoid13".into());
-    let first_step: Option<f64> = args.next().and_then(|s| s.parse().ok());
+    let first_step: Option<f64> = match args.next() {
+        None => None,
+        Some(s) => Some(
+            s.parse()
+                .map_err(|_| format!("first step = {s}: not a number (rad)"))?,
+        ),
+    };
     let tip = if name == "humanoid13" {
         "r_lwr_flange"
     } else {
@@ -43,6 +56,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let text =
         std::fs::read_to_string(format!("{root}/fixtures/reference/posture_best_known.json"))?;
     let known = best_known(&text, &urdf);
+    if known.is_empty() {
+        return Err(format!("posture_best_known.json has no best known values for {urdf}").into());
+    }
     let mut method = SearchMethod::default();
     if let (SearchMethod::Analytic(o), Some(step)) = (&mut method, first_step) {
         o.initial_step = step;

@@ -26,7 +26,7 @@ fn best_known(text: &str, urdf: &str) -> Vec<f64> {
 }
 
 /// `default`, `paper`, `screened`, or `default` followed by changes: `+f20` (20 finalists per prefix),
-/// `+s20` (20 screening iterations), `+p2` (patience 2), `+b100` (batches of 100), `+h0` (hits 0), `+n800`
+/// `+s20` (20 screening iterations), `+p1` (patience 1; 2 is the default), `+b100` (batches of 100), `+h0` (hits 0), `+n800`
 /// (cap 800), `+i10` (first step of the local search 1.0 rad, in tenths), `+arm` (samples in the arm's space), `+all` (no stopping rule).
 fn options(variant: &str) -> Option<OptimizeOptions> {
     let mut parts = variant.split('+');
@@ -45,7 +45,14 @@ fn options(variant: &str) -> Option<OptimizeOptions> {
                 patience,
                 hits,
             } => (batch, patience, hits),
-            Stopping::All => (50, 1, 3),
+            Stopping::All => match Stopping::default() {
+                Stopping::Stall {
+                    batch,
+                    patience,
+                    hits,
+                } => (batch, patience, hits),
+                Stopping::All => (50, 2, 3),
+            },
         };
         let (batch, patience, hits) = stall(&o);
         match (key, p) {

@@ -115,9 +115,10 @@ fn default_search_finds_the_best_known_optimum_on_10_dof() {
 /// (3 of 10 tasks within 1 % of the best known optimum, median ratio 1.10, worst 3.04 when this test was
 /// written with patience 2: task 6 has a rare deep basin that only the long runs found): this pins today's
 /// quality so that it does not get worse, and checks what the confidence report says where the result is not
-/// the best known one: never `confirmed` (fewer than the 3 agreeing searches of the `hits` rule; with
-/// patience 2 task 2 ends with two searches at the same optimum 15 % above the best known one), and most
-/// converged searches end in optima of their own.
+/// the best known one. Every miss stops `stalled`, never `confirmed`; on all misses but one (task 2: two
+/// searches at an optimum 15 % above the best known one, 21 distinct optima of 29) a single search reached the
+/// best and at least three quarters of the converged searches end in optima of their own, and so do the misses
+/// together.
 #[test]
 fn default_search_on_13_dof_is_pinned_and_says_when_it_is_unsure() {
     use vsa_nullspace::StopReason;
@@ -131,13 +132,20 @@ fn default_search_on_13_dof_is_pinned_and_says_when_it_is_unsure() {
         hits >= 3 && median <= 1.15 && ratios[9] <= 3.1,
         "13 DoF: ratios {ratios:?}"
     );
-    for (ratio, c) in &q {
-        if *ratio > 1.01 {
-            assert_eq!(c.stop, StopReason::Stalled, "ratio {ratio}: {c:?}");
-            assert!(c.best_hits < 3, "ratio {ratio}: {c:?}");
-            assert!(c.distinct_optima * 3 >= c.converged_searches * 2, "{c:?}");
-        }
+    let misses: Vec<&Confidence> = q.iter().filter(|x| x.0 > 1.01).map(|x| &x.1).collect();
+    for c in &misses {
+        assert_eq!(c.stop, StopReason::Stalled, "{c:?}");
+        assert!(c.best_hits <= 2, "{c:?}");
     }
+    let shared = misses.iter().filter(|c| c.best_hits > 1).count();
+    let clustered = misses
+        .iter()
+        .filter(|c| c.distinct_optima * 4 < c.converged_searches * 3)
+        .count();
+    assert!(shared <= 1 && clustered <= 1, "{misses:?}");
+    let distinct: usize = misses.iter().map(|c| c.distinct_optima).sum();
+    let converged: usize = misses.iter().map(|c| c.converged_searches).sum();
+    assert!(distinct * 4 >= converged * 3, "{misses:?}");
 }
 
 /// The stopping rule: with a fixed pool of samples a larger cap searches a superset (never a worse `B`, also

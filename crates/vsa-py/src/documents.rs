@@ -169,17 +169,16 @@ impl OptimizeResult {
             method,
             r.seed,
             r.q0.clone(),
-            r.patience,
         );
         Ok((
             slf.get_type().getattr("_from_state")?,
             args.into_pyobject(slf.py())?,
         ))
     }
-    /// Rebuilds a result from the state `__reduce__` wrote (`patience` is absent in pickles written before
-    /// it existed: the default then).
+    /// Rebuilds a result from the state `__reduce__` wrote. The patience the search ran with is the document's
+    /// (`patience`); a document of the analytic search written before it had one ran with patience 1, the
+    /// default then.
     #[staticmethod]
-    #[pyo3(signature = (json, task_text, representatives, method, seed, q0, patience=None))]
     fn _from_state(
         json: &str,
         task_text: String,
@@ -187,21 +186,26 @@ impl OptimizeResult {
         method: &str,
         seed: u64,
         q0: Option<Vec<f64>>,
-        patience: Option<usize>,
     ) -> PyResult<Self> {
         let method = search_method(method)?;
-        let doc = vsa_io::from_json(json).map_err(to_py)?;
+        let doc: OptimizeDocument = vsa_io::from_json(json).map_err(to_py)?;
         crate::pickle::check_optimize_document(&doc)?;
+        let patience = match (method, doc.patience) {
+            (vsa_io::names::SearchMethodName::Analytic, None) => Some(1),
+            (_, p) => p,
+        };
+        let run = OptimizeRun {
+            q0,
+            representatives,
+            method,
+            seed,
+            patience,
+        };
+        run.check().map_err(to_py)?;
         Ok(OptimizeResult {
             doc,
             search: None,
-            run: OptimizeRun {
-                q0,
-                representatives,
-                method,
-                seed,
-                patience,
-            },
+            run,
             task_text,
         })
     }

@@ -243,8 +243,8 @@ fn searched(
 }
 
 /// A 3-D view (as `vsa view`) of `robot` for `task`. `q` chooses what is shown:
-/// - `None`: the best posture of a posture search with `representatives`, `method`, `seed`, `threads`
-///   and `q0` as in `optimize`, with a slider over the searches' local optima and, for 7-joint arms, one
+/// - `None`: the best posture of a posture search with `representatives`, `method`, `patience`, `seed`,
+///   `threads` and `q0` as in `optimize`, with a slider over the searches' local optima and, for 7-joint arms, one
 ///   along the self-motion (`sweep_samples` on each side, `sweep_step` rad apart; 0 samples: none);
 /// - a posture (n,): that posture with its best joint stiffness (as `stiffness(robot, q, task, starts, seed)`);
 /// - a `StiffnessResult` or an `OptimizeResult` of this robot and task: that result (the sliders of an

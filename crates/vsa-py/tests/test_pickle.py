@@ -95,7 +95,15 @@ def test_the_search_options_travel_with_the_result(lwr4):
     o = vsa.optimize(base, task, representatives=200, patience=1)
     o2 = pickle.loads(pickle.dumps(o))
     assert o2.patience == 1 and o2.to_dict() == o.to_dict()
-    assert vsa.view(base, task, o2, sweep_samples=0).scene == vsa.view(base, task, o, sweep_samples=0).scene
+    scene = vsa.view(base, task, o, sweep_samples=0).scene
+    assert vsa.view(base, task, o2, sweep_samples=0).scene == scene
+    # A document written before it recorded the patience ran with patience 1, the default then.
+    ctor, state = o.__reduce__()
+    d = json.loads(state[0])
+    del d["patience"]
+    old = ctor(json.dumps(d), *state[1:])
+    assert vsa.view(base, task, old, sweep_samples=0).scene == scene
+    assert vsa.view(base, task, vsa.optimize(base, task, representatives=200), sweep_samples=0).scene != scene
 
 
 def test_a_stale_or_corrupt_pickle_state_raises_vsa_error(lwr4):
@@ -122,6 +130,17 @@ def test_a_stale_or_corrupt_pickle_state_raises_vsa_error(lwr4):
     d["cartesian_stiffness"] = d["cartesian_stiffness"][:5]
     with pytest.raises(vsa.VsaError, match="cartesian_stiffness is not 6 x 6"):
         ctor(json.dumps(d), *state[1:])
+    # The patience comes from the document and is checked like an argument of optimize.
+    d = json.loads(state[0])
+    d["patience"] = 0
+    with pytest.raises(vsa.VsaError, match="patience = 0: must be at least 1"):
+        ctor(json.dumps(d), *state[1:])
+    paper = vsa.optimize(lwr4, task, representatives=2, method="paper")
+    ctor, pstate = paper.__reduce__()
+    d = json.loads(pstate[0])
+    d["patience"] = 5
+    with pytest.raises(vsa.VsaError, match="patience = 5: applies to the analytic search only"):
+        ctor(json.dumps(d), *pstate[1:])
     with pytest.raises(vsa.VsaError, match="the pickled arrays do not fit together"):
         vsa.PlacementResult._from_state((0, 2**63, 2), ([0.0] * 3, [1], [0.1], [0.1]), ([0.1] * 2, [0.0] * 4,
                                                                                         [1.0] * 4), "{}")

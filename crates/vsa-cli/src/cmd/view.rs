@@ -41,7 +41,7 @@ pub struct ViewArgs {
     #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic)]
     method: SearchMethodName,
     /// Search: batches without improvement before the analytic search stops (as `vsa optimize`).
-    #[arg(long)]
+    #[arg(long, conflicts_with = "q")]
     patience: Option<usize>,
     /// Seed of the manifold sampling (search) or of the random starts (--q).
     #[arg(long, default_value_t = 0)]

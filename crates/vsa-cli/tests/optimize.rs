@@ -13,6 +13,22 @@ fn write_temp(name: &str, text: &str) -> String {
     p.display().to_string()
 }
 
+/// `vsa optimize` on the fixture robot `urdf` (tip `lwr_flange`) with `--task` and then `extra` (the task file
+/// first).
+fn optimize_args(urdf: &str, extra: &[&str]) -> Vec<String> {
+    let urdf = fixture(urdf);
+    let mut a = vec![
+        "optimize",
+        "--urdf",
+        urdf.as_str(),
+        "--tip",
+        "lwr_flange",
+        "--task",
+    ];
+    a.extend_from_slice(extra);
+    a.into_iter().map(String::from).collect()
+}
+
 #[test]
 fn optimize_returns_a_posture_on_the_pose_consistent_with_fk_and_stiffness() {
     let urdf = fixture("robots/lwr4.urdf");
@@ -102,20 +118,13 @@ fn optimize_returns_a_posture_on_the_pose_consistent_with_fk_and_stiffness() {
 /// searches more (here up to the cap) and never ends worse; the document says which patience ran.
 #[test]
 fn optimize_patience_searches_more_and_never_ends_worse() {
-    let urdf = fixture("robots/lwr4_on_base.urdf");
     let task = fixture("tasks/lwr4_paper_like.toml");
     let run = |extra: &[&str]| {
-        let mut a = vec![
-            "optimize",
-            "--urdf",
-            urdf.as_str(),
-            "--tip",
-            "lwr_flange",
-            "--task",
-            task.as_str(),
-        ];
-        a.extend_from_slice(extra);
-        json(&a)
+        let args = optimize_args(
+            "robots/lwr4_on_base.urdf",
+            &[&[task.as_str()], extra].concat(),
+        );
+        json(&args.iter().map(String::as_str).collect::<Vec<_>>())
     };
     let (quick, patient, default) = (
         run(&["--representatives", "200", "--patience", "1"]),
@@ -139,20 +148,8 @@ fn optimize_patience_searches_more_and_never_ends_worse() {
 
 #[test]
 fn optimize_bad_input_exits_2() {
-    let urdf = fixture("robots/lwr4.urdf");
     let task = fixture("tasks/lwr4_paper_like.toml");
-    let t = |extra: &[&str]| {
-        let mut a = vec![
-            "optimize",
-            "--urdf",
-            urdf.as_str(),
-            "--tip",
-            "lwr_flange",
-            "--task",
-        ];
-        a.extend_from_slice(extra);
-        a.into_iter().map(String::from).collect::<Vec<_>>()
-    };
+    let t = |extra: &[&str]| optimize_args("robots/lwr4.urdf", extra);
     let run = |args: Vec<String>, needle: &str| {
         let refs: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
         assert_bad_input(&refs, needle);

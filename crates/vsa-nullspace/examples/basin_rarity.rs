@@ -11,23 +11,8 @@
 //! rad; about 15 s on two cores).
 
 use vsa_kinematics::Chain;
-use vsa_nullspace::bench_support::random_task;
+use vsa_nullspace::bench_support::{best_known_values, random_task};
 use vsa_nullspace::{OptimizeOptions, SearchMethod, representatives, search_from};
-
-/// The best known values of `urdf` in the reference file's text.
-fn best_known(text: &str, urdf: &str) -> Vec<f64> {
-    let Some(at) = text.find(&format!("\"urdf\": \"{urdf}\"")) else {
-        return Vec::new();
-    };
-    let list = &text[at..];
-    let key = "\"best_known\": [";
-    let open = list.find(key).map_or(0, |i| i + key.len());
-    let close = open + list[open..].find(']').unwrap_or(0);
-    list[open..close]
-        .split(',')
-        .filter_map(|x| x.trim().parse().ok())
-        .collect()
-}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
@@ -55,7 +40,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let chain = Chain::from_urdf_file(format!("{root}/{urdf}"), None, tip)?;
     let text =
         std::fs::read_to_string(format!("{root}/fixtures/reference/posture_best_known.json"))?;
-    let known = best_known(&text, &urdf);
+    let known = best_known_values(&text, &urdf);
     if known.is_empty() {
         return Err(format!("posture_best_known.json has no best known values for {urdf}").into());
     }

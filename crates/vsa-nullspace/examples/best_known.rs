@@ -12,25 +12,8 @@
 use std::fmt::Write as _;
 
 use vsa_kinematics::Chain;
-use vsa_nullspace::bench_support::random_task;
+use vsa_nullspace::bench_support::{best_known_values, random_task};
 use vsa_nullspace::{OptimizeOptions, SampleSpace, Stopping, optimize};
-
-/// The values stored for `urdf` in `text` (the fixture before this run), empty if there are none.
-fn stored(text: &str, urdf: &str) -> Vec<f64> {
-    let Some(at) = text.find(&format!("\"urdf\": \"{urdf}\"")) else {
-        return Vec::new();
-    };
-    let list = &text[at..];
-    let key = "\"best_known\": [";
-    let Some(open) = list.find(key).map(|i| i + key.len()) else {
-        return Vec::new();
-    };
-    let close = open + list[open..].find(']').unwrap_or(0);
-    list[open..close]
-        .split(',')
-        .filter_map(|x| x.trim().parse().ok())
-        .collect()
-}
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
@@ -48,7 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let chain =
             Chain::from_urdf_file(format!("{root}/fixtures/robots/{name}.urdf"), None, tip)?;
         let mut values = Vec::new();
-        let earlier = stored(&before, &format!("fixtures/robots/{name}.urdf"));
+        let earlier = best_known_values(&before, &format!("fixtures/robots/{name}.urdf"));
         for seed in 0..10u64 {
             let task = random_task(&chain, seed)?;
             let mut best = optimize(&chain, &task, &OptimizeOptions::default())?

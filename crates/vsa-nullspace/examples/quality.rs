@@ -8,22 +8,8 @@
 use std::time::Instant;
 
 use vsa_kinematics::Chain;
-use vsa_nullspace::bench_support::random_task;
+use vsa_nullspace::bench_support::{best_known_values, random_task};
 use vsa_nullspace::{OptimizeOptions, SampleSpace, Stopping, optimize};
-
-fn best_known(text: &str, urdf: &str) -> Vec<f64> {
-    let Some(at) = text.find(&format!("\"urdf\": \"{urdf}\"")) else {
-        return Vec::new();
-    };
-    let list = &text[at..];
-    let key = "\"best_known\": [";
-    let open = list.find(key).map_or(0, |i| i + key.len());
-    let close = open + list[open..].find(']').unwrap_or(0);
-    list[open..close]
-        .split(',')
-        .filter_map(|x| x.trim().parse().ok())
-        .collect()
-}
 
 /// `default`, `paper`, `screened`, or `default` followed by changes: `+f20` (20 finalists per prefix),
 /// `+s20` (20 screening iterations), `+p1` (patience 1; 2 is the default), `+b100` (batches of 100), `+h0` (hits 0), `+n800`
@@ -112,7 +98,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let urdf = format!("fixtures/robots/{name}.urdf");
         let chain = Chain::from_urdf_file(format!("{root}/{urdf}"), None, tip)?;
-        let mut known = best_known(&text, &urdf);
+        let mut known = best_known_values(&text, &urdf);
         if known.is_empty() {
             // No stored reference: the best of a long screened run and the paper's procedure.
             for seed in 0..10u64 {

@@ -135,3 +135,22 @@ pub fn best_versus_representatives(
         })
         .collect())
 }
+
+/// The best known `B` per task stored for the fixture `urdf` (as written there, e.g.
+/// `fixtures/robots/lwr4_on_base.urdf`) in `text`, the contents of `fixtures/reference/posture_best_known.json`
+/// (written by the `best_known` example); empty if the file has no entry for it.
+pub fn best_known_values(text: &str, urdf: &str) -> Vec<f64> {
+    let Some(at) = text.find(&format!("\"urdf\": \"{urdf}\"")) else {
+        return Vec::new();
+    };
+    let list = &text[at..];
+    let key = "\"best_known\": [";
+    let Some(open) = list.find(key).map(|i| i + key.len()) else {
+        return Vec::new();
+    };
+    let close = open + list[open..].find(']').unwrap_or(0);
+    list[open..close]
+        .split(',')
+        .filter_map(|x| x.trim().parse().ok())
+        .collect()
+}

@@ -6,7 +6,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
 use vsa_kinematics::Chain;
-use vsa_nullspace::bench_support::random_task;
+use vsa_nullspace::bench_support::{best_known_values, random_task};
 use vsa_nullspace::{Confidence, OptimizeOptions, ProgressHook, optimize};
 
 fn robot(name: &str, tip: &str) -> Chain {
@@ -62,14 +62,8 @@ fn best_known(urdf: &str) -> Vec<f64> {
         "/../../fixtures/reference/posture_best_known.json"
     );
     let text = std::fs::read_to_string(path).unwrap();
-    let at = text.find(&format!("\"urdf\": \"{urdf}\"")).unwrap();
-    let list = &text[at..];
-    let open = list.find("\"best_known\": [").unwrap() + "\"best_known\": [".len();
-    let close = open + list[open..].find(']').unwrap();
-    list[open..close]
-        .split(',')
-        .map(|x| x.trim().parse().unwrap())
-        .collect()
+    assert!(best_known_values(&text, "fixtures/robots/none.urdf").is_empty());
+    best_known_values(&text, urdf)
 }
 
 /// The default search on the ten seeded tasks: per task, `B / best known` and the confidence report.

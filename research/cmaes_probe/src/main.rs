@@ -13,7 +13,7 @@ use std::time::Instant;
 use cmaes::{CMAESOptions, DVector};
 use rayon::prelude::*;
 use vsa_kinematics::{Chain, IkOptions, project_to_pose};
-use vsa_nullspace::bench_support::random_task;
+use vsa_nullspace::bench_support::{best_known_values, random_task};
 use vsa_nullspace::{
     Evaluator, OptimizeOptions, SearchMethod, StiffnessTask, representatives, search_from,
 };
@@ -24,21 +24,6 @@ fn env<T: std::str::FromStr>(key: &str, default: T) -> T {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(default)
-}
-
-/// The best known values of `urdf` in the reference file's text.
-fn best_known(text: &str, urdf: &str) -> Vec<f64> {
-    let at = text
-        .find(&format!("\"urdf\": \"{urdf}\""))
-        .expect("chain in the reference");
-    let list = &text[at..];
-    let key = "\"best_known\": [";
-    let open = list.find(key).expect("best_known") + key.len();
-    let close = open + list[open..].find(']').expect("]");
-    list[open..close]
-        .split(',')
-        .map(|x| x.trim().parse().expect("number"))
-        .collect()
 }
 
 /// Settings of one CMA-ES run.
@@ -110,7 +95,8 @@ fn main() {
     let text =
         std::fs::read_to_string(format!("{root}/fixtures/reference/posture_best_known.json"))
             .expect("reference file");
-    let known = best_known(&text, urdf);
+    let known = best_known_values(&text, urdf);
+    assert_eq!(known.len(), 10, "best known values of {urdf}");
     let s = Settings {
         sigma0: env("SIGMA0", 0.3),
         population: env("POP", 0),

@@ -144,6 +144,27 @@ fn optimize_patience_searches_more_and_never_ends_worse() {
     assert!(b(&patient) <= b(&quick) && b(&default) <= b(&quick));
     let paper = run(&["--method", "paper", "--representatives", "2"]);
     assert!(paper["patience"].is_null(), "{paper}");
+    // The text output suggests more effort when one search alone reached the best (here patience 1 on 10 DoF),
+    // and not when three agreed (the 7-DoF arm).
+    assert_eq!(quick["confidence"]["best_hits"], 1);
+    let text = |urdf: &str, extra: &[&str]| {
+        let args = optimize_args(urdf, &[&[task.as_str()], extra].concat());
+        let out = vsa(&args.iter().map(String::as_str).collect::<Vec<_>>());
+        assert!(out.status.success());
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let unsure = text(
+        "robots/lwr4_on_base.urdf",
+        &["--representatives", "200", "--patience", "1"],
+    );
+    assert!(
+        unsure.contains("one search alone reached this optimum")
+            && unsure.contains("(--patience 2, --representatives 1000)"),
+        "{unsure}"
+    );
+    let sure = text("robots/lwr4.urdf", &["--representatives", "100"]);
+    assert!(sure.contains("stopped: confirmed"), "{sure}");
+    assert!(!sure.contains("one search alone"), "{sure}");
 }
 
 #[test]

@@ -48,6 +48,18 @@ impl OptimizeRun {
             _ => Ok(()),
         }
     }
+
+    /// The patience the search runs with: `patience`, or the library's default, for the analytic search;
+    /// `None` for the paper's (it runs all N).
+    pub fn effective_patience(&self) -> Option<usize> {
+        match (self.method, Stopping::default()) {
+            (SearchMethodName::Paper, _) => None,
+            (SearchMethodName::Analytic, Stopping::Stall { patience, .. }) => {
+                Some(self.patience.unwrap_or(patience))
+            }
+            (SearchMethodName::Analytic, Stopping::All) => self.patience,
+        }
+    }
 }
 
 /// Position and rotation error of the returned posture against the pose.
@@ -166,10 +178,7 @@ impl OptimizeDocument {
             iterations: b.iterations,
             evaluations: result.searches.iter().map(|x| x.evaluations).sum(),
             seed: run.seed,
-            patience: match Self::options(run).stopping {
-                Stopping::Stall { patience, .. } => Some(patience),
-                Stopping::All => None,
-            },
+            patience: run.effective_patience(),
             elapsed_s,
             frame: task.frame,
             confidence: (&result.confidence).into(),
@@ -177,26 +186,28 @@ impl OptimizeDocument {
     }
 
     /// The library's options for `run` (the paper's method without screening, as `OptimizeOptions::paper`;
-    /// the analytic search with `run.patience` if given). [`OptimizeRun::check`] says whether `run` is valid.
-    pub fn options(run: &OptimizeRun) -> OptimizeOptions {
+    /// the analytic search with `run.patience` if given), after [`OptimizeRun::check`].
+    pub fn options(run: &OptimizeRun) -> Result<OptimizeOptions> {
+        run.check()?;
         let base = match run.method {
             SearchMethodName::Paper => OptimizeOptions::paper(run.representatives),
             SearchMethodName::Analytic => {
                 let mut o = OptimizeOptions::default();
-                if let (Some(p), Stopping::Stall { patience, .. }) = (run.patience, &mut o.stopping)
+                if let (Some(p), Stopping::Stall { patience, .. }) =
+                    (run.effective_patience(), &mut o.stopping)
                 {
                     *patience = p;
                 }
                 o
             }
         };
-        OptimizeOptions {
+        Ok(OptimizeOptions {
             representatives: run.representatives,
             method: run.method.into(),
             seed: run.seed,
             q0: run.q0.clone(),
             ..base
-        }
+        })
     }
 
     /// Optimises posture and stiffness of `chain` for `task` at `pose` and builds the document.
@@ -222,7 +233,7 @@ impl OptimizeDocument {
                 ),
             });
         }
-        run.check()?;
+        let options = Self::options(run)?;
         if let Some(q0) = &run.q0 {
             check_q(chain, q0, "q0")?;
         }
@@ -236,7 +247,7 @@ impl OptimizeDocument {
         let start = std::time::Instant::now();
         let options = OptimizeOptions {
             progress,
-            ..Self::options(run)
+            ..options
         };
         let result = optimize(chain, &ns_task, &options)?;
         Ok(Self::new(

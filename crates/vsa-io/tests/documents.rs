@@ -212,7 +212,7 @@ fn optimize_run_patience_reaches_the_stopping_rule_and_bad_values_are_refused() 
     use vsa_io::names::SearchMethodName;
     use vsa_io::{OptimizeDocument, OptimizeRun};
     use vsa_nullspace::Stopping;
-    let patience_of = |run: &OptimizeRun| match OptimizeDocument::options(run).stopping {
+    let patience_of = |run: &OptimizeRun| match OptimizeDocument::options(run).unwrap().stopping {
         Stopping::Stall { patience, .. } => Some(patience),
         Stopping::All => None,
     };

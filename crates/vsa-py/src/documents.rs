@@ -296,7 +296,7 @@ pub fn optimize(
         seed,
         patience,
     };
-    run.check().map_err(to_py)?;
+    let options = OptimizeDocument::options(&run).map_err(to_py)?;
     // `OptimizeDocument::compute` without dropping the search: the document is built from the same
     // library result, which `view` needs for its sliders.
     let (doc, search) = robot
@@ -304,7 +304,6 @@ pub fn optimize(
         .detach(|| {
             with_threads(threads, || {
                 let start = std::time::Instant::now();
-                let options = OptimizeDocument::options(&run);
                 let search = vsa_nullspace::optimize(&r.chain, &ns_task, &options)
                     .map_err(|e| e.to_string())?;
                 let elapsed = start.elapsed().as_secs_f64();

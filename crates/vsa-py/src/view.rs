@@ -159,7 +159,6 @@ fn view_options(r: &Robot, kind: &str, kw: Option<&Bound<'_, PyDict>>) -> PyResu
             _ => o.starts = int_arg(&v, &key)?,
         }
     }
-    o.run.check().map_err(to_py)?;
     o.self_motion = match samples {
         0 => SelfMotion::Skip,
         n => SelfMotion::Sweep {
@@ -229,7 +228,8 @@ fn searched(
             let result = match search {
                 Some(s) => s,
                 None => {
-                    let opts = vsa_io::OptimizeDocument::options(&args.run);
+                    let opts =
+                        vsa_io::OptimizeDocument::options(&args.run).map_err(|e| e.to_string())?;
                     fresh = vsa_nullspace::optimize(&r.chain, &ns_task, &opts)
                         .map_err(|e| e.to_string())?;
                     &fresh
@@ -326,7 +326,7 @@ fn rerun_search(
     threads: Option<usize>,
 ) -> PyResult<vsa_nullspace::OptimizeResult> {
     let ns_task = stiffness_task(task, t.file.pose().map_err(to_py)?);
-    let options = OptimizeDocument::options(&res.run);
+    let options = OptimizeDocument::options(&res.run).map_err(to_py)?;
     let search = py
         .detach(|| {
             with_threads(threads, || {

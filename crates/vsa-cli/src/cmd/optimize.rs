@@ -133,11 +133,11 @@ pub fn run(a: &OptimizeArgs) -> CliResult<()> {
         "confidence: {} of {} converged searches reached the best, {} distinct optima; {} representatives, stopped: {}",
         c.best_hits, c.converged_searches, c.distinct_optima, c.representatives, c.stop
     );
-    if c.best_hits == 1 && c.converged_searches > 1 && doc.patience.is_some() {
+    if let (1, 2.., Some(p)) = (c.best_hits, c.converged_searches, doc.patience) {
         println!(
             "note: one search alone reached this optimum, so a better posture may exist; a longer search \
              (--patience {}, --representatives {}) searches more and never ends worse",
-            doc.patience.map_or(2, |p| 2 * p),
+            2 * p,
             (2 * a.representatives).max(1000)
         );
     }

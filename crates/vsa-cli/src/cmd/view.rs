@@ -124,7 +124,7 @@ fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResul
         seed: a.seed,
         patience: a.patience,
     };
-    run.check()?;
+    let options = OptimizeDocument::options(&run)?;
     let ns_task = stiffness_task(task, file.pose()?);
     let self_motion = match a.sweep_samples {
         0 => SelfMotion::Skip,
@@ -134,8 +134,8 @@ fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResul
         },
     };
     with_threads(a.threads, || {
-        let result = vsa_nullspace::optimize(chain, &ns_task, &OptimizeDocument::options(&run))
-            .map_err(crate::error::input)?;
+        let result =
+            vsa_nullspace::optimize(chain, &ns_task, &options).map_err(crate::error::input)?;
         vsa_view::optimize_scene(
             chain,
             &ns_task,

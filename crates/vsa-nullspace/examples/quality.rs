@@ -13,7 +13,7 @@ use vsa_nullspace::{OptimizeOptions, SampleSpace, Stopping, optimize};
 
 /// `default`, `paper`, `screened`, or `default` followed by changes: `+f20` (20 finalists per prefix),
 /// `+s20` (20 screening iterations), `+p1` (patience 1; 2 is the default), `+b100` (batches of 100), `+h0` (hits 0), `+n800`
-/// (cap 800), `+i10` (first step of the local search 1.0 rad, in tenths), `+arm` (samples in the arm's space), `+all` (no stopping rule).
+/// (cap 800), `+z1` (sampling seed 1; the reference runs used seed 0), `+i10` (first step of the local search 1.0 rad, in tenths), `+arm` (samples in the arm's space), `+all` (no stopping rule).
 fn options(variant: &str) -> Option<OptimizeOptions> {
     let mut parts = variant.split('+');
     let mut o = match parts.next()? {
@@ -47,6 +47,7 @@ fn options(variant: &str) -> Option<OptimizeOptions> {
             ("f", _) => o.finalists = value,
             ("s", _) => o.screen_iterations = value,
             ("n", _) => o.representatives = value,
+            ("z", _) => o.seed = value as u64,
             ("i", _) => {
                 if let vsa_nullspace::SearchMethod::Analytic(a) = &mut o.method {
                     a.initial_step = value as f64 / 10.0;

@@ -159,12 +159,51 @@ fn optimize_patience_searches_more_and_never_ends_worse() {
     );
     assert!(
         unsure.contains("one search alone reached this optimum")
-            && unsure.contains("(--patience 2, --representatives 1000)"),
+            && unsure.contains("(--method exhaustive --representatives 1000)"),
         "{unsure}"
     );
     let sure = text("robots/lwr4.urdf", &["--representatives", "100"]);
     assert!(sure.contains("stopped: confirmed"), "{sure}");
     assert!(!sure.contains("one search alone"), "{sure}");
+}
+
+/// The exhaustive search runs every one of the N representatives to convergence (no screening, no stopping
+/// rule), says so in the document, and refuses a patience.
+#[test]
+fn optimize_exhaustive_searches_every_representative() {
+    let task = fixture("tasks/lwr4_paper_like.toml");
+    let args = |extra: &[&str]| {
+        optimize_args(
+            "robots/lwr4_on_base.urdf",
+            &[&[task.as_str()], extra].concat(),
+        )
+    };
+    let run = |extra: &[&str]| json(&args(extra).iter().map(String::as_str).collect::<Vec<_>>());
+    let all = run(&["--method", "exhaustive", "--representatives", "24"]);
+    assert_eq!(all["method"], "exhaustive");
+    assert!(all["patience"].is_null(), "{all}");
+    assert_eq!(all["representatives"], 24);
+    assert_eq!(all["confidence"]["stop"], "cap");
+    assert_eq!(all["confidence"]["converged_searches"], 24);
+    // The adaptive search with the same cap screens first and runs fewer searches to convergence.
+    let adaptive = run(&["--representatives", "24"]);
+    assert!(
+        adaptive["confidence"]["converged_searches"]
+            .as_u64()
+            .unwrap()
+            < 24,
+        "{adaptive}"
+    );
+    let refused = vsa(&args(&["--method", "exhaustive", "--patience", "2"])
+        .iter()
+        .map(String::as_str)
+        .collect::<Vec<_>>());
+    assert_eq!(refused.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        err.contains("patience = 2") && err.contains("exhaustive"),
+        "{err}"
+    );
 }
 
 #[test]

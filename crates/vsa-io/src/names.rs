@@ -78,6 +78,9 @@ pub enum SearchMethodName {
     /// Exact gradient, screening of the representatives, BFGS.
     #[default]
     Analytic,
+    /// Exact gradient, every representative to convergence (no screening, no stopping rule): the most
+    /// thorough and the slowest.
+    Exhaustive,
 }
 
 impl From<SearchMethodName> for SearchMethod {
@@ -85,7 +88,7 @@ impl From<SearchMethodName> for SearchMethod {
     fn from(m: SearchMethodName) -> Self {
         match m {
             SearchMethodName::Paper => SearchMethod::paper(),
-            SearchMethodName::Analytic => SearchMethod::default(),
+            SearchMethodName::Analytic | SearchMethodName::Exhaustive => SearchMethod::default(),
         }
     }
 }

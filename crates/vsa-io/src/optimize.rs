@@ -25,7 +25,8 @@ pub struct OptimizeRun {
     pub seed: u64,
     /// Batches of 50 representatives without improvement of the best `B` before the analytic search stops
     /// (`None`: the library's default, 2). More patience searches a superset of the same representatives, so
-    /// the best `B` never gets worse. Only for the analytic search (the paper's searches all N).
+    /// the best `B` never gets worse. Only for the analytic search (the paper's and the exhaustive search run
+    /// all N).
     pub patience: Option<usize>,
 }
 
@@ -39,21 +40,24 @@ impl OptimizeRun {
                     "patience = 0: must be at least 1 (batches without improvement before stopping)"
                         .into(),
             }),
-            (Some(p), SearchMethodName::Paper) => Err(IoError::Input {
-                message: format!(
-                    "patience = {p}: applies to the analytic search only (the paper's search runs all N \
-                     representatives)"
-                ),
-            }),
+            (Some(p), SearchMethodName::Paper | SearchMethodName::Exhaustive) => {
+                Err(IoError::Input {
+                    message: format!(
+                        "patience = {p}: applies to the analytic search only (the {} search runs all N \
+                         representatives)",
+                        crate::names::wire_name(&self.method)
+                    ),
+                })
+            }
             _ => Ok(()),
         }
     }
 
     /// The patience the search runs with: `patience`, or the library's default, for the analytic search;
-    /// `None` for the paper's (it runs all N).
+    /// `None` for the paper's and the exhaustive search (they run all N).
     pub fn effective_patience(&self) -> Option<usize> {
         match (self.method, Stopping::default()) {
-            (SearchMethodName::Paper, _) => None,
+            (SearchMethodName::Paper | SearchMethodName::Exhaustive, _) => None,
             (SearchMethodName::Analytic, Stopping::Stall { patience, .. }) => {
                 Some(self.patience.unwrap_or(patience))
             }
@@ -136,8 +140,8 @@ pub struct OptimizeDocument {
     pub evaluations: usize,
     /// The seed.
     pub seed: u64,
-    /// Batches without improvement the analytic search waited before stopping; `null` for the paper's search
-    /// (it runs all N).
+    /// Batches without improvement the analytic search waited before stopping; `null` for the paper's and
+    /// the exhaustive search (they run all N).
     #[serde(default)]
     pub patience: Option<usize>,
     /// Wall time of the search (s); the one field that differs between identical runs.
@@ -186,11 +190,13 @@ impl OptimizeDocument {
     }
 
     /// The library's options for `run` (the paper's method without screening, as `OptimizeOptions::paper`;
-    /// the analytic search with `run.patience` if given), after [`OptimizeRun::check`].
+    /// the exhaustive search as `OptimizeOptions::exhaustive`; the analytic search with `run.patience` if
+    /// given), after [`OptimizeRun::check`].
     pub fn options(run: &OptimizeRun) -> Result<OptimizeOptions> {
         run.check()?;
         let base = match run.method {
             SearchMethodName::Paper => OptimizeOptions::paper(run.representatives),
+            SearchMethodName::Exhaustive => OptimizeOptions::exhaustive(run.representatives),
             SearchMethodName::Analytic => {
                 let mut o = OptimizeOptions::default();
                 if let (Some(p), Stopping::Stall { patience, .. }) =

@@ -237,6 +237,18 @@ fn optimize_run_patience_reaches_the_stopping_rule_and_bad_values_are_refused() 
         paper.contains("patience = 3") && paper.contains("analytic"),
         "{paper}"
     );
+    // The exhaustive search runs all N to convergence: no patience, no screening, no stopping rule.
+    let exhaustive = SearchMethodName::Exhaustive;
+    assert_eq!(patience_of(&run(exhaustive, None)), None);
+    assert_eq!(run(exhaustive, None).effective_patience(), None);
+    let options = OptimizeDocument::options(&run(exhaustive, None)).unwrap();
+    assert_eq!(options, vsa_nullspace::OptimizeOptions::exhaustive(8));
+    assert_eq!(options.screen_iterations, 0);
+    let refused = run(exhaustive, Some(2)).check().unwrap_err().to_string();
+    assert!(
+        refused.contains("patience = 2") && refused.contains("the exhaustive search runs all N"),
+        "{refused}"
+    );
     // The document computes nothing for a refused run.
     let chain = lwr();
     let (task, pose) = with_rigid_wrist(&chain);

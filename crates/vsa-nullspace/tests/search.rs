@@ -142,6 +142,37 @@ fn default_search_on_13_dof_is_pinned_and_says_when_it_is_unsure() {
     assert!(distinct * 4 >= converged * 3, "{misses:?}");
 }
 
+/// The exhaustive search is the route to the best posture on the 13-DoF chain that the default does not
+/// find: with N = 1000 it searches every representative to convergence and ends within 1 % of the best known
+/// optimum on at least 9 of the 10 tasks. It runs with sampling seed 1, while the best known values came from
+/// runs with seed 0, so its representatives are not those of the reference runs.
+#[test]
+fn exhaustive_search_finds_the_best_known_optimum_on_13_dof() {
+    use vsa_nullspace::StopReason;
+    let chain = robot("humanoid13", "r_lwr_flange");
+    let known = best_known("fixtures/robots/humanoid13.urdf");
+    let options = OptimizeOptions {
+        seed: 1,
+        ..OptimizeOptions::exhaustive(1000)
+    };
+    let mut ratios = Vec::new();
+    for (seed, b) in known.iter().enumerate() {
+        let task = random_task(&chain, seed as u64).unwrap();
+        let r = optimize(&chain, &task, &options).unwrap();
+        let c = r.confidence;
+        assert_eq!(c.stop, StopReason::Cap, "{c:?}");
+        assert_eq!(c.representatives, 1000, "{c:?}");
+        assert_eq!(c.converged_searches, 1000, "{c:?}");
+        assert_eq!(r.searches.len(), 1000);
+        ratios.push(r.best.objective / b);
+    }
+    let hits = ratios.iter().filter(|&&r| r <= 1.01).count();
+    assert!(
+        hits >= 9,
+        "13 DoF, exhaustive: {hits}/10 within 1 %: {ratios:?}"
+    );
+}
+
 /// The stopping rule: with a fixed pool of samples a larger cap searches a superset (never a worse `B`, also
 /// for caps that are not multiples of the batch), the confidence says whether the rule or the cap stopped
 /// the search, and batch and patience change what is searched.

@@ -224,7 +224,7 @@ def test_bad_solve_inputs(lwr4, task):
         vsa.stiffness(lwr4, [0.0, np.nan, 0, 0, 0, 0, 0], task)
     with pytest.raises(vsa.VsaError, match="unknown joint 'elbow'"):
         vsa.stiffness(lwr4, Q, vsa.Task(np.eye(6) * 100.0, rigid=["elbow"]))
-    with pytest.raises(vsa.VsaError, match="method 'newton' is not one of paper, analytic"):
+    with pytest.raises(vsa.VsaError, match="method 'newton' is not one of paper, analytic, exhaustive"):
         vsa.optimize(lwr4, task, method="newton")
     with pytest.raises(vsa.VsaError, match="threads must be at least 1"):
         vsa.optimize(lwr4, task, representatives=2, threads=0)
@@ -232,6 +232,8 @@ def test_bad_solve_inputs(lwr4, task):
         vsa.optimize(lwr4, task, representatives=2, patience=0)
     with pytest.raises(vsa.VsaError, match="applies to the analytic search only"):
         vsa.optimize(lwr4, task, representatives=2, method="paper", patience=2)
+    with pytest.raises(vsa.VsaError, match="the exhaustive search runs all N"):
+        vsa.optimize(lwr4, task, representatives=2, method="exhaustive", patience=2)
     with pytest.raises(vsa.VsaError, match="patience must be a non-negative integer"):
         vsa.optimize(lwr4, task, representatives=2, patience=1.5)
     with pytest.raises(vsa.VsaError, match=r"unknown argument 'patiense' \(keyword arguments: threads, patience\)"):
@@ -257,3 +259,14 @@ def test_patience_searches_more_and_never_ends_worse():
     assert patient.representatives > quick.representatives
     assert patient.objective <= quick.objective and default.objective <= quick.objective
     assert vsa.optimize(robot, task, representatives=2, method="paper").patience is None
+
+
+def test_exhaustive_searches_every_representative_to_convergence():
+    robot = vsa.Robot.from_urdf(str(ROBOTS / "lwr4_on_base.urdf"), tip="lwr_flange")
+    task = vsa.Task.from_toml(str(TASKS / "lwr4_paper_like.toml"))
+    r = vsa.optimize(robot, task, representatives=24, method="exhaustive")
+    assert r.method == "exhaustive" and r.patience is None
+    assert r.representatives == 24
+    assert r.confidence["stop"] == "cap" and r.confidence["converged_searches"] == 24
+    adaptive = vsa.optimize(robot, task, representatives=24)
+    assert adaptive.confidence["converged_searches"] < 24

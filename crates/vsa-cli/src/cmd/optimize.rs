@@ -26,7 +26,7 @@ pub struct OptimizeArgs {
     #[command(flatten)]
     limits: LimitArgs,
     /// Most representatives N of the self-motion manifold (local searches): the analytic search adds them
-    /// in batches of 50 until the best stops improving, the paper's search runs all N.
+    /// in batches of 50 until the best stops improving, the paper's and the exhaustive search run all N.
     #[arg(long, default_value_t = 400)]
     representatives: usize,
     /// Local search.
@@ -133,13 +133,35 @@ pub fn run(a: &OptimizeArgs) -> CliResult<()> {
         "confidence: {} of {} converged searches reached the best, {} distinct optima; {} representatives, stopped: {}",
         c.best_hits, c.converged_searches, c.distinct_optima, c.representatives, c.stop
     );
-    if let (1, 2.., Some(p)) = (c.best_hits, c.converged_searches, doc.patience) {
-        println!(
-            "note: one search alone reached this optimum, so a better posture may exist; a longer search \
-             (--patience {}, --representatives {}) searches more and never ends worse",
-            2 * p,
-            (2 * a.representatives).max(1000)
-        );
+    if let Some(note) = longer_search_note(
+        c.best_hits,
+        c.converged_searches,
+        a.method,
+        a.representatives,
+    ) {
+        println!("{note}");
     }
     Ok(())
+}
+
+/// The note after a result that one search alone reached (a better posture may exist): the exhaustive
+/// search from at least 1000 representatives, or twice as many if that is what ran.
+fn longer_search_note(
+    best_hits: usize,
+    converged: usize,
+    method: SearchMethodName,
+    representatives: usize,
+) -> Option<String> {
+    if best_hits != 1 || converged < 2 {
+        return None;
+    }
+    let n = match method {
+        SearchMethodName::Exhaustive => 2 * representatives,
+        SearchMethodName::Analytic | SearchMethodName::Paper => representatives.max(1000),
+    };
+    Some(format!(
+        "note: one search alone reached this optimum, so a better posture may exist; the exhaustive search \
+         (--method exhaustive --representatives {n}) searches every representative to convergence and finds \
+         rare optima more often, at many times the cost"
+    ))
 }

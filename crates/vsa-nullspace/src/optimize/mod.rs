@@ -106,6 +106,20 @@ impl OptimizeOptions {
         }
     }
 
+    /// The exhaustive search: the analytic search to convergence (global inner solve) from every one of `N`
+    /// representatives, without screening or a stopping rule; `N` full searches. The most thorough and the
+    /// slowest procedure: on the 13-DoF quality tasks, `N = 1000` came within 1 % of the best known optimum on
+    /// 9 of 10 tasks (sampling seed 1, independent of the reference runs) at about 15 times the time of the
+    /// default search (docs/PERFORMANCE.md).
+    pub fn exhaustive(representatives: usize) -> Self {
+        OptimizeOptions {
+            representatives,
+            screen_iterations: 0,
+            stopping: Stopping::All,
+            ..OptimizeOptions::default()
+        }
+    }
+
     /// The screened search of `N` representatives without a stopping rule (the default before the adaptive
     /// search: 5 screening iterations, samples uniform in every joint).
     pub fn screened(representatives: usize) -> Self {

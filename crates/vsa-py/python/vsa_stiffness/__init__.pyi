@@ -163,7 +163,7 @@ def optimize(
     robot: Robot,
     task: Task,
     representatives: int = 100,
-    method: Literal["analytic", "paper"] = "analytic",
+    method: Literal["analytic", "exhaustive", "paper"] = "analytic",
     seed: int = 0,
     q0: Optional[ArrayLike] = None,
     *,
@@ -172,8 +172,11 @@ def optimize(
 ) -> OptimizeResult:
     """Posture and joint stiffness for the task's pose (as `vsa optimize`); same result for any threads.
 
-    `patience` (analytic search only, default 2): batches of 50 representatives without improvement of the
-    best before the search stops; more patience searches more and never ends worse."""
+    `method`: "analytic" (screening, batches of 50 with a stopping rule), "exhaustive" (the analytic search to
+    convergence from every representative: the most thorough, many times slower) or "paper" (the paper's
+    finite-difference search from every representative). `patience` (analytic search only, default 2):
+    batches of 50 representatives without improvement of the best before the search stops; more patience
+    searches more and never ends worse."""
 
 class View:
     """A 3-D view (the page of `vsa view`): robot skeleton, desired and obtained stiffness ellipsoids, the
@@ -198,7 +201,7 @@ def view(
     q: Union[None, ArrayLike, StiffnessResult, OptimizeResult] = None,
     *,
     representatives: int = 20,
-    method: Literal["analytic", "paper"] = "analytic",
+    method: Literal["analytic", "exhaustive", "paper"] = "analytic",
     patience: Optional[int] = None,
     seed: int = 0,
     threads: Optional[int] = None,

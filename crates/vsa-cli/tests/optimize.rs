@@ -204,6 +204,21 @@ fn optimize_exhaustive_searches_every_representative() {
         err.contains("patience = 2") && err.contains("exhaustive"),
         "{err}"
     );
+    // A batch line names it the same way.
+    let line = serde_json::json!({"urdf": fixture("robots/lwr4_on_base.urdf"), "tip": "lwr_flange",
+        "task": task, "representatives": 5, "method": "exhaustive"});
+    let out = assert_cmd::Command::cargo_bin("vsa")
+        .unwrap()
+        .arg("batch")
+        .write_stdin(format!("{line}\n"))
+        .output()
+        .unwrap();
+    let rec: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(rec["result"]["method"], "exhaustive", "{rec}");
+    assert_eq!(
+        rec["result"]["confidence"]["converged_searches"], 5,
+        "{rec}"
+    );
 }
 
 #[test]

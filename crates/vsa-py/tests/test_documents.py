@@ -270,3 +270,14 @@ def test_exhaustive_searches_every_representative_to_convergence():
     assert r.confidence["stop"] == "cap" and r.confidence["converged_searches"] == 24
     adaptive = vsa.optimize(robot, task, representatives=24)
     assert adaptive.confidence["converged_searches"] < 24
+    # Pickled, it keeps its method, and the view re-runs the same exhaustive search.
+    import pickle
+
+    back = pickle.loads(pickle.dumps(r))
+    assert back.method == "exhaustive" and back.patience is None
+    assert back.objective == r.objective
+    scene = vsa.view(robot, task, back, sweep_samples=0).scene
+    best = scene["states"][scene["initial"]]
+    np.testing.assert_array_equal(best["q"], r.q)
+    optima = {s["kind"]: s for s in scene["sliders"]}["local-optima"]["states"]
+    assert len(optima) == 24

@@ -160,10 +160,32 @@ fn bad_posture_length_exits_2_with_a_message() {
     let out = with(&["--patience", "0"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("patience = 0"));
-    let out = with(&["--q=0,0.5,0,-1,0,0.5,0", "--patience", "2"]);
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("--patience"));
+    // Every option of the search is refused with a posture, and --starts (of the posture's stiffness
+    // solve) without one: they would do nothing.
+    let q = "--q=0,0.5,0,-1,0,0.5,0";
+    for (extra, named) in [
+        (&[q, "--patience", "2"][..], "--patience"),
+        (&[q, "--representatives", "10"][..], "--representatives"),
+        (&[q, "--method", "exhaustive"][..], "--method"),
+        (&[q, "--sweep-samples", "3"][..], "--sweep-samples"),
+        (&[q, "--sweep-step", "0.1"][..], "--sweep-step"),
+        (&["--starts", "4"][..], "--starts"),
+    ] {
+        let out = with(extra);
+        assert_eq!(out.status.code(), Some(2), "{extra:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(named), "{extra:?}: {err}");
+    }
     assert!(!std::path::Path::new(&page).exists());
+    // The defaults of those options do not count as given.
+    let out = with(&[q, "--seed", "1"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(std::path::Path::new(&page).exists());
+    std::fs::remove_file(&page).unwrap();
 }
 
 #[test]

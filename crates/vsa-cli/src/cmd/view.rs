@@ -27,7 +27,7 @@ pub struct ViewArgs {
     #[arg(long, allow_hyphen_values = true, conflicts_with = "q0")]
     q: Option<String>,
     /// With --q: starts of the global stiffness search for redundant robots (0 = automatic).
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, requires = "q")]
     starts: usize,
     /// Search: a posture to start from as well (comma-separated; projected onto the pose).
     #[arg(long, allow_hyphen_values = true)]
@@ -35,10 +35,10 @@ pub struct ViewArgs {
     #[command(flatten)]
     limits: LimitArgs,
     /// Search: most representatives N of the self-motion manifold (as `vsa optimize`).
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = 400, conflicts_with = "q")]
     representatives: usize,
     /// Search: local search method.
-    #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic)]
+    #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic, conflicts_with = "q")]
     method: SearchMethodName,
     /// Search: batches without improvement before the analytic search stops (as `vsa optimize`).
     #[arg(long, conflicts_with = "q")]
@@ -50,10 +50,10 @@ pub struct ViewArgs {
     #[arg(long)]
     threads: Option<usize>,
     /// Search, 7-joint arms: self-motion samples on each side of the best posture (0: no self-motion slider).
-    #[arg(long, default_value_t = 120)]
+    #[arg(long, default_value_t = 120, conflicts_with = "q")]
     sweep_samples: usize,
     /// Search, 7-joint arms: joint-space step between self-motion samples (rad).
-    #[arg(long, default_value_t = 0.05)]
+    #[arg(long, default_value_t = 0.05, conflicts_with = "q")]
     sweep_step: f64,
     /// Draw the URDF's STL meshes on the links (files that do not resolve are skipped with a note).
     #[arg(long)]

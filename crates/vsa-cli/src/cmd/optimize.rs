@@ -32,9 +32,9 @@ pub struct OptimizeArgs {
     /// Local search.
     #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic)]
     method: SearchMethodName,
-    /// Analytic search: batches of 50 without improvement of the best before it stops (default 2). Raise it
-    /// when the confidence line says the best was reached by one search only: more patience searches more
-    /// representatives (up to N) and never ends worse.
+    /// Analytic search: batches of 50 without improvement of the best before it stops (default 2). More
+    /// patience searches more representatives (up to N) and never ends worse; where the confidence line says
+    /// one search alone reached the best, `--method exhaustive` is what finds the rarer, better optima.
     #[arg(long)]
     patience: Option<usize>,
     /// Seed of the manifold sampling.

@@ -118,7 +118,7 @@ fn search_page_carries_the_result_of_vsa_optimize_and_its_sliders() {
 }
 
 #[test]
-fn bad_posture_length_exits_2_with_a_message() {
+fn bad_posture_and_options_without_effect_exit_2_with_a_message() {
     let (urdf, task) = (
         fixture("robots/lwr4.urdf"),
         fixture("tasks/lwr4_paper_like.toml"),
@@ -169,6 +169,7 @@ fn bad_posture_length_exits_2_with_a_message() {
         (&[q, "--method", "exhaustive"][..], "--method"),
         (&[q, "--sweep-samples", "3"][..], "--sweep-samples"),
         (&[q, "--sweep-step", "0.1"][..], "--sweep-step"),
+        (&[q, "--threads", "2"][..], "--threads"),
         (&["--starts", "4"][..], "--starts"),
     ] {
         let out = with(extra);

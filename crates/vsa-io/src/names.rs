@@ -68,7 +68,8 @@ impl TaskFrame {
     }
 }
 
-/// The posture search of `vsa optimize --method`.
+/// The posture search of `vsa optimize --method`: the local search and, for the exhaustive search, that every
+/// representative is searched to convergence (no screening, no stopping rule).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "clap", derive(clap::ValueEnum))]
 #[serde(rename_all = "kebab-case")]
@@ -84,7 +85,8 @@ pub enum SearchMethodName {
 }
 
 impl From<SearchMethodName> for SearchMethod {
-    /// The method with its default options.
+    /// The local search of the named posture search, with its default options (the analytic one for the
+    /// exhaustive search; its screening and stopping are set by `OptimizeDocument::options`).
     fn from(m: SearchMethodName) -> Self {
         match m {
             SearchMethodName::Paper => SearchMethod::paper(),
@@ -94,6 +96,8 @@ impl From<SearchMethodName> for SearchMethod {
 }
 
 impl From<&SearchMethod> for SearchMethodName {
+    /// The name of a local search: `Paper` or `Analytic` (the local search alone does not say whether every
+    /// representative was searched to convergence, so it never gives `Exhaustive`).
     fn from(m: &SearchMethod) -> Self {
         match m {
             SearchMethod::Paper(_) => SearchMethodName::Paper,

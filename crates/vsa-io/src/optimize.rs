@@ -41,11 +41,16 @@ impl OptimizeRun {
                         .into(),
             }),
             (Some(p), SearchMethodName::Paper | SearchMethodName::Exhaustive) => {
+                let which = match self.method {
+                    SearchMethodName::Exhaustive => "the exhaustive search runs",
+                    SearchMethodName::Paper | SearchMethodName::Analytic => {
+                        "the paper's search runs"
+                    }
+                };
                 Err(IoError::Input {
                     message: format!(
-                        "patience = {p}: applies to the analytic search only (the {} search runs all N \
-                         representatives)",
-                        crate::names::wire_name(&self.method)
+                        "patience = {p}: applies to the analytic search only ({which} all N \
+                         representatives)"
                     ),
                 })
             }

@@ -11,9 +11,11 @@ use vsa_kinematics::Chain;
 use vsa_nullspace::bench_support::{best_known_values, random_task};
 use vsa_nullspace::{OptimizeOptions, SampleSpace, Stopping, optimize};
 
-/// `default`, `paper`, `screened`, `exhaustive` (N = 1000), or one of them followed by changes: `+f20` (20 finalists per prefix),
-/// `+s20` (20 screening iterations), `+p1` (patience 1; 2 is the default), `+b100` (batches of 100), `+h0` (hits 0), `+n800`
-/// (cap 800), `+z1` (sampling seed 1; the reference runs used seed 0), `+i10` (first step of the local search 1.0 rad, in tenths), `+arm` (samples in the arm's space), `+all` (no stopping rule).
+/// `default`, `paper`, `screened`, `exhaustive` (N = 1000), or one of them followed by changes: `+f20` (20
+/// finalists per prefix), `+s20` (20 screening iterations), `+p1` (patience 1; 2 is the default), `+b100`
+/// (batches of 100), `+h0` (hits 0), `+n800` (cap 800), `+z1` (sampling seed 1; the reference runs used seed
+/// 0), `+i10` (first step of the local search 1.0 rad, in tenths), `+arm` (samples in the arm's space), `+all`
+/// (no stopping rule).
 fn options(variant: &str) -> Option<OptimizeOptions> {
     let mut parts = variant.split('+');
     let mut o = match parts.next()? {

@@ -44,11 +44,11 @@ fn rows_out<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyAr
     array2_out(py, r, c, rows.concat())
 }
 
-/// The local search named `name` as the CLI spells it (`paper`, `analytic`, `exhaustive`).
+/// The posture search named `name` as the CLI spells it (`analytic`, `exhaustive`, `paper`).
 pub(crate) fn search_method(name: &str) -> PyResult<vsa_io::names::SearchMethodName> {
     serde_json::from_value(serde_json::Value::String(name.into())).map_err(|_| {
         vsa_err(format!(
-            "method '{name}' is not one of paper, analytic, exhaustive"
+            "method '{name}' is not one of analytic, exhaustive, paper"
         ))
     })
 }
@@ -262,10 +262,12 @@ pub fn stiffness(
 
 /// Posture and joint stiffness of `robot` for the pose and stiffness of `task` (as `vsa optimize`): a
 /// search over `representatives` postures of the self-motion manifold with `method` (`"analytic"`,
-/// `"exhaustive"`: every representative to convergence, or `"paper"`), seeded by `seed`, on `threads` threads (default: all cores; the result does not depend on
-/// it), optionally also from posture `q0`. `patience` (analytic search only, default 2): batches of 50
-/// representatives without improvement of the best before the search stops; more patience never ends worse.
-/// `threads` and `patience` are keyword arguments (`options`).
+/// `"exhaustive"`: every representative to convergence, or `"paper"`), seeded by `seed`, on `threads`
+/// threads (default: all cores; the result does not depend on it), optionally also from posture `q0`.
+/// `patience` (analytic search only, default 2): batches of 50 representatives without improvement of the
+/// best before the search stops; more patience never ends worse. Where the result's confidence says one
+/// search alone reached the best, `method="exhaustive"` with 1000 representatives finds rare better optima
+/// far more often. `threads` and `patience` are keyword arguments (`options`).
 #[pyfunction]
 #[pyo3(signature = (robot, task, representatives=100, method="analytic", seed=0, q0=None, **options))]
 pub fn optimize(

@@ -224,7 +224,7 @@ def test_bad_solve_inputs(lwr4, task):
         vsa.stiffness(lwr4, [0.0, np.nan, 0, 0, 0, 0, 0], task)
     with pytest.raises(vsa.VsaError, match="unknown joint 'elbow'"):
         vsa.stiffness(lwr4, Q, vsa.Task(np.eye(6) * 100.0, rigid=["elbow"]))
-    with pytest.raises(vsa.VsaError, match="method 'newton' is not one of paper, analytic, exhaustive"):
+    with pytest.raises(vsa.VsaError, match="method 'newton' is not one of analytic, exhaustive, paper"):
         vsa.optimize(lwr4, task, method="newton")
     with pytest.raises(vsa.VsaError, match="threads must be at least 1"):
         vsa.optimize(lwr4, task, representatives=2, threads=0)

@@ -109,7 +109,7 @@ def test_the_search_options_travel_with_the_result(lwr4):
 def test_a_stale_or_corrupt_pickle_state_raises_vsa_error(lwr4):
     with pytest.raises(vsa.VsaError, match="cannot read a StiffnessDocument from JSON"):
         vsa.StiffnessResult._from_state('{"q": [1.0]}', "")
-    with pytest.raises(vsa.VsaError, match="method 'gradient' is not one of paper, analytic"):
+    with pytest.raises(vsa.VsaError, match="method 'gradient' is not one of analytic, exhaustive, paper"):
         vsa.OptimizeResult._from_state("{}", "", 8, "gradient", 0, None)
     task = vsa.Task.from_toml(str(FIXTURE_TASK))
     s = vsa.stiffness(lwr4, [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0], task)

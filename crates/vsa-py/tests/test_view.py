@@ -120,7 +120,7 @@ def test_bad_view_input_raises_vsa_error(lwr4, panda, task, tmp_path):
         vsa.view(lwr4, task, starts=2)
     with raises("representatives does not apply to the view of a posture"):
         vsa.view(lwr4, task, Q, representatives=3)
-    with raises("method 'fast' is not one of paper, analytic"):
+    with raises("method 'fast' is not one of analytic, exhaustive, paper"):
         vsa.view(lwr4, task, method="fast")
     with raises("representatives must be a non-negative integer"):
         vsa.view(lwr4, task, representatives=-1)

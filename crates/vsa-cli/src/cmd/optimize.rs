@@ -29,7 +29,7 @@ pub struct OptimizeArgs {
     /// in batches of 50 until the best stops improving, the paper's and the exhaustive search run all N.
     #[arg(long, default_value_t = 400)]
     representatives: usize,
-    /// Local search.
+    /// Posture search.
     #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic)]
     method: SearchMethodName,
     /// Analytic search: batches of 50 without improvement of the best before it stops (default 2). More
@@ -164,4 +164,25 @@ fn longer_search_note(
          (--method exhaustive --representatives {n}) searches every representative to convergence and finds \
          rare optima more often, at many times the cost"
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The note appears only when one of several converged searches reached the best, and names the
+    /// exhaustive search with at least 1000 representatives, or twice the N of an exhaustive search.
+    #[test]
+    fn the_note_names_the_longer_exhaustive_search() {
+        let note = |hits, converged, method, n| longer_search_note(hits, converged, method, n);
+        let has = |s: Option<String>, n: &str| {
+            s.is_some_and(|s| s.contains(&format!("--method exhaustive --representatives {n})")))
+        };
+        assert!(has(note(1, 5, SearchMethodName::Analytic, 400), "1000"));
+        assert!(has(note(1, 5, SearchMethodName::Analytic, 3000), "3000"));
+        assert!(has(note(1, 5, SearchMethodName::Paper, 100), "1000"));
+        assert!(has(note(1, 5, SearchMethodName::Exhaustive, 1000), "2000"));
+        assert_eq!(note(2, 5, SearchMethodName::Analytic, 400), None);
+        assert_eq!(note(1, 1, SearchMethodName::Exhaustive, 400), None);
+    }
 }

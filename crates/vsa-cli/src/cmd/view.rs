@@ -37,7 +37,7 @@ pub struct ViewArgs {
     /// Search: most representatives N of the self-motion manifold (as `vsa optimize`).
     #[arg(long, default_value_t = 400, conflicts_with = "q")]
     representatives: usize,
-    /// Search: local search method.
+    /// Search: posture search method.
     #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic, conflicts_with = "q")]
     method: SearchMethodName,
     /// Search: batches without improvement before the analytic search stops (as `vsa optimize`).
@@ -46,8 +46,8 @@ pub struct ViewArgs {
     /// Seed of the manifold sampling (search) or of the random starts (--q).
     #[arg(long, default_value_t = 0)]
     seed: u64,
-    /// Worker threads (default: all cores).
-    #[arg(long)]
+    /// Search: worker threads (default: all cores).
+    #[arg(long, conflicts_with = "q")]
     threads: Option<usize>,
     /// Search, 7-joint arms: self-motion samples on each side of the best posture (0: no self-motion slider).
     #[arg(long, default_value_t = 120, conflicts_with = "q")]

@@ -1,13 +1,13 @@
 //! How rare the best basins of the 13-DoF quality tasks are: per task, the analytic search to convergence
 //! (global inner solve, no screening) from each of `N` farthest-point representatives, and how many of those
 //! searches end within 1 % of the best known `B` (`fixtures/reference/posture_best_known.json`), with their
-//! rank after 10 iterations of the same search from every representative (a stand-in for the default's
-//! screening, which runs 10 iterations with the cheaper local inner solve on representatives from a growing
-//! pool). A basin that one search in several hundred reaches cannot be found reliably by any multi-start
-//! budget of a few dozen full searches.
+//! rank after 10 (or `S`) iterations of the same search from every representative (a stand-in for the
+//! default's screening, which runs 10 iterations with the cheaper local inner solve on representatives from a
+//! growing pool). A basin that one search in several hundred reaches cannot be found reliably by any
+//! multi-start budget of a few dozen full searches.
 //!
 //! Run with `cargo run --release -p vsa-nullspace --features bench-support --example basin_rarity -- [N]
-//! [chain] [first step]` (default 400 representatives, `humanoid13`, the search's default first step of 0.1
+//! [chain] [first step] [S]` (default 400 representatives, `humanoid13`, the search's default first step of 0.1
 //! rad; about 15 s on two cores).
 
 use vsa_kinematics::Chain;
@@ -48,9 +48,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let (SearchMethod::Analytic(o), Some(step)) = (&mut method, first_step) {
         o.initial_step = step;
     }
+    let screen_iterations: usize = match args.next() {
+        None => 10,
+        Some(s) => s
+            .parse()
+            .map_err(|_| format!("screening iterations = {s}: not a number"))?,
+    };
     let screen = match method {
         SearchMethod::Analytic(mut o) => {
-            o.max_iterations = 10;
+            o.max_iterations = screen_iterations;
             SearchMethod::Analytic(o)
         }
         other => other,

@@ -5,13 +5,13 @@ use super::method::SearchMethod;
 use crate::planar_base::SampleSpace;
 use crate::progress::ProgressHook;
 
-/// When [`optimize`] stops adding representatives.
+/// When [`optimize`](super::optimize) stops adding representatives.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Stopping {
     /// Search all `N` representatives (the paper's procedure).
     All,
     /// Representatives in batches of `batch` (each batch screened, then the new nested finalists to
-    /// convergence); stop when the best `B` improved by less than [`Confidence::STALL`] (relative) over
+    /// convergence); stop when the best `B` improved by less than [`Confidence::STALL`](super::Confidence::STALL) (relative) over
     /// the last `patience` batches, or when `N` representatives were searched (the cap). The stopping rule
     /// looks only at the batches so far, so with the same samples a larger cap searches a superset.
     Stall {
@@ -20,7 +20,7 @@ pub enum Stopping {
         /// Batches without improvement before stopping (at least 1).
         patience: usize,
         /// Stop also after a batch when at least this many converged searches (from independent starts)
-        /// ended within [`Confidence::SAME_OPTIMUM`] of the best `B` ([`StopReason::Confirmed`]); 0 never.
+        /// ended within [`Confidence::SAME_OPTIMUM`](super::Confidence::SAME_OPTIMUM) of the best `B` ([`StopReason::Confirmed`](super::StopReason::Confirmed)); 0 never.
         hits: usize,
     },
 }
@@ -36,7 +36,7 @@ impl Default for Stopping {
     }
 }
 
-/// Options of [`optimize`], with documented defaults.
+/// Options of [`optimize`](super::optimize), with documented defaults.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OptimizeOptions {
     /// Number of representatives `N` (local searches), default 400: all of them with [`Stopping::All`], the

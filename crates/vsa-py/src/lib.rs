@@ -30,6 +30,12 @@ pub use error::VsaError;
 /// The compiled part of the `vsa_stiffness` package.
 #[pymodule]
 fn _vsa_stiffness(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    // numpy is loaded on the first array otherwise, where a missing one would surface as a panic.
+    m.py().import("numpy").map_err(|e| {
+        pyo3::exceptions::PyImportError::new_err(format!(
+            "vsa_stiffness needs numpy (pip install numpy): {e}"
+        ))
+    })?;
     m.add("VsaError", m.py().get_type::<VsaError>())?;
     m.add_class::<robot::Robot>()?;
     m.add_class::<task::Task>()?;

@@ -17,6 +17,19 @@ def test_vsa_error_is_a_value_error():
     assert issubclass(vsa.VsaError, ValueError)
 
 
+def test_without_numpy_the_import_fails_with_an_import_error():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; sys.modules['numpy'] = None\n"
+        "try:\n    import vsa_stiffness\nexcept ImportError as e:\n    print('ImportError:', e)\n"
+    )
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert run.returncode == 0, run.stderr
+    assert "ImportError: vsa_stiffness needs numpy (pip install numpy)" in run.stdout, run.stdout
+
+
 @pytest.mark.parametrize("method", ["fk", "jacobian", "jacobian_derivative"])
 def test_bad_joint_vectors(panda, method):
     f = getattr(panda, method)

@@ -92,3 +92,13 @@ pub fn joint_values(chain: &Chain, s: &str, flag: &str, limits: LimitArgs) -> Cl
     }
     Ok(q)
 }
+
+/// [`joint_values`] for the start posture of a search (`--q0`): outside the limits (with
+/// `--allow-outside-limits`) it is clamped into them, with a warning, since the searches run inside them.
+pub fn start_values(chain: &Chain, s: &str, limits: LimitArgs) -> CliResult<Vec<f64>> {
+    let mut q = joint_values(chain, s, "q0", limits)?;
+    if let Some(w) = vsa_io::clamp_start(chain, &mut q, "--q0") {
+        eprintln!("vsa: warning: {w}");
+    }
+    Ok(q)
+}

@@ -117,7 +117,26 @@ fn run(cli: &Cli) -> CliResult<()> {
     }
 }
 
+/// A reader that went away (`vsa info ... | head`) makes the standard library's printing panic with "Broken
+/// pipe"; that is not an error of ours: stop quietly with status 0, as if the output had been read.
+fn quiet_on_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.contains("Broken pipe") {
+            std::process::exit(0);
+        }
+        default(info);
+    }));
+}
+
 fn main() -> ExitCode {
+    quiet_on_broken_pipe();
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {

@@ -111,6 +111,72 @@ fn outside_limits_is_an_error_unless_allowed() {
     ]);
     let warnings = doc["warnings"].to_string();
     assert!(warnings.contains("outside its limits"), "{warnings}");
+    // A search's start outside the limits is clamped into them (the searches run inside), with a warning.
+    let lwr = fixture("robots/lwr4.urdf");
+    let task = fixture("tasks/lwr4_paper_like.toml");
+    let start = [
+        "optimize",
+        "--urdf",
+        &lwr,
+        "--tip",
+        "lwr_flange",
+        "--task",
+        &task,
+        "--q0",
+        "0.1,2.2,0,-1.2,0,0.8,0",
+        "--representatives",
+        "4",
+    ];
+    refused(&start, &["lwr_joint_2", "outside its limits"]);
+    let mut allowed = start.to_vec();
+    allowed.push("--allow-outside-limits");
+    let out = vsa(&allowed);
+    let err = stderr(&out);
+    assert!(
+        err.contains("the search starts from it clamped into them (lwr_joint_2 2.2 -> 2.0944)"),
+        "{err}"
+    );
+    assert!(!err.contains("violates the limit"), "{err}");
+}
+
+/// A posture at or next to a singularity is refused with the rank and the singular values, whatever the
+/// round-off does to the compliance (no stiffness of 1e34).
+#[test]
+fn a_singular_posture_is_refused() {
+    let lwr = fixture("robots/lwr4.urdf");
+    let task = fixture("tasks/lwr4_paper_like.toml");
+    for (q, rank) in [
+        ("0,0.5,0,0,0,0,0", "rank 4 < 6"),
+        ("0.2,0.5,0,0,0,0,0.4", "rank 4 < 6"),
+        ("0,0.5,0,1e-10,0,0.3,0", "rank 5 < 6"),
+        ("0,0.5,0,1e-12,0,0.3,0", "rank 5 < 6"),
+        ("0,0.5,0,1e-14,0,0.3,0", "rank 5 < 6"),
+    ] {
+        let q = format!("--q={q}");
+        let args = [
+            "stiffness",
+            "--urdf",
+            &lwr,
+            "--tip",
+            "lwr_flange",
+            "--task",
+            &task,
+            &q,
+        ];
+        refused(&args, &["Jacobian is rank deficient", rank]);
+    }
+    // Away from it, the stiffness is computed.
+    let (doc, _) = ok_json(&[
+        "stiffness",
+        "--urdf",
+        &lwr,
+        "--tip",
+        "lwr_flange",
+        "--task",
+        &task,
+        "--q=0,0.5,0,-1.2,0,0.3,0",
+    ]);
+    assert!(doc["objective"].as_f64().unwrap() < 1e5, "{doc}");
 }
 
 #[test]
@@ -201,7 +267,10 @@ fn rank_messages_suggest_the_task_space_that_fits() {
             "--task",
             &task,
         ],
-        &["task_space = \"planar-yz\"", "--task-space vy,vz"],
+        &[
+            "task_space = \"planar-yz\" in the task file",
+            "vsa analyze --task-space vy,vz",
+        ],
     );
     let (doc, _) = ok_json(&[
         "analyze", "--urdf", &urdf, "--tip", "hand", "--q", "0.3,0.5",

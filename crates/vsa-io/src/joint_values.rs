@@ -81,6 +81,29 @@ pub fn check_joint_values(
     Ok(warnings)
 }
 
+/// A search's start posture given outside the limits (allowed by [`LimitPolicy::Allow`]): the searches run
+/// inside the limits, so `q0` is clamped into them. Returns the warning that says so (`None` if `q0` was
+/// inside); `what` names the vector (`--q0`).
+pub fn clamp_start(chain: &Chain, q0: &mut [f64], what: &str) -> Option<String> {
+    let moved: Vec<String> = chain
+        .joints()
+        .iter()
+        .zip(q0.iter_mut())
+        .filter_map(|(joint, v)| {
+            let c = v.clamp(joint.limits.lower, joint.limits.upper);
+            let was = *v;
+            *v = c;
+            (c != was).then(|| format!("{} {} -> {}", joint.name, short(was), short(c)))
+        })
+        .collect();
+    (!moved.is_empty()).then(|| {
+        format!(
+            "{what} is outside the joint limits; the search starts from it clamped into them ({})",
+            moved.join(", ")
+        )
+    })
+}
+
 /// ": this looks like degrees (...)" for a rotational joint value beyond one turn, empty otherwise.
 fn degree_hint(kind: JointKind, v: f64) -> String {
     if kind.is_rotational() && v.abs() > std::f64::consts::TAU {
@@ -94,10 +117,14 @@ fn degree_hint(kind: JointKind, v: f64) -> String {
 }
 
 /// A number for a message: plain when it is short, scientific otherwise (never 300 digits).
+/// `v` in at most about 12 characters: as written when that is short, with 4 decimals for ordinary
+/// magnitudes (limits such as 2.0943951), in scientific notation otherwise.
 fn short(v: f64) -> String {
     let plain = format!("{v}");
     if plain.len() <= 12 {
         plain
+    } else if (1e-3..1e6).contains(&v.abs()) {
+        format!("{v:.4}")
     } else {
         format!("{v:.4e}")
     }

@@ -135,7 +135,8 @@ pub fn rank_hint(jacobian: &nalgebra::Matrix6xX<f64>, space: &TaskSpace) -> Opti
     let tol = vsa_kinematics::RankTolerance::Relative(crate::RANK_TOLERANCE);
     let advice = vsa_kinematics::rank_advice(jacobian, space, tol).ok()??;
     Some(format!(
-        "{advice}: set [stiffness] task_space = {} (or --task-space {})",
+        "{advice}: set [stiffness] task_space = {} in the task file (`vsa analyze --task-space {}` shows \
+         that task space at this posture)",
         toml_value(&advice.fit.space),
         direction_names(&advice.fit.space).join(",")
     ))

@@ -126,22 +126,40 @@ pub(crate) fn shape(r: usize, c: usize) -> String {
     format!("{r}x{c}")
 }
 
-/// The [`StiffnessError::RankDeficient`] of the m x n Jacobian with columns `cols` (zero-padded to 6 entries):
-/// its singular values (descending) and the numerical rank (those above `1e-12` of the largest). Allocates
-/// (an SVD): only for reporting.
-pub(crate) fn rank_deficient(cols: &[Vector6<f64>], m: usize) -> StiffnessError {
+/// A Jacobian whose smallest singular value is at most this fraction of its largest is singular for the
+/// stiffness maps (the same tolerance as the rank test of `vsa analyze`).
+pub(crate) const NEAR_SINGULAR: f64 = 1e-9;
+
+/// The singular values (descending) of the m x n Jacobian with columns `cols` (zero-padded to 6 entries).
+/// Allocates (an SVD): only for reporting and for the rare near-singular path.
+fn singular_values<'a>(cols: impl Iterator<Item = &'a Vector6<f64>>, m: usize) -> Vec<f64> {
+    let cols: Vec<&Vector6<f64>> = cols.collect();
     let j = DMatrix::from_fn(m, cols.len(), |r, c| cols[c][r]);
-    let singular_values: Vec<f64> = j
-        .svd(false, false)
+    j.svd(false, false)
         .singular_values
         .iter()
         .copied()
-        .collect();
+        .collect()
+}
+
+/// Whether the m x n Jacobian with columns `cols` has fewer than m singular values above [`NEAR_SINGULAR`]
+/// of the largest.
+pub(crate) fn near_singular<'a>(cols: impl Iterator<Item = &'a Vector6<f64>>, m: usize) -> bool {
+    let sv = singular_values(cols, m);
+    let smax = sv.iter().cloned().fold(0.0, f64::max);
+    sv.iter().filter(|&&s| s > NEAR_SINGULAR * smax).count() < m
+}
+
+/// The [`StiffnessError::RankDeficient`] of the m x n Jacobian with columns `cols` (zero-padded to 6 entries):
+/// its singular values (descending) and the numerical rank (those above [`NEAR_SINGULAR`] of the largest).
+/// Allocates (an SVD): only for reporting.
+pub(crate) fn rank_deficient(cols: &[Vector6<f64>], m: usize) -> StiffnessError {
+    let singular_values = singular_values(cols.iter(), m);
     let smax = singular_values.iter().cloned().fold(0.0, f64::max);
     StiffnessError::RankDeficient {
         rank: singular_values
             .iter()
-            .filter(|&&s| s > 1e-12 * smax)
+            .filter(|&&s| s > NEAR_SINGULAR * smax)
             .count(),
         m,
         singular_values,

@@ -126,8 +126,9 @@ impl BatchLine {
     }
 }
 
-/// Checks "q" and "q0" of a line (length, magnitude, limits); returns the warnings.
-fn check_values(chain: &Chain, line: &BatchLine) -> CliResult<Vec<String>> {
+/// Checks "q" and "q0" of a line (length, magnitude, limits) and clamps an allowed "q0" outside the limits
+/// into them (the search runs inside); returns the warnings.
+fn check_values(chain: &Chain, line: &mut BatchLine) -> CliResult<Vec<String>> {
     let policy = if line.allow_outside_limits {
         LimitPolicy::Allow
     } else {
@@ -139,16 +140,19 @@ fn check_values(chain: &Chain, line: &BatchLine) -> CliResult<Vec<String>> {
             warnings.extend(check_joint_values(chain, v, what, policy)?);
         }
     }
+    if let Some(q0) = line.q0.as_mut() {
+        warnings.extend(vsa_io::clamp_start(chain, q0, "\"q0\""));
+    }
     Ok(warnings)
 }
 
 type LineResult = (Value, BatchResult, Vec<String>);
 
 fn batch_one(text: &str) -> CliResult<LineResult> {
-    let line: BatchLine = serde_json::from_str(text)
+    let mut line: BatchLine = serde_json::from_str(text)
         .map_err(|e| CliError::Input(format!("not a valid task line: {e}")))?;
     let chain = load_urdf(&line.urdf, line.base.as_deref(), &line.tip)?;
-    let mut warnings = check_values(&chain, &line)?;
+    let mut warnings = check_values(&chain, &mut line)?;
     let mut resolve = |file: &TaskFile| -> CliResult<Task> {
         let task = file.resolve(&chain)?;
         warnings.extend(task.task_space_note.clone());
@@ -232,8 +236,12 @@ pub fn run(a: &BatchArgs) -> CliResult<bool> {
     for r in &records {
         all_ok &= r.ok;
         let line = to_json_line(r).map_err(|e| CliError::Internal(e.to_string()))?;
-        writeln!(out, "{line}")
-            .map_err(|e| CliError::Internal(format!("cannot write stdout: {e}")))?;
+        match writeln!(out, "{line}") {
+            Ok(()) => {}
+            // The reader went away (`vsa batch | head`): stop quietly, as the other commands do.
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => return Ok(true),
+            Err(e) => return Err(CliError::Internal(format!("cannot write stdout: {e}"))),
+        }
     }
     Ok(all_ok)
 }

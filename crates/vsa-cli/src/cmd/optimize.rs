@@ -6,7 +6,7 @@ use vsa_io::names::{SearchMethodName, wire_name};
 use vsa_io::{OptimizeDocument, OptimizeRun, Task};
 use vsa_kinematics::{Chain, Pose};
 
-use crate::args::{ChainArgs, LimitArgs, joint_values};
+use crate::args::{ChainArgs, LimitArgs, start_values};
 use crate::cmd::stiffness::{load_task, resolve_task};
 use crate::error::{CliError, CliResult};
 use crate::progress::Progress;
@@ -97,7 +97,7 @@ pub fn run(a: &OptimizeArgs) -> CliResult<()> {
     let pose = file.pose()?;
     let q0 =
         a.q0.as_deref()
-            .map(|s| joint_values(&chain, s, "q0", a.limits))
+            .map(|s| start_values(&chain, s, a.limits))
             .transpose()?;
     let run = OptimizeRun {
         q0,

@@ -10,7 +10,7 @@ use vsa_kinematics::{Chain, Pose, forward_kinematics};
 use vsa_nullspace::StiffnessTask;
 use vsa_view::{MeshOptions, OptimizeSceneOptions, Scene, SelfMotion, ViewError};
 
-use crate::args::{ChainArgs, LimitArgs, joint_values};
+use crate::args::{ChainArgs, LimitArgs, joint_values, start_values};
 use crate::cmd::optimize::with_threads;
 use crate::cmd::stiffness::{load_task, resolve_task};
 use crate::error::{CliError, CliResult};
@@ -115,7 +115,7 @@ fn posture(a: &ViewArgs, chain: &Chain, task: &Task, q: &str) -> CliResult<Scene
 fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResult<Scene> {
     let q0 =
         a.q0.as_deref()
-            .map(|s| joint_values(chain, s, "q0", a.limits))
+            .map(|s| start_values(chain, s, a.limits))
             .transpose()?;
     let run = OptimizeRun {
         q0,

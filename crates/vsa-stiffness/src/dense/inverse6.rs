@@ -11,17 +11,18 @@ use super::cholesky::NonPositivePivot;
 pub(crate) const RANK_TOLERANCE: f64 = 1e-12;
 
 /// Inverse of a symmetric positive definite 6 x 6 matrix through its Cholesky factor, written out for the
-/// fixed size (the generic routine is about a third slower). Fails on the first pivot that is not positive
-/// (or NaN).
+/// fixed size (the generic routine is about a third slower). Fails on the first pivot that is not above
+/// `floor` times its diagonal entry (or NaN); `floor = 0` accepts any positive pivot. A matrix that is
+/// singular in exact arithmetic leaves a last pivot of round-off size, about 1e-16 of its diagonal.
 #[inline]
-pub(crate) fn spd_inverse6(a: &Matrix6<f64>) -> Result<Matrix6<f64>, NonPositivePivot> {
+pub(crate) fn spd_inverse6(a: &Matrix6<f64>, floor: f64) -> Result<Matrix6<f64>, NonPositivePivot> {
     let mut l = [[0.0f64; 6]; 6];
     for j in 0..6 {
         let mut d = a[(j, j)];
         for k in 0..j {
             d -= l[j][k] * l[j][k];
         }
-        if d.is_nan() || d <= 0.0 {
+        if d.is_nan() || d <= floor * a[(j, j)] || d <= 0.0 {
             return Err(NonPositivePivot { index: j });
         }
         let djj = d.sqrt();
@@ -273,7 +274,7 @@ mod tests {
         for _ in 0..100 {
             let a = Matrix6::from_fn(|_, _| splitmix(&mut state) - 0.5);
             let spd = a * a.transpose() + Matrix6::identity() * 1e-3;
-            let mine = spd_inverse6(&spd).unwrap();
+            let mine = spd_inverse6(&spd, 0.0).unwrap();
             let theirs = spd.try_inverse().unwrap();
             assert!(
                 (mine - theirs).amax() <= 1e-9 * theirs.amax(),
@@ -284,8 +285,22 @@ mod tests {
         }
         let mut bad = Matrix6::identity();
         bad[(3, 3)] = -1.0;
-        assert_eq!(spd_inverse6(&bad), Err(NonPositivePivot { index: 3 }));
+        assert_eq!(spd_inverse6(&bad, 0.0), Err(NonPositivePivot { index: 3 }));
         bad[(3, 3)] = f64::NAN;
-        assert_eq!(spd_inverse6(&bad), Err(NonPositivePivot { index: 3 }));
+        assert_eq!(spd_inverse6(&bad, 0.0), Err(NonPositivePivot { index: 3 }));
+        // A singular matrix with a round-off pivot passes without a floor and fails with one.
+        let v = Vector6::new(1.0, 2.0, -1.0, 0.5, 3.0, 1.0);
+        let mut singular = Matrix6::identity() * 2.0;
+        for (i, w) in [v, Vector6::new(0.3, -1.0, 2.0, 1.0, 0.0, 1.0)]
+            .iter()
+            .enumerate()
+        {
+            singular += w * w.transpose() * (i + 1) as f64;
+        }
+        singular.set_row(5, &(singular.row(0) + singular.row(1)));
+        singular.set_column(5, &(singular.column(0) + singular.column(1)));
+        assert!(spd_inverse6(&singular, 1e-12).is_err());
+        let near = singular + Matrix6::from_diagonal_element(1e-6);
+        assert!(spd_inverse6(&near, 1e-12).is_ok());
     }
 }

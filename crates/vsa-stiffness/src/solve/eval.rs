@@ -7,6 +7,10 @@ use super::problem::Problem;
 use crate::dense::inverse6::spd_inverse6;
 use crate::dense::{add_outer_lower, mirror_lower};
 
+/// A Cholesky pivot of the compliance below this fraction of its diagonal entry is round-off: the compliance
+/// is singular to working precision (an exactly singular one leaves about 1e-16).
+const PIVOT_FLOOR: f64 = 1e-12;
+
 /// `K_C`, residuals and derivatives at the last evaluated point.
 #[derive(Debug, Clone)]
 pub(super) struct Evaluation {
@@ -67,7 +71,17 @@ impl Evaluation {
             add_outer_lower(&mut cmat, ci, &p.cols[i], m);
         }
         mirror_lower(&mut cmat, m);
-        match spd_inverse6(&cmat) {
+        // A compliance singular to working precision (a last pivot of round-off size) is refused when the
+        // Jacobian itself is singular to `NEAR_SINGULAR` (1e-9); otherwise (stiffness bounds far apart on a
+        // Jacobian of full rank) any positive pivot is accepted. The SVD runs only on that rare path.
+        let inverse = spd_inverse6(&cmat, PIVOT_FLOOR).or_else(|e| {
+            if p.jacobian_near_singular() {
+                Err(e)
+            } else {
+                spd_inverse6(&cmat, 0.0)
+            }
+        });
+        match inverse {
             Ok(k) => {
                 self.kmat = k;
                 true

@@ -157,6 +157,13 @@ impl Problem {
         crate::error::rank_deficient(&self.cols, self.m)
     }
 
+    /// Whether the Jacobian of the compliant joints is singular to [`crate::error::NEAR_SINGULAR`] (an SVD:
+    /// for the rare case of a compliance that is singular to working precision).
+    pub(super) fn jacobian_near_singular(&self) -> bool {
+        let compliant = self.cols.iter().zip(&self.rigid).filter(|(_, r)| !**r);
+        crate::error::near_singular(compliant.map(|(c, _)| c), self.m)
+    }
+
     /// `ln` of the diagonal baseline `J_i^T K_CD J_i` of joint i, clamped into its bounds.
     pub(super) fn log_baseline(&self, i: usize) -> f64 {
         let d = self.cols[i].dot(&(self.tmat * self.cols[i]));

@@ -233,6 +233,14 @@ fn optimize_bad_input_exits_2() {
     run(t(&[&task, "--method", "newton"]), "'newton' for '--method");
     run(t(&[&task, "--threads", "0"]), "--threads");
     run(
+        t(&[&task, "--threads", "5000"]),
+        "threads = 5000: more than 1024 worker threads",
+    );
+    run(
+        t(&[&task, "--representatives", "100000000"]),
+        "representatives = 100000000: more than 1000000",
+    );
+    run(
         t(&[&task, "--patience", "0"]),
         "patience = 0: must be at least 1",
     );

@@ -57,7 +57,10 @@ pub use fk::FkDocument;
 pub use info::{ChainInfo, InfoDocument, JointInfo, LinkInfo, MimicInfo};
 pub use joint_values::{LimitPolicy, MAX_JOINT_MAGNITUDE, check_joint_values, clamp_start};
 pub use json::from_json;
-pub use optimize::{ConfidenceDocument, OptimizeDocument, OptimizeRun, PoseErrorDocument};
+pub use optimize::{
+    ConfidenceDocument, MAX_REPRESENTATIVES, MAX_THREADS, OptimizeDocument, OptimizeRun,
+    PoseErrorDocument, check_threads,
+};
 pub use place::{
     CandidateDocument, PlaceDocument, WaypointDocument, WaypointSpec, WaypointsFile, parse_region,
     place_csv,

@@ -12,6 +12,26 @@ use crate::resolve::Task;
 use crate::stiffness::ErrorsDocument;
 use crate::{check_q, matrix_rows, names_of};
 
+/// Most representatives an optimize run accepts: beyond it the number is probably a mistake (a run of
+/// 1e8 takes hours and gigabytes).
+pub const MAX_REPRESENTATIVES: usize = 1_000_000;
+
+/// Most worker threads a command accepts (`--threads`, `threads=`): beyond it the number is probably a
+/// mistake (starting ten thousand threads alone takes seconds).
+pub const MAX_THREADS: usize = 1024;
+
+/// Checks that a thread count given by a user is at most [`MAX_THREADS`] (the callers refuse 0 themselves).
+pub fn check_threads(threads: usize) -> Result<()> {
+    if threads > MAX_THREADS {
+        return Err(IoError::Input {
+            message: format!(
+                "threads = {threads}: more than {MAX_THREADS} worker threads is probably a mistake"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Options of [`OptimizeDocument::compute`] (the options of `vsa optimize`).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct OptimizeRun {
@@ -34,6 +54,15 @@ impl OptimizeRun {
     /// Checks the options that do not depend on the robot: `patience` is at least 1 and only given for the
     /// analytic search.
     pub fn check(&self) -> Result<()> {
+        if self.representatives > MAX_REPRESENTATIVES {
+            return Err(IoError::Input {
+                message: format!(
+                    "representatives = {}: more than {MAX_REPRESENTATIVES} local searches is probably a \
+                     mistake (the exhaustive search of 1000 takes seconds)",
+                    self.representatives
+                ),
+            });
+        }
         match (self.patience, self.method) {
             (Some(0), _) => Err(IoError::Input {
                 message:

@@ -43,6 +43,9 @@ pub fn with_threads<T: Send>(
     match threads {
         None => f(),
         Some(0) => Err("threads must be at least 1".into()),
-        Some(t) => pool(t)?.install(f),
+        Some(t) => {
+            vsa_io::check_threads(t).map_err(|e| e.to_string())?;
+            pool(t)?.install(f)
+        }
     }
 }

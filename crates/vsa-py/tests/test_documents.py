@@ -228,6 +228,10 @@ def test_bad_solve_inputs(lwr4, task):
         vsa.optimize(lwr4, task, method="newton")
     with pytest.raises(vsa.VsaError, match="threads must be at least 1"):
         vsa.optimize(lwr4, task, representatives=2, threads=0)
+    with pytest.raises(vsa.VsaError, match="threads = 1000000: more than 1024 worker threads"):
+        vsa.optimize(lwr4, task, representatives=2, threads=10**6)
+    with pytest.raises(vsa.VsaError, match="representatives = 2000000: more than 1000000"):
+        vsa.optimize(lwr4, task, representatives=2_000_000)
     with pytest.raises(vsa.VsaError, match="patience = 0: must be at least 1"):
         vsa.optimize(lwr4, task, representatives=2, patience=0)
     with pytest.raises(vsa.VsaError, match="applies to the analytic search only"):

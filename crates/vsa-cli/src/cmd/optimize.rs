@@ -82,7 +82,10 @@ pub fn with_threads<T: Send>(
         None => f(),
         Some(0) => Err(CliError::Input("--threads must be at least 1".into())),
         Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads(t)
+            .num_threads({
+                vsa_io::check_threads(t)?;
+                t
+            })
             .build()
             .map_err(|e| CliError::Internal(format!("cannot start {t} threads: {e}")))?
             .install(f),

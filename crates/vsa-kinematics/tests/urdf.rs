@@ -210,6 +210,17 @@ fn malformed_elements_are_named_with_their_line() {
         e.to_string().contains("defined twice (lines 1 and 2)"),
         "{e}"
     );
+    // Two joints of one name would make per-name settings (bounds, rigid joints) reach only one of them.
+    let xml = r#"<robot name="r"><link name="base"/><link name="a"/><link name="b"/>
+      <joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+      <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+        <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+    let e = Chain::from_urdf_str(xml, None, "b").unwrap_err().to_string();
+    assert!(
+        e.contains("<string>: joint 'j' is defined twice (lines 2 and 4); joint names must be unique"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -148,7 +148,7 @@ pub fn run(a: &OptimizeArgs) -> CliResult<()> {
 }
 
 /// The note after a result that one search alone reached (a better posture may exist): the exhaustive
-/// search from at least 1000 representatives, or twice as many if that is what ran.
+/// search from at least 1000 representatives, and after an exhaustive search from at least twice as many.
 fn longer_search_note(
     best_hits: usize,
     converged: usize,
@@ -159,7 +159,7 @@ fn longer_search_note(
         return None;
     }
     let n = match method {
-        SearchMethodName::Exhaustive => 2 * representatives,
+        SearchMethodName::Exhaustive => (2 * representatives).max(1000),
         SearchMethodName::Analytic | SearchMethodName::Paper => representatives.max(1000),
     };
     Some(format!(
@@ -185,6 +185,7 @@ mod tests {
         assert!(has(note(1, 5, SearchMethodName::Analytic, 3000), "3000"));
         assert!(has(note(1, 5, SearchMethodName::Paper, 100), "1000"));
         assert!(has(note(1, 5, SearchMethodName::Exhaustive, 1000), "2000"));
+        assert!(has(note(1, 5, SearchMethodName::Exhaustive, 50), "1000"));
         assert_eq!(note(2, 5, SearchMethodName::Analytic, 400), None);
         assert_eq!(note(1, 1, SearchMethodName::Exhaustive, 400), None);
     }

@@ -156,13 +156,24 @@ impl UrdfModel {
         links: Vec<UrdfLink>,
         joints: Vec<UrdfJoint>,
     ) -> Result<Self> {
-        let malformed = |reason: String| KinematicsError::MalformedTree { reason };
+        let malformed = |reason: String| KinematicsError::MalformedTree {
+            reason: format!("{source_name}: {reason}"),
+        };
         let mut link_index = HashMap::new();
         for (i, l) in links.iter().enumerate() {
             if let Some(prev) = link_index.insert(l.name.clone(), i) {
                 return Err(malformed(format!(
                     "link '{}' is defined twice (lines {} and {})",
                     l.name, links[prev].line, l.line
+                )));
+            }
+        }
+        let mut joint_index = HashMap::new();
+        for (i, j) in joints.iter().enumerate() {
+            if let Some(prev) = joint_index.insert(j.name.as_str(), i) {
+                return Err(malformed(format!(
+                    "joint '{}' is defined twice (lines {} and {}); joint names must be unique",
+                    j.name, joints[prev].line, j.line
                 )));
             }
         }

@@ -165,6 +165,32 @@ fn a_singular_posture_is_refused() {
         ];
         refused(&args, &["Jacobian is rank deficient", rank]);
     }
+    // A broken [pose] is refused by every command, also by those that do not use it.
+    let text = std::fs::read_to_string(&task).unwrap();
+    let both = std::env::temp_dir().join(format!("vsa-both-rotations-{}.toml", std::process::id()));
+    std::fs::write(
+        &both,
+        text.replace(
+            "rotation_rpy_deg = [180.0, 0.0, 0.0]",
+            "rotation_rpy_deg = [180.0, 0.0, 0.0]\nquaternion_wxyz = [0.0, 1.0, 0.0, 0.0]",
+        ),
+    )
+    .unwrap();
+    let both_path = both.display().to_string();
+    refused(
+        &[
+            "stiffness",
+            "--urdf",
+            &lwr,
+            "--tip",
+            "lwr_flange",
+            "--task",
+            &both_path,
+            "--q=0,0.5,0,-1.2,0,0.3,0",
+        ],
+        &["[pose]", "not both"],
+    );
+    std::fs::remove_file(&both).unwrap();
     // Away from it, the stiffness is computed.
     let (doc, _) = ok_json(&[
         "stiffness",

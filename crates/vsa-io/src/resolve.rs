@@ -53,7 +53,7 @@ impl TaskFile {
         let p = self.pose.as_ref().ok_or_else(|| {
             self.missing(
                 "[pose]",
-                "[pose] is missing (optimize needs the desired tool pose)",
+                "[pose] is missing (the posture search needs the desired tool pose)",
             )
         })?;
         if p.position.iter().any(|x| !x.is_finite()) {
@@ -287,11 +287,15 @@ impl TaskFile {
         Ok(bounds)
     }
 
-    /// Everything a solve on `chain` needs (the pose is separate: only `optimize` needs it). Without
+    /// Everything a solve on `chain` needs (the pose is separate: only the searches need it, but a `[pose]`
+    /// that is given is checked here too, so that no command accepts a broken one). Without
     /// `[stiffness] task_space`, a chain that controls fewer than six twist directions gets the task space it
     /// spans ([`auto_space::generic_fit`]) and the file's 6 x 6 desired stiffness and weights restricted to
     /// it; [`Task::task_space_note`] says so.
     pub fn resolve(&self, chain: &Chain) -> Result<Task> {
+        if self.pose.is_some() {
+            self.pose()?;
+        }
         let bounds = self.bounds(&chain.joint_names())?;
         let frame = self.stiffness.frame;
         if self.stiffness.task_space.is_none() {

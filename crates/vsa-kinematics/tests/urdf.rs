@@ -216,9 +216,13 @@ fn malformed_elements_are_named_with_their_line() {
         <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
       <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
         <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
-    let e = Chain::from_urdf_str(xml, None, "b").unwrap_err().to_string();
+    let e = Chain::from_urdf_str(xml, None, "b")
+        .unwrap_err()
+        .to_string();
     assert!(
-        e.contains("<string>: joint 'j' is defined twice (lines 2 and 4); joint names must be unique"),
+        e.contains(
+            "<string>: joint 'j' is defined twice (lines 2 and 4); joint names must be unique"
+        ),
         "{e}"
     );
 }

@@ -355,3 +355,54 @@ fn batch_keeps_order_reports_bad_lines_and_goes_on() {
     let ok = run(&format!("{good_fk}\n{good_st}\n"), "2");
     assert!(ok.status.success());
 }
+
+/// A key that the line's command would ignore is refused with the command's keys named, and the parser's
+/// position is within the line (the record gives the line).
+#[test]
+fn batch_refuses_keys_that_do_not_apply() {
+    let urdf = fixture("robots/lwr4.urdf");
+    let task = fixture("tasks/lwr4_paper_like.toml");
+    let q = [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0];
+    let lines = [
+        serde_json::json!({"urdf": urdf, "tip": "lwr_flange", "task": task, "q": q}).to_string(),
+        serde_json::json!({"command": "fk", "urdf": urdf, "tip": "lwr_flange", "q": q, "task": task})
+            .to_string(),
+        serde_json::json!({"command": "stiffness", "urdf": urdf, "tip": "lwr_flange", "q": q,
+            "task": task, "representatives": 5})
+        .to_string(),
+        r#"{"urdf": 3,}"#.to_string(),
+    ];
+    let out = assert_cmd::Command::cargo_bin("vsa")
+        .unwrap()
+        .arg("batch")
+        .write_stdin(format!("\n{}\n", lines.join("\n")))
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let recs: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let err = |i: usize| recs[i]["error"].as_str().unwrap().to_string();
+    assert!(
+        err(0).contains("\"q\" does not apply to the optimize command") && err(0).contains("q0"),
+        "{}",
+        err(0)
+    );
+    assert!(
+        err(1).contains("\"task\" does not apply to the fk command"),
+        "{}",
+        err(1)
+    );
+    assert!(
+        err(2).contains("\"representatives\" does not apply to the stiffness command"),
+        "{}",
+        err(2)
+    );
+    assert_eq!(recs[3]["line"], 5);
+    assert!(
+        err(3).contains("at column") && !err(3).contains("line 1"),
+        "{}",
+        err(3)
+    );
+}

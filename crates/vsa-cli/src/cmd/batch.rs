@@ -137,7 +137,14 @@ fn check_values(chain: &Chain, line: &mut BatchLine) -> CliResult<Vec<String>> {
     let mut warnings = Vec::new();
     for (what, v) in [("\"q\"", &line.q), ("\"q0\"", &line.q0)] {
         if let Some(v) = v {
-            warnings.extend(check_joint_values(chain, v, what, policy)?);
+            let checked = check_joint_values(chain, v, what, policy).map_err(|e| {
+                let m = e.to_string().replace(
+                    "give --allow-outside-limits",
+                    "set \"allow_outside_limits\": true in the line",
+                );
+                CliError::Input(m)
+            })?;
+            warnings.extend(checked);
         }
     }
     if let Some(q0) = line.q0.as_mut() {
@@ -148,8 +155,74 @@ fn check_values(chain: &Chain, line: &mut BatchLine) -> CliResult<Vec<String>> {
 
 type LineResult = (Value, BatchResult, Vec<String>);
 
+/// Keys every line may have.
+const COMMON_KEYS: [&str; 6] = [
+    "id",
+    "command",
+    "urdf",
+    "base",
+    "tip",
+    "allow_outside_limits",
+];
+
+/// The keys of one command's line beyond [`COMMON_KEYS`] (`None` for a command that is not known).
+fn command_keys(command: &str) -> Option<&'static [&'static str]> {
+    match command {
+        "optimize" => Some(&[
+            "task",
+            "task_toml",
+            "q0",
+            "representatives",
+            "method",
+            "seed",
+            "patience",
+        ]),
+        "stiffness" => Some(&["task", "task_toml", "q", "starts", "seed"]),
+        "fk" => Some(&["q", "frame"]),
+        _ => None,
+    }
+}
+
+/// Refuses a known key that the line's command does not read (it would be ignored: `"q"` on an optimize
+/// line, where the start posture is `"q0"`). Unknown keys and commands are left to the parser, which names
+/// them.
+fn check_keys(value: &Value) -> CliResult<()> {
+    let Some(obj) = value.as_object() else {
+        return Ok(());
+    };
+    let command = obj
+        .get("command")
+        .and_then(Value::as_str)
+        .unwrap_or("optimize");
+    let Some(own) = command_keys(command) else {
+        return Ok(());
+    };
+    let known = |k: &str| {
+        ["optimize", "stiffness", "fk"]
+            .iter()
+            .filter_map(|c| command_keys(c))
+            .any(|keys| keys.contains(&k))
+    };
+    for key in obj.keys().map(String::as_str) {
+        if !COMMON_KEYS.contains(&key) && !own.contains(&key) && known(key) {
+            return Err(CliError::Input(format!(
+                "\"{key}\" does not apply to the {command} command (its keys: {}, {})",
+                COMMON_KEYS.join(", "),
+                own.join(", ")
+            )));
+        }
+    }
+    Ok(())
+}
+
 fn batch_one(text: &str) -> CliResult<LineResult> {
-    let mut line: BatchLine = serde_json::from_str(text)
+    let value: Value = serde_json::from_str(text).map_err(|e| {
+        // The record names the input line; serde's position is within it.
+        let e = e.to_string().replace(" at line 1 column ", " at column ");
+        CliError::Input(format!("not a valid task line: {e}"))
+    })?;
+    check_keys(&value)?;
+    let mut line: BatchLine = serde_json::from_value(value)
         .map_err(|e| CliError::Input(format!("not a valid task line: {e}")))?;
     let chain = load_urdf(&line.urdf, line.base.as_deref(), &line.tip)?;
     let mut warnings = check_values(&chain, &mut line)?;

@@ -224,27 +224,76 @@ impl OptimizeResult {
     }
 }
 
-pub(crate) fn joint_vector(robot: &Robot, v: &Bound<'_, PyAny>, what: &str) -> PyResult<Vec<f64>> {
+/// A joint vector given by the user (`what` names it): one finite value per joint, a plausible magnitude,
+/// inside the joint limits unless `policy` allows it (as the `vsa` command checks `--q`). Allowed values
+/// outside the limits and degree-like values become Python `UserWarning`s.
+pub(crate) fn joint_vector(
+    robot: &Robot,
+    v: &Bound<'_, PyAny>,
+    what: &str,
+    policy: vsa_io::LimitPolicy,
+) -> PyResult<Vec<f64>> {
     let f = floats(v, what, 1)?;
     let q = f.slice()?.to_vec();
-    vsa_io::check_q(&robot.chain, &q, what).map_err(to_py)?;
+    let warnings = vsa_io::check_joint_values(&robot.chain, &q, what, policy).map_err(|e| {
+        vsa_err(e.to_string().replace(
+            "give --allow-outside-limits to use it anyway",
+            "pass allow_outside_limits=True to stiffness or optimize to use it anyway",
+        ))
+    })?;
+    for w in warnings {
+        warn(v.py(), &w)?;
+    }
     Ok(q)
+}
+
+/// The policy of an `allow_outside_limits` argument.
+pub(crate) fn limit_policy(allow_outside_limits: bool) -> vsa_io::LimitPolicy {
+    if allow_outside_limits {
+        vsa_io::LimitPolicy::Allow
+    } else {
+        vsa_io::LimitPolicy::Refuse
+    }
+}
+
+/// [`joint_vector`] for the start posture `q0` of a search: outside the limits (if allowed) it is clamped
+/// into them, with a warning, since the searches run inside them (as `vsa optimize --q0`).
+pub(crate) fn start_vector(
+    robot: &Robot,
+    v: &Bound<'_, PyAny>,
+    policy: vsa_io::LimitPolicy,
+) -> PyResult<Vec<f64>> {
+    let mut q0 = joint_vector(robot, v, "q0", policy)?;
+    if let Some(w) = vsa_io::clamp_start(&robot.chain, &mut q0, "q0") {
+        warn(v.py(), &w)?;
+    }
+    Ok(q0)
+}
+
+/// Emits `message` as a Python `UserWarning` (at the caller's line).
+pub(crate) fn warn(py: Python<'_>, message: &str) -> PyResult<()> {
+    let text = std::ffi::CString::new(message.replace('\0', " "))
+        .map_err(|e| vsa_err(format!("warning text: {e}")))?;
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    PyErr::warn(py, &category, &text, 1)
 }
 
 /// Best joint stiffness of `robot` at posture `q` for `task` (as `vsa stiffness`): the Jacobian in the
 /// task's frame, its task-space rows, eq. (12) within the task's bounds. `starts` (`None`: automatic) and
-/// `seed` drive the multi-start search of redundant arms.
+/// `seed` drive the multi-start search of redundant arms. `q` outside the joint limits is refused unless
+/// `allow_outside_limits` (then a `UserWarning`), as by `vsa stiffness --allow-outside-limits`.
 #[pyfunction]
-#[pyo3(signature = (robot, q, task, starts=None, seed=0))]
+#[pyo3(signature = (robot, q, task, starts=None, seed=0, *, allow_outside_limits=false))]
 pub fn stiffness(
     robot: &Bound<'_, Robot>,
     q: &Bound<'_, PyAny>,
     task: &Bound<'_, Task>,
     starts: Option<usize>,
     seed: u64,
+    allow_outside_limits: bool,
 ) -> PyResult<StiffnessResult> {
     let (r, t) = (robot.get(), task.get());
-    let q = joint_vector(r, q, "q")?;
+    let q = joint_vector(r, q, "q", limit_policy(allow_outside_limits))?;
     let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
     let run = StiffnessRun {
         starts: starts.unwrap_or(0),
@@ -281,8 +330,10 @@ pub fn optimize(
 ) -> PyResult<OptimizeResult> {
     let (r, t) = (robot.get(), task.get());
     let method = search_method(method)?;
-    let (threads, patience) = crate::keywords::threads_and_patience(options)?;
-    let q0 = q0.map(|v| joint_vector(r, v, "q0")).transpose()?;
+    let (threads, patience, allow) = crate::keywords::optimize_keywords(options)?;
+    let q0 = q0
+        .map(|v| start_vector(r, v, limit_policy(allow)))
+        .transpose()?;
     let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
     if resolved.space.dim() != 6 {
         return Err(to_py(vsa_io::IoError::Robot {

@@ -1,5 +1,5 @@
-//! The keyword-only arguments of `optimize` (`threads=`, `patience=`), read from its `**options` so that
-//! unknown or misspelt keywords are refused instead of ignored.
+//! The keyword-only arguments of `optimize` (`threads=`, `patience=`, `allow_outside_limits=`), read from
+//! its `**options` so that unknown or misspelt keywords are refused instead of ignored.
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -7,7 +7,7 @@ use pyo3::types::PyDict;
 use crate::error::vsa_err;
 
 /// The keywords `optimize` accepts in `**options`.
-const KNOWN: [&str; 2] = ["threads", "patience"];
+const KNOWN: [&str; 3] = ["threads", "patience", "allow_outside_limits"];
 
 /// A non-negative integer keyword (`None` passes as absent).
 fn count(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Option<usize>> {
@@ -21,17 +21,24 @@ fn count(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Option<usize>> {
     })
 }
 
-/// `(threads, patience)` from the keyword arguments of `optimize`; an unknown keyword is an error naming
-/// it and the known ones.
-pub(crate) fn threads_and_patience(
+/// `(threads, patience, allow_outside_limits)` from the keyword arguments of `optimize`; an unknown keyword
+/// is an error naming it and the known ones.
+pub(crate) fn optimize_keywords(
     options: Option<&Bound<'_, PyDict>>,
-) -> PyResult<(Option<usize>, Option<usize>)> {
-    let (mut threads, mut patience) = (None, None);
+) -> PyResult<(Option<usize>, Option<usize>, bool)> {
+    let (mut threads, mut patience, mut allow) = (None, None, false);
     for (key, v) in options.into_iter().flat_map(|d| d.iter()) {
         let key: String = key.extract()?;
         match key.as_str() {
             "threads" => threads = count(&v, &key)?,
             "patience" => patience = count(&v, &key)?,
+            "allow_outside_limits" => {
+                allow = v.extract::<bool>().map_err(|_| {
+                    vsa_err(format!(
+                        "optimize: allow_outside_limits must be True or False, got {v}"
+                    ))
+                })?;
+            }
             _ => {
                 return Err(vsa_err(format!(
                     "optimize(): unknown argument '{key}' (keyword arguments: {})",
@@ -40,5 +47,5 @@ pub(crate) fn threads_and_patience(
             }
         }
     }
-    Ok((threads, patience))
+    Ok((threads, patience, allow))
 }

@@ -146,7 +146,10 @@ fn view_options(r: &Robot, kind: &str, kw: Option<&Bound<'_, PyDict>>) -> PyResu
                     .map_err(|_| vsa_err("view: method must be a string"))?;
                 o.run.method = crate::documents::search_method(&name)?;
             }
-            "q0" => o.run.q0 = Some(crate::documents::joint_vector(r, &v, "q0")?),
+            "q0" => {
+                let refuse = vsa_io::LimitPolicy::Refuse;
+                o.run.q0 = Some(crate::documents::start_vector(r, &v, refuse)?);
+            }
             "seed" => o.run.seed = int_arg(&v, &key)?,
             "patience" => o.run.patience = Some(int_arg(&v, &key)?),
             "threads" => o.threads = Some(int_arg(&v, &key)?),
@@ -293,7 +296,7 @@ pub fn view(
         }
         Some(obj) => {
             let o = view_options(r, "posture", options)?;
-            let q = crate::documents::joint_vector(r, obj, "q")?;
+            let q = crate::documents::joint_vector(r, obj, "q", vsa_io::LimitPolicy::Refuse)?;
             let run = StiffnessRun {
                 starts: o.starts,
                 seed: o.run.seed,

@@ -240,7 +240,7 @@ def test_bad_solve_inputs(lwr4, task):
         vsa.optimize(lwr4, task, representatives=2, method="exhaustive", patience=2)
     with pytest.raises(vsa.VsaError, match="patience must be a non-negative integer"):
         vsa.optimize(lwr4, task, representatives=2, patience=1.5)
-    with pytest.raises(vsa.VsaError, match=r"unknown argument 'patiense' \(keyword arguments: threads, patience\)"):
+    with pytest.raises(vsa.VsaError, match=r"unknown argument 'patiense' \(keyword arguments: threads, patience, allow_outside_limits\)"):
         vsa.optimize(lwr4, task, representatives=2, patiense=2)
     with pytest.raises(vsa.VsaError, match="q0 has 2 values"):
         vsa.optimize(lwr4, task, representatives=2, q0=[0.0, 0.0])
@@ -285,3 +285,35 @@ def test_exhaustive_searches_every_representative_to_convergence():
     np.testing.assert_array_equal(best["q"], r.q)
     optima = {s["kind"]: s for s in scene["sliders"]}["local-optima"]["states"]
     assert len(optima) == 24
+
+
+def test_joint_limits_and_degrees_are_checked_as_by_the_command(lwr4, task):
+    outside = [0.1, 2.5, 0.0, -1.2, 0.0, 0.8, 0.0]
+    with pytest.raises(
+        vsa.VsaError,
+        match=r"q entry 1 \(joint lwr_joint_2\) is 2.5 rad, outside its limits \[-2.0944, 2.0944\]; "
+        r"pass allow_outside_limits=True",
+    ):
+        vsa.stiffness(lwr4, outside, task)
+    with pytest.warns(UserWarning, match="outside its limits"):
+        r = vsa.stiffness(lwr4, outside, task, allow_outside_limits=True)
+    assert r.objective > 0.0
+    with pytest.raises(vsa.VsaError, match="degrees"):
+        vsa.stiffness(lwr4, [0.0, 30.0, 0.0, -90.0, 0.0, 45.0, 0.0], task)
+    # A search's start outside the limits: refused, or clamped into them with a warning.
+    start = [0.1, 2.2, 0.0, -1.2, 0.0, 0.8, 0.0]
+    with pytest.raises(vsa.VsaError, match=r"q0 entry 1 \(joint lwr_joint_2\)"):
+        vsa.optimize(lwr4, task, representatives=2, q0=start)
+    with pytest.warns(UserWarning) as record:
+        try:
+            vsa.optimize(lwr4, task, representatives=2, q0=start, allow_outside_limits=True)
+        except vsa.VsaError as e:  # the clamped start may not reach the pose; never the limit error
+            assert "violates the limit" not in str(e)
+    said = [str(w.message) for w in record]
+    assert any("outside its limits" in m for m in said), said
+    assert any("clamped into them (lwr_joint_2 2.2 -> 2.0944)" in m for m in said), said
+    with pytest.raises(vsa.VsaError, match="allow_outside_limits must be True or False"):
+        vsa.optimize(lwr4, task, representatives=2, allow_outside_limits="yes")
+    # view checks its posture the same way.
+    with pytest.raises(vsa.VsaError, match="outside its limits"):
+        vsa.view(lwr4, task, outside)

@@ -155,9 +155,17 @@ class OptimizeResult:
     def __getattr__(self, name: str) -> Any: ...
 
 def stiffness(
-    robot: Robot, q: ArrayLike, task: Task, starts: Optional[int] = None, seed: int = 0
+    robot: Robot,
+    q: ArrayLike,
+    task: Task,
+    starts: Optional[int] = None,
+    seed: int = 0,
+    *,
+    allow_outside_limits: bool = False,
 ) -> StiffnessResult:
-    """Best joint stiffness at posture q for the task (as `vsa stiffness`)."""
+    """Best joint stiffness at posture q for the task (as `vsa stiffness`). q outside the joint limits is
+    refused unless allow_outside_limits (then a UserWarning); degree-like values are refused or warned
+    about as by the command."""
 
 def optimize(
     robot: Robot,
@@ -169,6 +177,7 @@ def optimize(
     *,
     threads: Optional[int] = None,
     patience: Optional[int] = None,
+    allow_outside_limits: bool = False,
 ) -> OptimizeResult:
     """Posture and joint stiffness for the task's pose (as `vsa optimize`); same result for any threads.
 
@@ -176,7 +185,8 @@ def optimize(
     convergence from every representative: the most thorough, many times slower) or "paper" (the paper's
     finite-difference search from every representative). `patience` (analytic search only, default 2):
     batches of 50 representatives without improvement of the best before the search stops; more patience
-    searches more and never ends worse."""
+    searches more and never ends worse. q0 outside the joint limits is refused unless allow_outside_limits
+    (then it is clamped into them, with a UserWarning)."""
 
 class View:
     """A 3-D view (the page of `vsa view`): robot skeleton, desired and obtained stiffness ellipsoids, the

@@ -66,7 +66,8 @@ pub fn parse_list(what: &str, s: &str) -> CliResult<Vec<f64>> {
 /// `--allow-outside-limits`, for the commands that take joint values.
 #[derive(clap::Args, Debug, Clone, Copy)]
 pub struct LimitArgs {
-    /// Accept joint values outside the URDF's limits (with a warning on stderr) instead of refusing them.
+    /// Accept joint values outside the URDF's limits (with a warning on stderr) instead of refusing them; a
+    /// search's start (--q0) is then clamped into them.
     #[arg(long)]
     pub allow_outside_limits: bool,
 }

@@ -7,6 +7,26 @@ use std::process::Stdio;
 mod common;
 use common::fixture;
 
+/// A command that prints with the standard library's `println!` (`vsa info`), into a pipe closed before it
+/// writes: status 0, nothing on stderr (the panic hook of `main.rs`).
+#[test]
+fn a_closed_pipe_stops_a_printing_command_quietly() {
+    let urdf = fixture("robots/humanoid13.urdf");
+    for _ in 0..3 {
+        let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("vsa"))
+            .args(["info", "--urdf", &urdf])
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.is_empty(), "{err}");
+        assert_eq!(out.status.code(), Some(0), "{err}");
+    }
+}
+
 /// More output than a pipe holds, and the reader closes after one line: `vsa` stops with status 0 and says
 /// nothing on stderr.
 #[test]

@@ -116,9 +116,8 @@ fn degree_hint(kind: JointKind, v: f64) -> String {
     }
 }
 
-/// A number for a message: plain when it is short, scientific otherwise (never 300 digits).
-/// `v` in at most about 12 characters: as written when that is short, with 4 decimals for ordinary
-/// magnitudes (limits such as 2.0943951), in scientific notation otherwise.
+/// A number for a message in at most about 12 characters (never 300 digits): as written when that is short, with 4 decimals for ordinary
+/// magnitudes (limits such as 2.0943951), in scientific notation otherwise (1e-5, 1e300).
 fn short(v: f64) -> String {
     let plain = format!("{v}");
     if plain.len() <= 12 {

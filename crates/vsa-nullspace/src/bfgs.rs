@@ -214,7 +214,12 @@ impl Bfgs {
                 w.xn[i] = x[i] + alpha * w.d[i];
             }
             if f.retract(&mut w.xn)? {
-                let bn = f.value_gradient(&w.xn, &mut w.g)?;
+                // A trial at a singular posture is a rejected step, not the end of the search.
+                let bn = match f.value_gradient(&w.xn, &mut w.g) {
+                    Ok(bn) => bn,
+                    Err(e) if e.is_singular_posture() => f64::INFINITY,
+                    Err(e) => return Err(e),
+                };
                 // Armijo: sufficient decrease along d.
                 if bn <= b + 1e-4 * alpha * slope {
                     w.pn.copy_from_slice(&w.g);

@@ -52,3 +52,14 @@ pub enum NullspaceError {
 
 /// Shorthand for `Result<T, NullspaceError>`.
 pub type Result<T> = std::result::Result<T, NullspaceError>;
+
+impl NullspaceError {
+    /// Whether this is the stiffness solver's refusal of a singular posture (a trial point of a search that
+    /// lands there is rejected rather than ending the search).
+    pub(crate) fn is_singular_posture(&self) -> bool {
+        matches!(
+            self,
+            NullspaceError::Stiffness(vsa_stiffness::StiffnessError::RankDeficient { .. })
+        )
+    }
+}

@@ -21,11 +21,11 @@ fn count(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Option<usize>> {
     })
 }
 
-/// `(threads, patience, allow_outside_limits)` from the keyword arguments of `optimize`; an unknown keyword
-/// is an error naming it and the known ones.
+/// `(threads, patience, the policy of allow_outside_limits)` from the keyword arguments of `optimize`; an
+/// unknown keyword is an error naming it and the known ones.
 pub(crate) fn optimize_keywords(
     options: Option<&Bound<'_, PyDict>>,
-) -> PyResult<(Option<usize>, Option<usize>, bool)> {
+) -> PyResult<(Option<usize>, Option<usize>, vsa_io::LimitPolicy)> {
     let (mut threads, mut patience, mut allow) = (None, None, false);
     for (key, v) in options.into_iter().flat_map(|d| d.iter()) {
         let key: String = key.extract()?;
@@ -47,5 +47,5 @@ pub(crate) fn optimize_keywords(
             }
         }
     }
-    Ok((threads, patience, allow))
+    Ok((threads, patience, crate::documents::limit_policy(allow)))
 }

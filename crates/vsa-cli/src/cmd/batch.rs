@@ -190,10 +190,12 @@ fn check_keys(value: &Value) -> CliResult<()> {
     let Some(obj) = value.as_object() else {
         return Ok(());
     };
-    let command = obj
-        .get("command")
-        .and_then(Value::as_str)
-        .unwrap_or("optimize");
+    let command = match obj.get("command") {
+        None => "optimize",
+        Some(Value::String(c)) => c.as_str(),
+        // Not a name: the parser says what is wrong with it.
+        Some(_) => return Ok(()),
+    };
     let Some(own) = command_keys(command) else {
         return Ok(());
     };

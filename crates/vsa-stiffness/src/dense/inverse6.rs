@@ -7,8 +7,9 @@ use nalgebra::{Matrix6, Vector6};
 use super::cholesky::NonPositivePivot;
 
 /// Relative pivot size below which a Jacobian counts as singular: the smallest pivot of the complete-pivoting
-/// elimination against the largest (the same test as on the pivots of a fully pivoted LU).
-pub(crate) const RANK_TOLERANCE: f64 = 1e-12;
+/// elimination against the largest (the same test as on the pivots of a fully pivoted LU). The same value as
+/// `NEAR_SINGULAR` of the redundant case, so that a square Jacobian is refused where a redundant one is.
+pub(crate) const RANK_TOLERANCE: f64 = crate::error::NEAR_SINGULAR;
 
 /// Inverse of a symmetric positive definite 6 x 6 matrix through its Cholesky factor, written out for the
 /// fixed size (the generic routine is about a third slower). Fails on the first pivot that is not above
@@ -288,19 +289,15 @@ mod tests {
         assert_eq!(spd_inverse6(&bad, 0.0), Err(NonPositivePivot { index: 3 }));
         bad[(3, 3)] = f64::NAN;
         assert_eq!(spd_inverse6(&bad, 0.0), Err(NonPositivePivot { index: 3 }));
-        // A singular matrix with a round-off pivot passes without a floor and fails with one.
-        let v = Vector6::new(1.0, 2.0, -1.0, 0.5, 3.0, 1.0);
-        let mut singular = Matrix6::identity() * 2.0;
-        for (i, w) in [v, Vector6::new(0.3, -1.0, 2.0, 1.0, 0.0, 1.0)]
-            .iter()
-            .enumerate()
-        {
-            singular += w * w.transpose() * (i + 1) as f64;
-        }
-        singular.set_row(5, &(singular.row(0) + singular.row(1)));
-        singular.set_column(5, &(singular.column(0) + singular.column(1)));
-        assert!(spd_inverse6(&singular, 1e-12).is_err());
-        let near = singular + Matrix6::from_diagonal_element(1e-6);
-        assert!(spd_inverse6(&near, 1e-12).is_ok());
+        // Two rows that agree to 1e-14: a last pivot of 2e-14 of its diagonal, positive, so it passes
+        // without a floor and fails with one; agreeing to 1e-6, it passes both.
+        let mut nearly = Matrix6::identity();
+        nearly[(0, 5)] = 1.0 - 1e-14;
+        nearly[(5, 0)] = 1.0 - 1e-14;
+        assert!(spd_inverse6(&nearly, 0.0).is_ok());
+        assert!(spd_inverse6(&nearly, 1e-12).is_err());
+        nearly[(0, 5)] = 1.0 - 1e-6;
+        nearly[(5, 0)] = 1.0 - 1e-6;
+        assert!(spd_inverse6(&nearly, 1e-12).is_ok());
     }
 }

@@ -43,6 +43,9 @@ pub(super) struct Problem {
     pub(super) lo: Vec<f64>,
     /// Log bounds `ln k_max` (n).
     pub(super) hi: Vec<f64>,
+    /// Whether the Jacobian of the compliant joints is singular to `NEAR_SINGULAR`, once asked
+    /// ([`Problem::jacobian_near_singular`]; forgotten by [`Problem::prepare`]).
+    near_singular: std::cell::Cell<Option<bool>>,
 }
 
 impl Problem {
@@ -65,6 +68,7 @@ impl Problem {
             kmax: Vec::new(),
             lo: Vec::new(),
             hi: Vec::new(),
+            near_singular: std::cell::Cell::new(None),
         }
     }
 
@@ -101,6 +105,7 @@ impl Problem {
         bounds: &JointStiffnessBounds,
     ) -> Result<()> {
         let (m, n) = j.shape();
+        self.near_singular.set(None);
         self.resize(m, n);
         let g = weights.matrix();
         let t = target.matrix();
@@ -154,14 +159,27 @@ impl Problem {
 
     /// The rank error of this problem's Jacobian (with its singular values; allocates).
     pub(super) fn rank_error(&self) -> StiffnessError {
-        crate::error::rank_deficient(&self.cols, self.m)
+        crate::error::rank_deficient(&self.compliant_cols(), self.m)
     }
 
-    /// Whether the Jacobian of the compliant joints is singular to [`crate::error::NEAR_SINGULAR`] (an SVD:
-    /// for the rare case of a compliance that is singular to working precision).
+    /// The Jacobian columns of the compliant joints (rigid joints add no compliance). Allocates: for errors
+    /// and the rare near-singular path only.
+    fn compliant_cols(&self) -> Vec<Vector6<f64>> {
+        let cols = self.cols.iter().zip(&self.rigid);
+        cols.filter(|(_, r)| !**r).map(|(c, _)| *c).collect()
+    }
+
+    /// Whether the Jacobian of the compliant joints is singular to [`crate::error::NEAR_SINGULAR`]: an SVD
+    /// the first time it is asked after [`Problem::prepare`] (for the rare case of a compliance that is
+    /// singular to working precision), the stored answer afterwards.
     pub(super) fn jacobian_near_singular(&self) -> bool {
-        let compliant = self.cols.iter().zip(&self.rigid).filter(|(_, r)| !**r);
-        crate::error::near_singular(compliant.map(|(c, _)| c), self.m)
+        if let Some(known) = self.near_singular.get() {
+            return known;
+        }
+        let cols = self.compliant_cols();
+        let singular = crate::error::near_singular(cols.iter(), self.m);
+        self.near_singular.set(Some(singular));
+        singular
     }
 
     /// `ln` of the diagonal baseline `J_i^T K_CD J_i` of joint i, clamped into its bounds.

@@ -223,7 +223,9 @@ def view(
     """3-D view of `robot` for a spatial `task`: q=None searches (the options of `optimize`, plus the
     self-motion slider's sweep_samples per side and sweep_step in rad), a posture (n,) shows it with its best
     joint stiffness (starts, seed as `stiffness`), a StiffnessResult / OptimizeResult of this robot and task
-    shows that result (threads and the sweep apply to an OptimizeResult)."""
+    shows that result (threads and the sweep apply to an OptimizeResult). A posture or q0 outside the joint
+    limits is refused; to view one, compute it with stiffness(..., allow_outside_limits=True) and pass the
+    result."""
 
 class AtlasResult:
     """The stiffness atlas, one row per tool point (input order). Picklable; NaN (0 for counts) where a

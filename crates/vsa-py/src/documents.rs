@@ -331,9 +331,7 @@ pub fn optimize(
     let (r, t) = (robot.get(), task.get());
     let method = search_method(method)?;
     let (threads, patience, allow) = crate::keywords::optimize_keywords(options)?;
-    let q0 = q0
-        .map(|v| start_vector(r, v, allow))
-        .transpose()?;
+    let q0 = q0.map(|v| start_vector(r, v, allow)).transpose()?;
     let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
     if resolved.space.dim() != 6 {
         return Err(to_py(vsa_io::IoError::Robot {

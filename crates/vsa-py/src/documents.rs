@@ -247,15 +247,6 @@ pub(crate) fn joint_vector(
     Ok(q)
 }
 
-/// The policy of an `allow_outside_limits` argument.
-pub(crate) fn limit_policy(allow_outside_limits: bool) -> vsa_io::LimitPolicy {
-    if allow_outside_limits {
-        vsa_io::LimitPolicy::Allow
-    } else {
-        vsa_io::LimitPolicy::Refuse
-    }
-}
-
 /// [`joint_vector`] for the start posture `q0` of a search: outside the limits (if allowed) it is clamped
 /// into them, with a warning, since the searches run inside them (as `vsa optimize --q0`).
 pub(crate) fn start_vector(
@@ -293,7 +284,12 @@ pub fn stiffness(
     allow_outside_limits: bool,
 ) -> PyResult<StiffnessResult> {
     let (r, t) = (robot.get(), task.get());
-    let q = joint_vector(r, q, "q", limit_policy(allow_outside_limits))?;
+    let q = joint_vector(
+        r,
+        q,
+        "q",
+        crate::keywords::limit_policy(allow_outside_limits),
+    )?;
     let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
     let run = StiffnessRun {
         starts: starts.unwrap_or(0),

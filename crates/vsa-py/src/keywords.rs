@@ -47,5 +47,14 @@ pub(crate) fn optimize_keywords(
             }
         }
     }
-    Ok((threads, patience, crate::documents::limit_policy(allow)))
+    Ok((threads, patience, limit_policy(allow)))
+}
+
+/// The policy of an `allow_outside_limits` argument.
+pub(crate) fn limit_policy(allow_outside_limits: bool) -> vsa_io::LimitPolicy {
+    if allow_outside_limits {
+        vsa_io::LimitPolicy::Allow
+    } else {
+        vsa_io::LimitPolicy::Refuse
+    }
 }

@@ -40,6 +40,18 @@ pub fn check_joint_values(
     what: &str,
     policy: LimitPolicy,
 ) -> Result<Vec<String>> {
+    check_joint_values_hinted(chain, q, what, policy, "give --allow-outside-limits")
+}
+
+/// [`check_joint_values`] for a front end that allows out-of-limit values another way: a refusal ends with
+/// `"; {allow} to use it anyway"` (the `vsa` command's `allow` is `give --allow-outside-limits`).
+pub fn check_joint_values_hinted(
+    chain: &Chain,
+    q: &[f64],
+    what: &str,
+    policy: LimitPolicy,
+    allow: &str,
+) -> Result<Vec<String>> {
     crate::check_q(chain, q, what)?;
     let mut warnings = Vec::new();
     for (i, (joint, &v)) in chain.joints().iter().zip(q).enumerate() {
@@ -71,9 +83,7 @@ pub fn check_joint_values(
         );
         match policy {
             LimitPolicy::Refuse => {
-                return Err(input(format!(
-                    "{message}; give --allow-outside-limits to use it anyway"
-                )));
+                return Err(input(format!("{message}; {allow} to use it anyway")));
             }
             LimitPolicy::Allow => warnings.push(message),
         }

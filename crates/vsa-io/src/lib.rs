@@ -55,7 +55,9 @@ pub use error::{IoError, Result};
 pub use finger::FingerDocument;
 pub use fk::FkDocument;
 pub use info::{ChainInfo, InfoDocument, JointInfo, LinkInfo, MimicInfo};
-pub use joint_values::{LimitPolicy, MAX_JOINT_MAGNITUDE, check_joint_values, clamp_start};
+pub use joint_values::{
+    LimitPolicy, MAX_JOINT_MAGNITUDE, check_joint_values, check_joint_values_hinted, clamp_start,
+};
 pub use json::from_json;
 pub use optimize::{
     ConfidenceDocument, MAX_REPRESENTATIVES, MAX_THREADS, OptimizeDocument, OptimizeRun,

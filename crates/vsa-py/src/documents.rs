@@ -235,12 +235,9 @@ pub(crate) fn joint_vector(
 ) -> PyResult<Vec<f64>> {
     let f = floats(v, what, 1)?;
     let q = f.slice()?.to_vec();
-    let warnings = vsa_io::check_joint_values(&robot.chain, &q, what, policy).map_err(|e| {
-        vsa_err(e.to_string().replace(
-            "give --allow-outside-limits to use it anyway",
-            "pass allow_outside_limits=True to stiffness or optimize to use it anyway",
-        ))
-    })?;
+    let allow = "pass allow_outside_limits=True to stiffness or optimize";
+    let warnings =
+        vsa_io::check_joint_values_hinted(&robot.chain, &q, what, policy, allow).map_err(to_py)?;
     for w in warnings {
         warn(v.py(), &w)?;
     }

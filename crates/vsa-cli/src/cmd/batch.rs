@@ -9,7 +9,7 @@ use serde_json::Value;
 use vsa_io::names::{FkFrame, SearchMethodName};
 use vsa_io::{
     FkDocument, LimitPolicy, OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun, Task,
-    TaskFile, check_joint_values, to_json_line,
+    TaskFile, check_joint_values_hinted, to_json_line,
 };
 use vsa_kinematics::Chain;
 
@@ -137,14 +137,8 @@ fn check_values(chain: &Chain, line: &mut BatchLine) -> CliResult<Vec<String>> {
     let mut warnings = Vec::new();
     for (what, v) in [("\"q\"", &line.q), ("\"q0\"", &line.q0)] {
         if let Some(v) = v {
-            let checked = check_joint_values(chain, v, what, policy).map_err(|e| {
-                let m = e.to_string().replace(
-                    "give --allow-outside-limits",
-                    "set \"allow_outside_limits\": true in the line",
-                );
-                CliError::Input(m)
-            })?;
-            warnings.extend(checked);
+            let allow = "set \"allow_outside_limits\": true in the line";
+            warnings.extend(check_joint_values_hinted(chain, v, what, policy, allow)?);
         }
     }
     if let Some(q0) = line.q0.as_mut() {

@@ -81,14 +81,14 @@ pub fn with_threads<T: Send>(
     match threads {
         None => f(),
         Some(0) => Err(CliError::Input("--threads must be at least 1".into())),
-        Some(t) => rayon::ThreadPoolBuilder::new()
-            .num_threads({
-                vsa_io::check_threads(t)?;
-                t
-            })
-            .build()
-            .map_err(|e| CliError::Internal(format!("cannot start {t} threads: {e}")))?
-            .install(f),
+        Some(t) => {
+            vsa_io::check_threads(t)?;
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(t)
+                .build()
+                .map_err(|e| CliError::Internal(format!("cannot start {t} threads: {e}")))?
+                .install(f)
+        }
     }
 }
 

@@ -56,3 +56,27 @@ pub fn print_joint_table(names: &[String], q: Option<&[f64]>, k: &[f64], bounds:
         }
     }
 }
+
+/// `n` and the noun, singular (`one`) only when `n` is 1: `count(3, "posture", "postures")` is "3 postures".
+pub fn count(n: usize, one: &str, many: &str) -> String {
+    if n == 1 {
+        format!("1 {one}")
+    } else {
+        format!("{n} {many}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::count;
+
+    #[test]
+    fn counts_are_singular_only_for_one() {
+        assert_eq!(count(1, "posture", "postures"), "1 posture");
+        assert_eq!(count(0, "posture", "postures"), "0 postures");
+        assert_eq!(
+            count(2, "distinct optimum", "distinct optima"),
+            "2 distinct optima"
+        );
+    }
+}

@@ -191,10 +191,17 @@ fn atlas_bad_input_exits_2_and_leaves_no_file() {
         &["--grid", "0:1:2,0:1:2,0.5", "--shard", "0/2"],
         "does not exist",
     );
-    with(
-        &["--grid", "0:1:2,0:1:2,0.5", "--representatives", "0"],
-        "representatives",
-    );
+    // `atlas_args` gives `--representatives 3`: these replace it.
+    let representatives = |n: &str, needle: &str| {
+        let mut a = atlas_args(&urdf, &task, o);
+        let at = a.iter().position(|x| *x == "--representatives").unwrap();
+        a[at + 1] = n;
+        a.extend(["--grid", "0:1:2,0:1:2,0.5"]);
+        bad(&a, needle);
+        assert!(!out.exists());
+    };
+    representatives("0", "--representatives must be at least 1");
+    representatives("2000000", "representatives = 2000000: more than 1000000");
     let nan = dir.join("nan.csv");
     std::fs::write(&nan, "x,y,z\n0.4,0.1,0.5\n0.4,NaN,0.5\n").unwrap();
     with(&["--positions", nan.to_str().unwrap()], "nan.csv:3");
@@ -310,6 +317,10 @@ fn place_bad_input_exits_2() {
     assert!(!csv.exists());
     bad(&args("0:1:0,0"), "nx = 0");
     bad(&args("0:1:2,0,nan"), "not finite");
+    let mut many = args("0,0");
+    let at = many.iter().position(|a| *a == "2").unwrap();
+    many[at] = "2000000";
+    bad(&many, "representatives = 2000000: more than 1000000");
     let none = dir.join("none.toml");
     std::fs::write(
         &none,

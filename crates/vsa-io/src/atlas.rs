@@ -278,6 +278,12 @@ pub struct AtlasRun {
 }
 
 impl AtlasRun {
+    /// Checks the representatives per point: at most [`crate::MAX_REPRESENTATIVES`] (the callers refuse 0
+    /// themselves, naming their own option).
+    pub fn check(&self) -> Result<()> {
+        crate::optimize::check_representatives(self.representatives)
+    }
+
     /// The library's options: [`vsa_atlas::AtlasOptions::default`] with these representatives and seed.
     pub fn options(&self) -> vsa_atlas::AtlasOptions {
         let d = vsa_atlas::AtlasOptions::default();

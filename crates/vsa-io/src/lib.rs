@@ -60,8 +60,9 @@ pub use joint_values::{
 };
 pub use json::from_json;
 pub use optimize::{
-    ConfidenceDocument, MAX_REPRESENTATIVES, MAX_THREADS, OptimizeDocument, OptimizeRun,
-    PoseErrorDocument, check_threads,
+    ConfidenceDocument, DEFAULT_REPRESENTATIVES, MAX_REPRESENTATIVES, MAX_THREADS,
+    OptimizeDocument, OptimizeRun, PoseErrorDocument, check_representatives, check_threads,
+    search_error,
 };
 pub use place::{
     CandidateDocument, PlaceDocument, WaypointDocument, WaypointSpec, WaypointsFile, parse_region,

@@ -12,6 +12,10 @@ use crate::resolve::Task;
 use crate::stiffness::ErrorsDocument;
 use crate::{check_q, matrix_rows, names_of};
 
+/// Representatives N of a posture search when none are given (`vsa optimize`, `vsa view`, batch lines and
+/// Python's `optimize` and `view`): the cap of the analytic search, which usually stops earlier.
+pub const DEFAULT_REPRESENTATIVES: usize = 400;
+
 /// Most representatives an optimize run accepts: beyond it the number is probably a mistake (a run of
 /// 1e8 takes hours and gigabytes).
 pub const MAX_REPRESENTATIVES: usize = 1_000_000;
@@ -26,6 +30,20 @@ pub fn check_threads(threads: usize) -> Result<()> {
         return Err(IoError::Input {
             message: format!(
                 "threads = {threads}: more than {MAX_THREADS} worker threads is probably a mistake"
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Checks that a number of representatives given by a user is at most [`MAX_REPRESENTATIVES`] (the callers
+/// refuse 0 themselves, naming their own option).
+pub fn check_representatives(representatives: usize) -> Result<()> {
+    if representatives > MAX_REPRESENTATIVES {
+        return Err(IoError::Input {
+            message: format!(
+                "representatives = {representatives}: more than {MAX_REPRESENTATIVES} local searches is \
+                 probably a mistake (the exhaustive search of 1000 takes seconds)"
             ),
         });
     }
@@ -54,15 +72,7 @@ impl OptimizeRun {
     /// Checks the options that do not depend on the robot: `patience` is at least 1 and only given for the
     /// analytic search.
     pub fn check(&self) -> Result<()> {
-        if self.representatives > MAX_REPRESENTATIVES {
-            return Err(IoError::Input {
-                message: format!(
-                    "representatives = {}: more than {MAX_REPRESENTATIVES} local searches is probably a \
-                     mistake (the exhaustive search of 1000 takes seconds)",
-                    self.representatives
-                ),
-            });
-        }
+        check_representatives(self.representatives)?;
         match (self.patience, self.method) {
             (Some(0), _) => Err(IoError::Input {
                 message:
@@ -289,7 +299,8 @@ impl OptimizeDocument {
             progress,
             ..options
         };
-        let result = optimize(chain, &ns_task, &options)?;
+        let result =
+            optimize(chain, &ns_task, &options).map_err(|e| search_error(e, task, &pose))?;
         Ok(Self::new(
             chain,
             task,
@@ -297,5 +308,27 @@ impl OptimizeDocument {
             &result,
             start.elapsed().as_secs_f64(),
         ))
+    }
+}
+
+/// An error of the posture search for `task` at `pose` as the commands report it: an unreachable pose names
+/// the task file and the pose's position (and its distance from the chain's base) before the search's
+/// message; other errors pass unchanged.
+pub fn search_error(e: vsa_nullspace::NullspaceError, task: &Task, pose: &Pose) -> IoError {
+    match e {
+        vsa_nullspace::NullspaceError::Unreachable { .. } => {
+            let p = pose.translation.vector;
+            IoError::Robot {
+                file: task.source.clone(),
+                message: format!(
+                    "[pose] position [{:.4}, {:.4}, {:.4}] m ({:.4} m from the base): {e}",
+                    p.x,
+                    p.y,
+                    p.z,
+                    p.norm()
+                ),
+            }
+        }
+        other => other.into(),
     }
 }

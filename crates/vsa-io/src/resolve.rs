@@ -273,18 +273,39 @@ impl TaskFile {
                     ),
                 })
         };
+        let mut own = vec![None; joint_names.len()];
         for (name, [a, b]) in &j.bounds {
             let i = index("[joints] bounds", name)?;
             lo[i] = *a;
             hi[i] = *b;
+            own[i] = Some(name.as_str());
         }
-        let mut bounds = JointStiffnessBounds::new(lo, hi).map_err(|e| {
-            self.invalid("[joints] k_min, k_max", [j.k_min, j.k_max], e.to_string())
-        })?;
+        let mut bounds =
+            JointStiffnessBounds::new(lo, hi).map_err(|e| self.bounds_error(e, &own))?;
         for name in &j.rigid {
             bounds = bounds.with_rigid(index("[joints] rigid", name)?);
         }
         Ok(bounds)
+    }
+
+    /// The error of bounds that describe no spring, naming the key that set them: `[joints] bounds` and the
+    /// joint for a joint with its own entry (`own`, by joint index), else `[joints] k_min, k_max` (the same
+    /// for every joint, so no joint is named).
+    fn bounds_error(&self, e: vsa_stiffness::StiffnessError, own: &[Option<&str>]) -> IoError {
+        match e {
+            vsa_stiffness::StiffnessError::InvalidBounds {
+                joint,
+                k_min,
+                k_max,
+                reason,
+            } => match own.get(joint).copied().flatten() {
+                Some(name) => {
+                    self.invalid(&format!("[joints] bounds.{name}"), [k_min, k_max], reason)
+                }
+                None => self.invalid("[joints] k_min, k_max", [k_min, k_max], reason),
+            },
+            other => self.invalid("[joints] k_min, k_max", "", other.to_string()),
+        }
     }
 
     /// Everything a solve on `chain` needs (the pose is separate: only the searches need it, but a `[pose]`

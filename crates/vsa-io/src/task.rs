@@ -127,14 +127,28 @@ fn default_k_max() -> f64 {
 pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &str) -> Result<T> {
     toml::from_str(text).map_err(|e: toml::de::Error| IoError::Parse {
         file: source.to_string(),
-        message: e
-            .to_string()
-            .trim()
-            .lines()
-            .map(str::trim_end)
-            .collect::<Vec<_>>()
-            .join(" "),
+        message: toml_message(text, &e),
     })
+}
+
+/// The parser's message on one line: `line L, column C: what is wrong (in `the line's text`)`, or the
+/// message alone when the parser gives no place.
+fn toml_message(text: &str, e: &toml::de::Error) -> String {
+    let what = e.message().trim().replace('\n', " ");
+    let Some(span) = e.span() else {
+        return what;
+    };
+    let at = span.start.min(text.len());
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let column = before[line_start..].chars().count() + 1;
+    let line_text = text[line_start..].lines().next().unwrap_or("").trim();
+    if line_text.is_empty() {
+        format!("line {line}, column {column}: {what}")
+    } else {
+        format!("line {line}, column {column}: {what} (in `{line_text}`)")
+    }
 }
 
 /// The text of the file at `path` and its name for messages.

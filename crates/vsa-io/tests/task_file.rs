@@ -191,6 +191,38 @@ fn every_key_changes_the_problem() {
     );
 }
 
+/// Bounds that describe no spring name the key that set them: the global `k_min, k_max` without a joint
+/// (they are every joint's), a per-joint entry with its joint's name.
+#[test]
+fn bad_bounds_name_their_key_and_joint() {
+    let chain =
+        vsa_kinematics::Chain::from_urdf_file(fixture("robots/lwr4.urdf"), None, "lwr_flange")
+            .unwrap();
+    let text = std::fs::read_to_string(fixture("tasks/lwr4_paper_like.toml")).unwrap();
+    let resolve_err = |from: &str, to: &str| {
+        assert!(text.contains(from), "{from}");
+        TaskFile::parse(&text.replace(from, to), "b.toml")
+            .unwrap()
+            .resolve(&chain)
+            .unwrap_err()
+            .to_string()
+    };
+    let e = resolve_err("k_min = 10.0", "k_min = -5.0");
+    assert!(
+        e.starts_with("b.toml: [joints] k_min, k_max = [-5.0, 10000.0]: k_min must be positive"),
+        "{e}"
+    );
+    assert!(!e.contains("joint 0"), "{e}");
+    let e = resolve_err(
+        "k_max = 10000.0",
+        "k_max = 10000.0\nbounds = { lwr_joint_3 = [30.0, 20.0] }",
+    );
+    assert!(
+        e.starts_with("b.toml: [joints] bounds.lwr_joint_3 = [30.0, 20.0]: k_min > k_max"),
+        "{e}"
+    );
+}
+
 #[test]
 fn scenarios_parse_with_the_same_schema() {
     for name in ["lwr4_7dof", "lwr4_on_base_10dof"] {

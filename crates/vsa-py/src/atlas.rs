@@ -9,6 +9,7 @@ use vsa_nullspace::StiffnessTask;
 
 use crate::columns::{Column, Columns, Spec};
 use crate::error::{to_py, vsa_err};
+use crate::keywords::natural;
 use crate::robot::Robot;
 use crate::task::Task;
 use crate::threads::with_threads;
@@ -256,11 +257,16 @@ pub fn atlas(
     robot: &Bound<'_, Robot>,
     task: &Bound<'_, Task>,
     positions: &Bound<'_, PyAny>,
-    representatives: usize,
-    seed: u64,
+    representatives: i128,
+    seed: i128,
     threads: Option<usize>,
-    block: usize,
+    block: i128,
 ) -> PyResult<AtlasResult> {
+    let (representatives, seed) = (
+        natural(representatives, "representatives")?,
+        crate::keywords::seed(seed)?,
+    );
+    let block = natural(block, "block")?;
     let r = robot.get();
     let ns_task = atlas_task(r, task.get(), "atlas")?;
     let points = tool_points(positions)?;
@@ -271,6 +277,7 @@ pub fn atlas(
         representatives,
         seed,
     };
+    run.check().map_err(to_py)?;
     let options = vsa_atlas::AtlasOptions {
         continuation: continuation(block)?,
         ..run.options()

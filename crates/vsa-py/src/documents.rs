@@ -16,6 +16,7 @@ use vsa_nullspace::StiffnessTask;
 
 use crate::convert::{array2_out, floats, vector_out};
 use crate::error::{to_py, vsa_err};
+use crate::keywords::natural;
 use crate::robot::Robot;
 use crate::task::Task;
 use crate::threads::with_threads;
@@ -36,6 +37,18 @@ fn field<'py, T: Serialize>(py: Python<'py>, doc: &T, name: &str) -> PyResult<Bo
     let d = to_dict(py, doc)?;
     d.get_item(name)?
         .ok_or_else(|| PyAttributeError::new_err(format!("result has no attribute '{name}'")))
+}
+
+/// `dir()` of a result: the names of its class and every key of its document (the attributes
+/// `__getattr__` serves).
+fn dir_of<T: Serialize>(slf: &Bound<'_, PyAny>, doc: &T) -> PyResult<Vec<String>> {
+    let mut names: Vec<String> = slf.get_type().as_any().dir()?.extract()?;
+    for key in to_dict(slf.py(), doc)?.keys() {
+        names.push(key.extract()?);
+    }
+    names.sort();
+    names.dedup();
+    Ok(names)
 }
 
 fn rows_out<'py>(py: Python<'py>, rows: &[Vec<f64>]) -> PyResult<Bound<'py, PyArray2<f64>>> {
@@ -107,6 +120,9 @@ impl StiffnessResult {
     /// Any other key of the document (`errors`, `method`, `active_bounds`, `joint_names`, ...).
     fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
         field(py, &self.doc, name)
+    }
+    fn __dir__(slf: &Bound<'_, Self>) -> PyResult<Vec<String>> {
+        dir_of(slf.as_any(), &slf.get().doc)
     }
     fn __repr__(&self) -> String {
         format!(
@@ -216,6 +232,9 @@ impl OptimizeResult {
     fn __getattr__<'py>(&self, py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
         field(py, &self.doc, name)
     }
+    fn __dir__(slf: &Bound<'_, Self>) -> PyResult<Vec<String>> {
+        dir_of(slf.as_any(), &slf.get().doc)
+    }
     fn __repr__(&self) -> String {
         format!(
             "OptimizeResult(objective={:.6}, q={:?})",
@@ -276,10 +295,12 @@ pub fn stiffness(
     robot: &Bound<'_, Robot>,
     q: &Bound<'_, PyAny>,
     task: &Bound<'_, Task>,
-    starts: Option<usize>,
-    seed: u64,
+    starts: Option<i128>,
+    seed: i128,
     allow_outside_limits: bool,
 ) -> PyResult<StiffnessResult> {
+    let starts = starts.map(|s| natural(s, "starts")).transpose()?;
+    let seed = crate::keywords::seed(seed)?;
     let (r, t) = (robot.get(), task.get());
     let q = joint_vector(
         r,
@@ -303,7 +324,8 @@ pub fn stiffness(
 }
 
 /// Posture and joint stiffness of `robot` for the pose and stiffness of `task` (as `vsa optimize`): a
-/// search over `representatives` postures of the self-motion manifold with `method` (`"analytic"`,
+/// search over at most `representatives` postures of the self-motion manifold (default 400, as the command)
+/// with `method` (`"analytic"`,
 /// `"exhaustive"`: every representative to convergence, or `"paper"`), seeded by `seed`, on `threads`
 /// threads (default: all cores; the result does not depend on it), optionally also from posture `q0`.
 /// `patience` (analytic search only, default 2): batches of 50 representatives without improvement of the
@@ -311,16 +333,18 @@ pub fn stiffness(
 /// search alone reached the best, `method="exhaustive"` with 1000 representatives finds rare better optima
 /// far more often. `threads` and `patience` are keyword arguments (`options`).
 #[pyfunction]
-#[pyo3(signature = (robot, task, representatives=100, method="analytic", seed=0, q0=None, **options))]
+#[pyo3(signature = (robot, task, representatives=vsa_io::DEFAULT_REPRESENTATIVES as i128, method="analytic", seed=0, q0=None, **options))]
 pub fn optimize(
     robot: &Bound<'_, Robot>,
     task: &Bound<'_, Task>,
-    representatives: usize,
+    representatives: i128,
     method: &str,
-    seed: u64,
+    seed: i128,
     q0: Option<&Bound<'_, PyAny>>,
     options: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<OptimizeResult> {
+    let representatives = natural(representatives, "representatives")?;
+    let seed = crate::keywords::seed(seed)?;
     let (r, t) = (robot.get(), task.get());
     let method = search_method(method)?;
     let (threads, patience, allow) = crate::keywords::optimize_keywords(options)?;
@@ -335,7 +359,8 @@ pub fn optimize(
             ),
         }));
     }
-    let ns_task = stiffness_task(&resolved, t.file.pose().map_err(to_py)?);
+    let pose = t.file.pose().map_err(to_py)?;
+    let ns_task = stiffness_task(&resolved, pose);
     let run = OptimizeRun {
         q0,
         representatives,
@@ -352,7 +377,7 @@ pub fn optimize(
             with_threads(threads, || {
                 let start = std::time::Instant::now();
                 let search = vsa_nullspace::optimize(&r.chain, &ns_task, &options)
-                    .map_err(|e| e.to_string())?;
+                    .map_err(|e| vsa_io::search_error(e, &resolved, &pose).to_string())?;
                 let elapsed = start.elapsed().as_secs_f64();
                 let doc = OptimizeDocument::new(&r.chain, &resolved, &run, &search, elapsed);
                 Ok((doc, search))

@@ -6,6 +6,23 @@ use pyo3::types::PyDict;
 
 use crate::error::vsa_err;
 
+/// A seed argument as the library's `u64`: Python's arbitrary integers are taken as `i128` so that a negative
+/// or too large seed is a `VsaError` naming it (an unsigned argument would raise `OverflowError`).
+pub(crate) fn seed(v: i128) -> PyResult<u64> {
+    u64::try_from(v).map_err(|_| {
+        vsa_err(format!(
+            "seed must be an integer from 0 to 2**64 - 1, got {v}"
+        ))
+    })
+}
+
+/// A count argument `name` (representatives, starts, block) as `usize`, taken as `i128` like [`seed`]: a
+/// negative value is a `VsaError` naming it.
+pub(crate) fn natural(v: i128, name: &str) -> PyResult<usize> {
+    usize::try_from(v)
+        .map_err(|_| vsa_err(format!("{name} must be a non-negative integer, got {v}")))
+}
+
 /// The keywords `optimize` accepts in `**options`.
 const KNOWN: [&str; 3] = ["threads", "patience", "allow_outside_limits"];
 

@@ -292,10 +292,14 @@ pub fn place(
     robot: &Bound<'_, Robot>,
     waypoints: &Bound<'_, PyAny>,
     region: &Bound<'_, PyAny>,
-    representatives: usize,
-    seed: u64,
+    representatives: i128,
+    seed: i128,
     threads: Option<usize>,
 ) -> PyResult<PlacementResult> {
+    let (representatives, seed) = (
+        crate::keywords::natural(representatives, "representatives")?,
+        crate::keywords::seed(seed)?,
+    );
     let r = robot.get();
     let tasks = self::waypoints(r, waypoints)?;
     let candidates = self::region(region)?;
@@ -306,6 +310,7 @@ pub fn place(
         representatives,
         seed,
     };
+    run.check().map_err(to_py)?;
     let options = run.options();
     let (placement, elapsed) = robot
         .py()

@@ -139,15 +139,17 @@ impl Robot {
         Ok(Robot::build(xml, base, chain))
     }
 
-    /// Builds the chain from URDF text (see `from_urdf`).
+    /// Builds the chain from URDF text (see `from_urdf`): a `str`, or `bytes` in UTF-8 (as read from a file
+    /// opened in binary mode or returned by a package's resource API).
     #[staticmethod]
     #[pyo3(signature = (xml, tip, base=None))]
     fn from_urdf_string(
         py: Python<'_>,
-        xml: String,
+        xml: &Bound<'_, PyAny>,
         tip: &str,
         base: Option<String>,
     ) -> PyResult<Robot> {
+        let xml = urdf_text(xml)?;
         let chain = py
             .detach(|| Chain::from_urdf_str(&xml, base.as_deref(), tip))
             .map_err(to_py)?;
@@ -383,4 +385,23 @@ impl Robot {
         }
         Ok(array)
     }
+}
+
+/// The URDF text of a `str` or of UTF-8 `bytes`; anything else, or bytes that are not UTF-8, is a `VsaError`.
+fn urdf_text(xml: &Bound<'_, PyAny>) -> PyResult<String> {
+    if let Ok(text) = xml.extract::<String>() {
+        return Ok(text);
+    }
+    if let Ok(bytes) = xml.cast::<pyo3::types::PyBytes>() {
+        return String::from_utf8(bytes.as_bytes().to_vec()).map_err(|e| {
+            vsa_err(format!(
+                "from_urdf_string: the bytes are not UTF-8 text (at byte {})",
+                e.utf8_error().valid_up_to()
+            ))
+        });
+    }
+    Err(vsa_err(format!(
+        "from_urdf_string: xml must be the URDF text (str or UTF-8 bytes), got {}",
+        xml.get_type().name()?
+    )))
 }

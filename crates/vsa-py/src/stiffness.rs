@@ -107,9 +107,11 @@ pub fn best_joint_stiffness(
     k_min: &Bound<'_, PyAny>,
     k_max: &Bound<'_, PyAny>,
     weights: Option<&Bound<'_, PyAny>>,
-    starts: usize,
-    seed: u64,
+    starts: i128,
+    seed: i128,
 ) -> PyResult<BestStiffness> {
+    let starts = crate::keywords::natural(starts, "starts")?;
+    let seed = crate::keywords::seed(seed)?;
     let j = matrix(jacobian, "jacobian", None, None)?;
     let (m, n) = j.shape();
     if m == 0 || m > 6 || n == 0 {

@@ -22,9 +22,23 @@ pub struct Task {
     pub(crate) text: String,
 }
 
+/// The source name of a task built from arrays (`Task(...)`).
+const BUILT: &str = "<Task>";
+
 impl Task {
     fn parse(text: String, source: &str) -> PyResult<Task> {
-        let file = TaskFile::parse(&text, source).map_err(to_py)?;
+        let file = TaskFile::parse(&text, source).map_err(|e| match e {
+            // A task built from arrays has no file: the parser's line and column are of text the user
+            // never wrote, so only what is wrong (and the key's line, which names the argument) is kept.
+            vsa_io::IoError::Parse { message, .. } if source == BUILT => {
+                let what = message
+                    .split_once(": ")
+                    .filter(|(at, _)| at.starts_with("line "))
+                    .map_or(message.as_str(), |(_, what)| what);
+                vsa_err(format!("Task(): {what}"))
+            }
+            other => to_py(other),
+        })?;
         // Resolve what can be checked without a robot now, so that a bad task fails where it is made (the
         // joint bounds need the robot's joint names: they are checked by `stiffness` and `optimize`).
         let m = file.desired().map_err(to_py)?.dim();
@@ -232,7 +246,7 @@ impl Task {
         doc.insert("joints".into(), Value::Table(joints_table(&opt)?));
         let text = toml::to_string(&doc)
             .map_err(|e| vsa_err(format!("internal: cannot write the task: {e}")))?;
-        Task::parse(text, "<Task>")
+        Task::parse(text, BUILT)
     }
 
     /// Reads a task file (TOML, docs/TASKS.md).
@@ -272,7 +286,27 @@ impl Task {
         Ok((ctor, args))
     }
 
+    /// Where it came from and what it asks: the stiffness's size and frame, whether a pose is given, the
+    /// joint stiffness bounds (a per-joint bound or a rigid joint is counted, not listed).
     fn __repr__(&self) -> String {
-        format!("Task(source='{}')", self.file.source)
+        let f = &self.file;
+        let m = f.desired().map_or(0, |k| k.dim());
+        let frame = vsa_io::names::wire_name(&f.stiffness.frame);
+        let pose = if f.pose.is_some() {
+            "pose given"
+        } else {
+            "no pose"
+        };
+        let mut s = format!(
+            "Task(source='{}', {m} x {m} stiffness in the {frame} frame, {pose}, k in [{}, {}]",
+            f.source, f.joints.k_min, f.joints.k_max
+        );
+        if !f.joints.bounds.is_empty() {
+            s += &format!(", {} per-joint bounds", f.joints.bounds.len());
+        }
+        if !f.joints.rigid.is_empty() {
+            s += &format!(", {} rigid", f.joints.rigid.len());
+        }
+        s + ")"
     }
 }

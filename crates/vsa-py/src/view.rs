@@ -107,7 +107,7 @@ fn view_options(r: &Robot, kind: &str, kw: Option<&Bound<'_, PyDict>>) -> PyResu
     let mut o = ViewOptions {
         run: OptimizeRun {
             q0: None,
-            representatives: 20,
+            representatives: vsa_io::DEFAULT_REPRESENTATIVES,
             method: SearchMethodName::Analytic,
             seed: 0,
             patience: None,

@@ -167,6 +167,10 @@ def test_bad_atlas_input_raises_vsa_error(lwr4, task, result):
         vsa.atlas(lwr4, task, np.zeros((0, 3)))
     with raises("representatives must be at least 1"):
         vsa.atlas(lwr4, task, good, representatives=0)
+    with raises("representatives = 2000000: more than 1000000"):
+        vsa.atlas(lwr4, task, good, representatives=2_000_000)
+    with raises("seed must be an integer from 0 to 2\\*\\*64 - 1, got -1"):
+        vsa.atlas(lwr4, task, good, seed=-1)
     with raises("block must be at least 1"):
         vsa.atlas(lwr4, task, good, block=0)
     with raises("threads must be at least 1"):
@@ -263,6 +267,10 @@ def test_bad_place_input_raises_vsa_error(lwr4, tmp_path):
         vsa.place(lwr4, ["x"], REGION_ARRAY)
     with raises("waypoints is empty"):
         vsa.place(lwr4, [], REGION_ARRAY)
+    with raises("representatives = 2000000: more than 1000000"):
+        vsa.place(lwr4, str(path), REGION_ARRAY, representatives=2_000_000)
+    with raises("representatives must be a non-negative integer, got -3"):
+        vsa.place(lwr4, str(path), REGION_ARRAY, representatives=-3)
     no_pose = vsa.Task(translational=[1e3, 2e3, 3e3], rotational=[10, 20, 30], axes_rpy_deg=[0, 0, 0])
     with raises(r"waypoints\[0\]: .*\[pose\] is missing"):
         vsa.place(lwr4, [no_pose], REGION_ARRAY)

@@ -198,7 +198,7 @@ def test_bad_task_arrays():
         (dict(stiffness=spd, k_min=np.nan), "k_min must be a number"),
         (dict(stiffness=spd, frame="base"), "frame"),
         (dict(stiffness=spd, task_space="planar-ab"), "task_space"),
-        (dict(stiffness=spd, weights="heavy"), "`heavy`, expected `paper` or `uniform`"),
+        (dict(stiffness=spd, weights="heavy"), r"^Task\(\): unknown variant `heavy`, expected `paper` or `uniform` \(in `preset = \"heavy\"`\)$"),
         (dict(stiffness=spd, weights=np.ones((3, 3))), "6 x 6"),
         (dict(stiffness=spd, colour=1), "unknown argument 'colour'"),
         (dict(stiffness=spd, pose=np.eye(3)), r"pose must have shape \(4, 4\)"),
@@ -246,9 +246,19 @@ def test_bad_solve_inputs(lwr4, task):
         vsa.optimize(lwr4, task, representatives=2, q0=[0.0, 0.0])
     with pytest.raises(vsa.VsaError, match="representatives"):
         vsa.optimize(lwr4, task, representatives=0)
+    with pytest.raises(vsa.VsaError, match="^representatives must be a non-negative integer, got -5$"):
+        vsa.optimize(lwr4, task, representatives=-5)
+    with pytest.raises(vsa.VsaError, match=r"^seed must be an integer from 0 to 2\*\*64 - 1, got -1$"):
+        vsa.optimize(lwr4, task, representatives=2, seed=-1)
+    with pytest.raises(vsa.VsaError, match=r"got 18446744073709551616$"):
+        vsa.stiffness(lwr4, Q, task, seed=2**64)
+    with pytest.raises(vsa.VsaError, match="^starts must be a non-negative integer, got -2$"):
+        vsa.stiffness(lwr4, Q, task, starts=-2)
+    # The largest seed is a seed.
+    assert vsa.stiffness(lwr4, Q, task, seed=2**64 - 1).objective > 0
     far = task_pose(task)
     far[:3, 3] = [3.0, 0.0, 0.5]
-    with pytest.raises(vsa.VsaError):
+    with pytest.raises(vsa.VsaError, match=r"^<Task>: \[pose\] position \[3.0000, 0.0000, 0.5000\] m \(3.0414 m from the base\): no configuration reaches"):
         vsa.optimize(lwr4, vsa.Task(np.eye(6) * 100.0, pose=far), representatives=2)
 
 
@@ -317,3 +327,35 @@ def test_joint_limits_and_degrees_are_checked_as_by_the_command(lwr4, task):
     # view checks its posture the same way.
     with pytest.raises(vsa.VsaError, match="outside its limits"):
         vsa.view(lwr4, task, outside)
+
+
+def test_the_default_representatives_are_the_commands(lwr4, task):
+    # The exhaustive search runs every representative, so its count shows the default N: the command's 400.
+    r = vsa.optimize(lwr4, task, method="exhaustive")
+    assert r.representatives == 400 and r.confidence["converged_searches"] == 400
+    expected = cli_json(
+        "optimize", "--urdf", str(LWR4), "--tip", "lwr_flange", "--task", str(TASK),
+        "--method", "exhaustive",
+    )
+    assert without_time(r.to_dict()) == without_time(expected)
+    scene = vsa.view(lwr4, task, method="exhaustive", sweep_samples=0).scene
+    optima = {s["kind"]: s for s in scene["sliders"]}["local-optima"]["states"]
+    assert len(optima) == 400
+
+
+def test_results_list_their_attributes_and_tasks_say_what_they_ask(lwr4, task):
+    r = vsa.optimize(lwr4, task, representatives=4)
+    names = set(dir(r))
+    assert set(r.to_dict()) <= names and {"to_dict", "q", "k"} <= names
+    assert all(getattr(r, key) is not None for key in ("confidence", "evaluations", "frame"))
+    s = vsa.stiffness(lwr4, Q, task)
+    assert set(s.to_dict()) <= set(dir(s))
+    assert repr(task).endswith(
+        "lwr4_paper_like.toml', 6 x 6 stiffness in the tool frame, pose given, k in [10, 10000])"
+    )
+    built = vsa.Task(np.eye(6) * 100.0, frame="world", k_min=2.0, rigid=["lwr_joint_7"],
+                     bounds={"lwr_joint_1": (5.0, 50.0)})
+    assert repr(built) == (
+        "Task(source='<Task>', 6 x 6 stiffness in the world frame, no pose, k in [2, 100000], "
+        "1 per-joint bounds, 1 rigid)"
+    )

@@ -146,6 +146,15 @@ def test_bad_urdf_files(tmp_path):
         vsa.Robot.from_urdf(str(ROBOTS / "panda.urdf"), tip="panda_link0", base="panda_flange")
     with raises("cannot read URDF"):
         vsa.Robot.from_urdf_string("not xml at all", tip="a")
+    with raises(r"xml must be the URDF text \(str or UTF-8 bytes\), got int"):
+        vsa.Robot.from_urdf_string(3, tip="a")
+    with raises("the bytes are not UTF-8 text"):
+        vsa.Robot.from_urdf_string(b"<robot \xff", tip="a")
+    # Bytes (a file read in binary mode) are the same robot as the text.
+    raw = (ROBOTS / "panda.urdf").read_bytes()
+    as_bytes = vsa.Robot.from_urdf_string(raw, tip="panda_flange")
+    as_text = vsa.Robot.from_urdf_string(raw.decode(), tip="panda_flange")
+    np.testing.assert_array_equal(as_bytes.fk(Q0), as_text.fk(Q0))
 
 
 def test_bad_ik_inputs(panda):
@@ -200,6 +209,10 @@ def test_bad_stiffness_inputs():
         f(J6, K6, 1.0, 1e5, weights=np.ones((3, 3)))
     with raises("jacobian must have 1 to 6 rows"):
         f(np.ones((7, 7)), K6, 1.0, 1e5)
+    with raises("starts must be a non-negative integer, got -1"):
+        f(J6, K6, 1.0, 1e5, starts=-1)
+    with raises(r"seed must be an integer from 0 to 2\*\*64 - 1, got -7"):
+        f(J6, K6, 1.0, 1e5, seed=-7)
     with raises(r"jacobian\[0, 0\] is NaN"):
         f(np.full((6, 6), np.nan), K6, 1.0, 1e5)
     with raises("jacobian must be a 2-D array"):

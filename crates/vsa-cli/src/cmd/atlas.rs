@@ -207,6 +207,7 @@ pub fn run(a: &AtlasArgs) -> CliResult<()> {
         representatives: a.representatives,
         seed: a.seed,
     };
+    run.check()?;
     let options = vsa_atlas::AtlasOptions {
         continuation: continuation(a.block)?,
         ..run.options()

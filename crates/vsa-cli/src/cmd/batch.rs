@@ -77,7 +77,7 @@ struct BatchLine {
 }
 
 fn default_representatives() -> usize {
-    400
+    vsa_io::DEFAULT_REPRESENTATIVES
 }
 
 /// The result of one line: the document of its command.

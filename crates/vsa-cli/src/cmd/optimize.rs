@@ -10,7 +10,7 @@ use crate::args::{ChainArgs, LimitArgs, start_values};
 use crate::cmd::stiffness::{load_task, resolve_task};
 use crate::error::{CliError, CliResult};
 use crate::progress::Progress;
-use crate::text::{print_errors, print_joint_table, print_json};
+use crate::text::{count, print_errors, print_joint_table, print_json};
 
 /// Arguments of `vsa optimize`.
 #[derive(clap::Args, Debug)]
@@ -27,7 +27,7 @@ pub struct OptimizeArgs {
     limits: LimitArgs,
     /// Most representatives N of the self-motion manifold (local searches): the analytic search adds them
     /// in batches of 50 until the best stops improving, the paper's and the exhaustive search run all N.
-    #[arg(long, default_value_t = 400)]
+    #[arg(long, default_value_t = vsa_io::DEFAULT_REPRESENTATIVES)]
     representatives: usize,
     /// Posture search.
     #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic)]
@@ -117,9 +117,14 @@ pub fn run(a: &OptimizeArgs) -> CliResult<()> {
         return print_json(&doc);
     }
     println!(
-        "{} search from {} representatives ({} manifold samples) in {:.3} s, stopped: {}",
+        "{} search from {}{} ({} manifold samples) in {:.3} s, stopped: {}",
         wire_name(&doc.method),
-        doc.representatives,
+        count(doc.representatives, "representative", "representatives"),
+        if doc.representatives < a.representatives {
+            format!(" of at most {}", a.representatives)
+        } else {
+            String::new()
+        },
         doc.samples,
         doc.elapsed_s,
         wire_name(&doc.stopped_because)
@@ -133,8 +138,16 @@ pub fn run(a: &OptimizeArgs) -> CliResult<()> {
     print_errors(doc.errors.as_ref());
     let c = &doc.confidence;
     println!(
-        "confidence: {} of {} converged searches reached the best, {} distinct optima; {} representatives, stopped: {}",
-        c.best_hits, c.converged_searches, c.distinct_optima, c.representatives, c.stop
+        "confidence: {} of {} reached the best, {}; {}, stopped: {}",
+        c.best_hits,
+        count(
+            c.converged_searches,
+            "converged search",
+            "converged searches"
+        ),
+        count(c.distinct_optima, "distinct optimum", "distinct optima"),
+        count(c.representatives, "representative", "representatives"),
+        c.stop
     );
     if let Some(note) = longer_search_note(
         c.best_hits,

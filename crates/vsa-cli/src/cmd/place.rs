@@ -84,6 +84,7 @@ pub fn run(a: &PlaceArgs) -> CliResult<()> {
         representatives: a.representatives,
         seed: a.seed,
     };
+    run.check()?;
     let options = run.options();
     let bar = Bar::on_terminal(waypoints.len() * region.len(), "placement", false);
     let start = Instant::now();

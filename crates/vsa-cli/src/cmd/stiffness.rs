@@ -7,7 +7,7 @@ use vsa_io::{StiffnessDocument, StiffnessRun, Task, TaskFile};
 
 use crate::args::{ChainArgs, LimitArgs, joint_values};
 use crate::error::CliResult;
-use crate::text::{print_errors, print_joint_table, print_json, print_rows};
+use crate::text::{count, print_errors, print_joint_table, print_json, print_rows};
 
 /// Arguments of `vsa stiffness`.
 #[derive(clap::Args, Debug)]
@@ -66,10 +66,10 @@ pub fn run(a: &StiffnessArgs) -> CliResult<()> {
         return print_json(&doc);
     }
     println!(
-        "method {} ({} starts, {} iterations, stopped: {})",
+        "method {} ({}, {}, stopped: {})",
         wire_name(&doc.method),
-        doc.starts,
-        doc.iterations,
+        count(doc.starts, "start", "starts"),
+        count(doc.iterations, "iteration", "iterations"),
         wire_name(&doc.stopped_because)
     );
     println!("objective ||K_C - K_CD||_G = {:.6}", doc.objective);

@@ -14,6 +14,7 @@ use crate::args::{ChainArgs, LimitArgs, joint_values, start_values};
 use crate::cmd::optimize::with_threads;
 use crate::cmd::stiffness::{load_task, resolve_task};
 use crate::error::{CliError, CliResult};
+use crate::text::count;
 
 /// Arguments of `vsa view`.
 #[derive(clap::Args, Debug)]
@@ -35,7 +36,7 @@ pub struct ViewArgs {
     #[command(flatten)]
     limits: LimitArgs,
     /// Search: most representatives N of the self-motion manifold (as `vsa optimize`).
-    #[arg(long, default_value_t = 400, conflicts_with = "q")]
+    #[arg(long, default_value_t = vsa_io::DEFAULT_REPRESENTATIVES, conflicts_with = "q")]
     representatives: usize,
     /// Search: posture search method.
     #[arg(long, value_enum, default_value_t = SearchMethodName::Analytic, conflicts_with = "q")]
@@ -183,11 +184,11 @@ pub fn run(a: &ViewArgs) -> CliResult<()> {
         n => format!(", {n} meshes"),
     };
     println!(
-        "wrote {}: B = {:.6} (B / ||K_CD||_G = {:.4}), {} postures{meshes}{}",
+        "wrote {}: B = {:.6} (B / ||K_CD||_G = {:.4}), {}{meshes}{}",
         a.out.display(),
         best.b,
         best.b_relative,
-        scene.states.len(),
+        count(scene.states.len(), "posture", "postures"),
         if sliders.is_empty() {
             String::new()
         } else {

@@ -22,7 +22,7 @@ class Robot:
     def from_urdf(path: Union[str, PathLike[str]], tip: str, base: Optional[str] = None) -> "Robot":
         """Loads the chain from `base` (default: the URDF's root link) to `tip` from a URDF file."""
     @staticmethod
-    def from_urdf_string(xml: str, tip: str, base: Optional[str] = None) -> "Robot":
+    def from_urdf_string(xml: Union[str, bytes], tip: str, base: Optional[str] = None) -> "Robot":
         """Builds the chain from URDF text."""
     @property
     def dof(self) -> int:
@@ -170,7 +170,7 @@ def stiffness(
 def optimize(
     robot: Robot,
     task: Task,
-    representatives: int = 100,
+    representatives: int = 400,
     method: Literal["analytic", "exhaustive", "paper"] = "analytic",
     seed: int = 0,
     q0: Optional[ArrayLike] = None,
@@ -210,7 +210,7 @@ def view(
     task: Task,
     q: Union[None, ArrayLike, StiffnessResult, OptimizeResult] = None,
     *,
-    representatives: int = 20,
+    representatives: int = 400,
     method: Literal["analytic", "exhaustive", "paper"] = "analytic",
     patience: Optional[int] = None,
     seed: int = 0,

@@ -336,6 +336,23 @@ fn progress_lines_appear_with_the_flag_and_change_nothing_else() {
     let counts = last.split(": ").nth(2).unwrap().split(' ').next().unwrap();
     let (done, total) = counts.split_once('/').unwrap();
     assert_eq!(done, total, "the last line is the end: {last}");
+    // A line every 2 s and one at the end (so a short run has two), with a total that never grows.
+    let seconds: f64 = last
+        .rsplit(", ")
+        .nth(1)
+        .unwrap()
+        .trim_end_matches(" s")
+        .parse()
+        .unwrap();
+    assert!(lines.len() <= 2 + (seconds / 2.0) as usize, "{lines:?}");
+    let totals: Vec<usize> = lines
+        .iter()
+        .map(|l| {
+            let c = l.split(": ").nth(2).unwrap().split(' ').next().unwrap();
+            c.split_once('/').unwrap().1.parse().unwrap()
+        })
+        .collect();
+    assert!(totals.windows(2).all(|w| w[1] <= w[0]), "{lines:?}");
     for key in ["q", "k", "objective", "cartesian_stiffness"] {
         assert_eq!(doc[key], plain[key], "{key}");
     }

@@ -221,7 +221,9 @@ pub fn optimize(
         });
     }
     let cap = options.representatives;
-    let tracker = Tracker::new(&options.progress, cap + (cap / 10).max(4).min(cap));
+    // An upper bound: every representative is searched at most twice (screened, then as a finalist), so the
+    // total only shrinks (when the finalists are chosen, and at the end to what was done).
+    let tracker = Tracker::new(&options.progress, 2 * cap);
     let run = match options.stopping {
         Stopping::All => search_all(chain, task, options, &tracker)?,
         Stopping::Stall {

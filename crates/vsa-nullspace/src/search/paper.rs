@@ -69,6 +69,19 @@ impl Run<'_, '_, '_> {
         .is_ok())
     }
 
+    /// `B` at the trial point, or `None` at a singular posture (the stiffness solve refuses it; the warm
+    /// start is re-anchored at the iterate). Other errors end the search.
+    fn trial_objective(&mut self) -> Result<Option<f64>> {
+        match self.eval.objective(&self.trial) {
+            Ok(b) => Ok(Some(b)),
+            Err(e) if e.is_singular_posture() => {
+                self.eval.set_warm_stiffness(&self.k)?;
+                Ok(None)
+            }
+            Err(e) => Err(e),
+        }
+    }
+
     /// The forward-difference gradient along the basis at `q` into `g`; returns its norm.
     fn gradient(&mut self) -> Result<f64> {
         let chain = self.eval.chain();
@@ -82,7 +95,10 @@ impl Run<'_, '_, '_> {
             if !self.retract_trial()? {
                 continue;
             }
-            let bp = self.eval.objective(&self.trial)?;
+            // A probe at a singular posture gives no slope along this direction (as a failed projection).
+            let Some(bp) = self.trial_objective()? else {
+                continue;
+            };
             self.g[c] = (bp - self.b) / self.options.delta;
         }
         Ok(self.g.iter().map(|x| x * x).sum::<f64>().sqrt())
@@ -97,7 +113,8 @@ impl Run<'_, '_, '_> {
                 self.trial[i] = self.q[i] - self.alpha * along / gn;
             }
             if self.retract_trial()? {
-                let bn = self.eval.objective(&self.trial)?;
+                // A trial at a singular posture is a rejected step, not the end of the search.
+                let bn = self.trial_objective()?.unwrap_or(f64::INFINITY);
                 if bn < self.b {
                     std::mem::swap(&mut self.q, &mut self.trial);
                     self.b = bn;

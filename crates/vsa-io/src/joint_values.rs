@@ -225,4 +225,18 @@ mod tests {
             .to_string();
         assert!(e.contains("1 values") && e.contains("3 joints"), "{e}");
     }
+
+    #[test]
+    fn a_start_outside_the_limits_is_clamped_with_a_warning() {
+        let mut q0 = [2.5, 9.0, -0.1];
+        let w = clamp_start(&chain(), &mut q0, "--q0").unwrap();
+        // The continuous joint has no limits: only a and c move, each to its nearest limit.
+        assert_eq!(q0, [2.0, 9.0, 0.0]);
+        assert!(w.starts_with("--q0 is outside the joint limits"), "{w}");
+        assert!(w.contains("a 2.5 -> 2") && w.contains("c -0.1 -> 0"), "{w}");
+        assert!(!w.contains(" b "), "{w}");
+        let mut inside = [1.0, 9.0, 0.2];
+        assert_eq!(clamp_start(&chain(), &mut inside, "q0"), None);
+        assert_eq!(inside, [1.0, 9.0, 0.2]);
+    }
 }

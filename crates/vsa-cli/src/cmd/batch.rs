@@ -314,3 +314,32 @@ pub fn run(a: &BatchArgs) -> CliResult<bool> {
     }
     Ok(all_ok)
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used, clippy::expect_used)]
+    use super::*;
+
+    /// The key lists of [`check_keys`] are exactly the fields of [`BatchLine`]: the parser's error for an
+    /// unknown key lists every field it reads.
+    #[test]
+    fn the_key_lists_are_the_lines_fields() {
+        let Err(e) = serde_json::from_str::<BatchLine>(r#"{"no_such_key": 1}"#) else {
+            panic!("an unknown key was accepted");
+        };
+        let e = e.to_string();
+        let listed = e.split("expected one of ").nth(1).expect(&e);
+        let mut fields: Vec<&str> = listed
+            .split(", ")
+            .map(|f| f.split('`').nth(1).expect(&e))
+            .collect();
+        fields.sort_unstable();
+        let mut keys: Vec<&str> = COMMON_KEYS.to_vec();
+        for c in ["optimize", "stiffness", "fk"] {
+            keys.extend(command_keys(c).unwrap());
+        }
+        keys.sort_unstable();
+        keys.dedup();
+        assert_eq!(keys, fields);
+    }
+}

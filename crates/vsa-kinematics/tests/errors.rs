@@ -125,6 +125,44 @@ fn two_parents_and_several_roots() {
     assert!(Chain::from_urdf_str(xml, Some("x"), "a").is_ok());
 }
 
+/// Malformed trees are reported with the file they come from.
+#[test]
+fn a_cycle_and_several_roots_name_the_file() {
+    let dir = std::env::temp_dir().join(format!("vsa-kin-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cycle = dir.join("cycle.urdf");
+    std::fs::write(
+        &cycle,
+        r#"<robot name="r"><link name="a"/><link name="b"/>
+      <joint name="j1" type="continuous"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/></joint>
+      <joint name="j2" type="continuous"><parent link="b"/><child link="a"/><axis xyz="0 0 1"/></joint></robot>"#,
+    )
+    .unwrap();
+    let e = Chain::from_urdf_file(&cycle, None, "b")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("cycle.urdf: no root link (the joints form a cycle)"),
+        "{e}"
+    );
+    let e = Chain::from_urdf_file(&cycle, Some("x"), "b")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("unknown base link 'x'"), "{e}");
+    let roots = dir.join("roots.urdf");
+    std::fs::write(
+        &roots,
+        r#"<robot name="r"><link name="x"/><link name="y"/><link name="a"/>
+      <joint name="j1" type="continuous"><parent link="x"/><child link="a"/><axis xyz="0 0 1"/></joint></robot>"#,
+    )
+    .unwrap();
+    let e = Chain::from_urdf_file(&roots, None, "a")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("roots.urdf: several root links (x, y)"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn wrong_length_and_non_finite_q() {
     let chain = common::robot("lwr4");

@@ -258,11 +258,15 @@ impl UrdfModel {
         match self.roots().as_slice() {
             [r] => Ok(r),
             [] => Err(KinematicsError::MalformedTree {
-                reason: "no root link (the joints form a cycle)".into(),
+                reason: format!(
+                    "{}: no root link (the joints form a cycle)",
+                    self.source_name
+                ),
             }),
             many => Err(KinematicsError::MalformedTree {
                 reason: format!(
-                    "several root links ({}): name the base link explicitly",
+                    "{}: several root links ({}): name the base link explicitly",
+                    self.source_name,
                     many.join(", ")
                 ),
             }),
@@ -307,7 +311,10 @@ impl UrdfModel {
             path.push(&self.joints[j]);
             if path.len() > self.joints.len() {
                 return Err(KinematicsError::MalformedTree {
-                    reason: format!("cycle through link '{}'", self.links[cur].name),
+                    reason: format!(
+                        "{}: cycle through link '{}'",
+                        self.source_name, self.links[cur].name
+                    ),
                 });
             }
             cur = self.link_index[&self.joints[j].parent];

@@ -99,23 +99,33 @@ fn fixed_subtree_inertia(
 }
 
 /// The links to show when `wanted` is not one of them: all of them for a small model, the closest names
-/// by edit distance for a large one.
+/// for a large one ([`closest_names`]).
 pub(super) fn link_list(urdf: &UrdfModel, wanted: &str) -> String {
     let names: Vec<&str> = urdf.links().iter().map(|l| l.name.as_str()).collect();
     if names.len() <= LIST_ALL_UP_TO {
         return format!("links: {}", names.join(", "));
     }
-    let mut scored: Vec<(usize, &str)> = names
-        .iter()
-        .map(|n| (edit_distance(wanted, n), *n))
-        .collect();
-    scored.sort();
-    let closest: Vec<&str> = scored.iter().take(CLOSEST).map(|(_, n)| *n).collect();
+    let closest = closest_names(&names, wanted, CLOSEST);
     format!(
         "closest of its {} links: {}",
         names.len(),
         closest.join(", ")
     )
+}
+
+/// The `count` names closest to `wanted`: first those that contain it (ignoring case: `hand` finds
+/// `right_hand_link`), then by edit distance, ties by name.
+fn closest_names<'a>(names: &[&'a str], wanted: &str, count: usize) -> Vec<&'a str> {
+    let lower = wanted.to_lowercase();
+    let mut scored: Vec<(bool, usize, &str)> = names
+        .iter()
+        .map(|n| {
+            let contains = !lower.is_empty() && n.to_lowercase().contains(&lower);
+            (!contains, edit_distance(wanted, n), *n)
+        })
+        .collect();
+    scored.sort();
+    scored.iter().take(count).map(|&(_, _, n)| n).collect()
 }
 
 /// Levenshtein distance over characters (hand-written: a dozen lines, not worth a dependency).
@@ -138,7 +148,25 @@ fn edit_distance(a: &str, b: &str) -> usize {
 
 #[cfg(test)]
 mod tests {
-    use super::edit_distance;
+    use super::{closest_names, edit_distance};
+
+    #[test]
+    fn names_that_contain_the_wanted_one_come_first() {
+        let names = [
+            "hat",
+            "band",
+            "torso",
+            "right_hand_link",
+            "Left_Hand",
+            "pelvis",
+        ];
+        assert_eq!(
+            closest_names(&names, "hand", 3),
+            ["Left_Hand", "right_hand_link", "band"]
+        );
+        assert_eq!(closest_names(&names, "tors", 1), ["torso"]);
+        assert_eq!(closest_names(&names, "", 2), ["hat", "band"]);
+    }
 
     #[test]
     fn edit_distance_counts_insertions_deletions_substitutions() {

@@ -225,6 +225,20 @@ fn meshes_are_drawn_only_with_the_flag_and_skipped_files_are_named() {
         notes.contains("missing.stl") && notes.contains("link5.dae"),
         "{notes}"
     );
+    // A URDF without visuals: the note is on stderr too, not only on the page.
+    let bare = fixture("robots/lwr4.urdf");
+    let mut none = with.clone();
+    none[2] = &bare;
+    let page = std::env::temp_dir().join(format!("vsa-view-{}-bare.html", std::process::id()));
+    none.extend(["--out", page.to_str().unwrap()]);
+    let out = vsa(&none);
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("vsa: note: No link mesh could be drawn"),
+        "{err}"
+    );
+    let _ = std::fs::remove_file(&page);
     // --package-dir needs --meshes.
     let mut bad = base.to_vec();
     bad.extend(["--package-dir", "/tmp", "--out", "/tmp/never.html"]);

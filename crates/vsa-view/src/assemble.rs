@@ -18,6 +18,10 @@ use crate::scene::{
 /// The note every page carries while link meshes are not drawn.
 pub const SKELETON_NOTE: &str = "Link meshes are not drawn (vsa view --meshes draws the URDF's STL meshes): the robot is shown as its kinematic skeleton (joint origins and axes).";
 
+/// The note of a scene whose `--meshes` found no mesh to draw (no visual in the URDF, or none readable).
+pub const NO_MESH_NOTE: &str =
+    "No link mesh could be drawn; the robot is shown as its kinematic skeleton.";
+
 /// Collects the states of a scene for one chain and one task.
 ///
 /// ```

@@ -39,7 +39,7 @@ mod scene;
 mod sources;
 mod vendor;
 
-pub use assemble::{SKELETON_NOTE, SceneBuilder};
+pub use assemble::{NO_MESH_NOTE, SKELETON_NOTE, SceneBuilder};
 pub use embed::{EmbedOptions, embed_in_iframe};
 pub use error::{Result, ViewError};
 pub use html::render_html;

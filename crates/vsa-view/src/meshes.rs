@@ -266,9 +266,7 @@ pub fn attach_meshes(
     }
     scene.notes.retain(|n| n != crate::SKELETON_NOTE);
     if meshes.is_empty() {
-        scene.notes.push(
-            "No link mesh could be drawn; the robot is shown as its kinematic skeleton.".into(),
-        );
+        scene.notes.push(crate::NO_MESH_NOTE.into());
     }
     scene.notes.extend(notes);
     scene.meshes = meshes;

@@ -166,7 +166,8 @@ pub fn run(a: &ViewArgs) -> CliResult<()> {
     if a.meshes {
         vsa_view::attach_meshes(&mut scene, &chain, &a.chain.urdf, &mesh_options(a))
             .map_err(view_error)?;
-        for note in scene.notes.iter().filter(|n| n.contains("not drawn")) {
+        let said = |n: &str| n.contains("not drawn") || n == vsa_view::NO_MESH_NOTE;
+        for note in scene.notes.iter().filter(|n| said(n)) {
             eprintln!("vsa: note: {note}");
         }
     }

@@ -98,15 +98,25 @@ fn carriers(model: &UrdfModel, chain: &Chain) -> Result<HashMap<String, Carrier>
 }
 
 /// A `<mesh filename>` as a file: `package://name/rest` in the URDF's directory or a parent of it (as a
-/// directory `name`, or one of them being `name`) or in `package_dirs`; `file://` absolute; anything else
-/// relative to the URDF's directory.
+/// directory `name`, or one of them being `name`), then the same for the URDF's real path (when it is
+/// reached through a symbolic link), or in `package_dirs`; `file://` absolute; anything else relative to
+/// the URDF's directory.
 pub fn resolve_mesh(filename: &str, urdf: &Path, package_dirs: &[PathBuf]) -> Option<PathBuf> {
     let dir = urdf.parent().unwrap_or(Path::new("."));
     if let Some(rest) = filename.strip_prefix("package://") {
         let (package, inner) = rest.split_once('/')?;
+        let real = urdf
+            .canonicalize()
+            .ok()
+            .and_then(|p| p.parent().map(Path::to_path_buf));
+        let real_roots: Vec<PathBuf> = real
+            .iter()
+            .flat_map(|r| r.ancestors().map(Path::to_path_buf))
+            .collect();
         let roots = dir
             .ancestors()
             .map(Path::to_path_buf)
+            .chain(real_roots)
             .chain(package_dirs.iter().cloned());
         for root in roots {
             for candidate in [root.join(package).join(inner), root.join(inner)] {

@@ -139,6 +139,19 @@ fn the_triangle_budget_and_the_package_folders_change_what_is_drawn() -> TestRes
         "{}",
         found.display()
     );
+    // A URDF reached through a symbolic link to its folder finds its package through the real path.
+    #[cfg(unix)]
+    {
+        let link =
+            Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("linked-{}", std::process::id()));
+        let _ = std::fs::remove_file(&link);
+        std::os::unix::fs::symlink(fixture_dir(), &link)?;
+        let through = link.join(urdf().file_name().unwrap());
+        assert!(!link.ancestors().any(|a| a.ends_with("lwr4_meshes")));
+        let found = resolve_mesh(name, &through, &[]);
+        std::fs::remove_file(&link)?;
+        assert!(found.is_some_and(|f| f.ends_with("lwr4_meshes/meshes/box.stl")));
+    }
     // Relative names are relative to the URDF's folder.
     assert!(resolve_mesh("meshes/tetra.stl", &urdf(), &[]).is_some());
     assert_eq!(resolve_mesh("meshes/tetra.stl", &elsewhere, &[]), None);

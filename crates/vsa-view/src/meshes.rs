@@ -197,6 +197,22 @@ pub fn load_meshes(
     Ok((meshes, notes))
 }
 
+/// Why a mesh file was not found, with the advice that fits its kind of name: a package folder for
+/// `package://`, the folder searched for a relative name.
+fn not_found(file: &str, urdf: &Path) -> String {
+    if file.starts_with("package://") {
+        "the file is not found (give the packages' folder with --package-dir)".to_string()
+    } else if file.starts_with("file://") {
+        "the file is not found".to_string()
+    } else {
+        let dir = urdf.parent().unwrap_or(Path::new("."));
+        format!(
+            "the file is not found (a relative name is read from the URDF's folder, {})",
+            dir.display()
+        )
+    }
+}
+
 /// The triangles of a mesh file, or why it is not drawn.
 fn read_mesh(
     file: &str,
@@ -206,9 +222,8 @@ fn read_mesh(
     if !file.to_ascii_lowercase().ends_with(".stl") {
         return Err("only STL meshes are drawn".into());
     }
-    let path = resolve_mesh(file, urdf, &options.package_dirs).ok_or_else(|| {
-        "the file is not found (give the packages' folder with --package-dir)".to_string()
-    })?;
+    let path =
+        resolve_mesh(file, urdf, &options.package_dirs).ok_or_else(|| not_found(file, urdf))?;
     let mut reader = std::fs::File::open(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mesh =
         stl_io::read_stl(&mut reader).map_err(|e| format!("{}: not STL: {e}", path.display()))?;

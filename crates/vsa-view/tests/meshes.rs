@@ -58,6 +58,11 @@ fn stl_meshes_are_read_and_the_others_are_named_in_notes() -> TestResult {
         notes[1].contains("missing.stl") && notes[1].contains("not found"),
         "{notes:?}"
     );
+    // A relative name: the advice names the folder it was read from, not a package folder.
+    assert!(
+        notes[1].contains("read from the URDF's folder") && !notes[1].contains("--package-dir"),
+        "{notes:?}"
+    );
     Ok(())
 }
 

@@ -17,6 +17,7 @@ mod convert;
 mod documents;
 mod error;
 mod keywords;
+mod meshes;
 mod pickle;
 mod place;
 mod robot;

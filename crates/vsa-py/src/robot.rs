@@ -74,19 +74,33 @@ pub struct Robot {
     pub(crate) chain: Chain,
     urdf: String,
     base: Option<String>,
+    /// The URDF file it was read from (`from_urdf`; `None` for text): where `view(meshes=True)` reads the
+    /// meshes.
+    path: Option<std::path::PathBuf>,
     /// Buffers for single evaluations (a call that finds it busy uses fresh buffers).
     data: Mutex<KinematicsData>,
 }
 
 impl Robot {
-    fn build(urdf: String, base: Option<String>, chain: Chain) -> Robot {
+    fn build(
+        urdf: String,
+        base: Option<String>,
+        path: Option<std::path::PathBuf>,
+        chain: Chain,
+    ) -> Robot {
         let data = Mutex::new(chain.new_data());
         Robot {
             chain,
             urdf,
             base,
+            path,
             data,
         }
+    }
+
+    /// The URDF file the robot was read from, if it was read from a file.
+    pub(crate) fn urdf_path(&self) -> Option<&std::path::Path> {
+        self.path.as_deref()
     }
 
     /// Runs `f` with this robot's buffers (or fresh ones when another thread holds them).
@@ -136,7 +150,7 @@ impl Robot {
                     vsa_err(format!("{file}: {msg}"))
                 }
             })?;
-        Ok(Robot::build(xml, base, chain))
+        Ok(Robot::build(xml, base, Some(path), chain))
     }
 
     /// Builds the chain from URDF text (see `from_urdf`): a `str`, or `bytes` in UTF-8 (as read from a file
@@ -153,7 +167,7 @@ impl Robot {
         let chain = py
             .detach(|| Chain::from_urdf_str(&xml, base.as_deref(), tip))
             .map_err(to_py)?;
-        Ok(Robot::build(xml, base, chain))
+        Ok(Robot::build(xml, base, None, chain))
     }
 
     /// Pickle support: the robot is rebuilt from its URDF text, base and tip.

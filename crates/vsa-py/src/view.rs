@@ -123,7 +123,11 @@ fn view_options(r: &Robot, kind: &str, kw: Option<&Bound<'_, PyDict>>) -> PyResu
     for (key, v) in kw.into_iter().flat_map(|d| d.iter()) {
         let key: String = key.extract()?;
         let Some((_, kinds)) = VIEW_OPTIONS.iter().find(|(k, _)| *k == key) else {
-            let known: Vec<&str> = VIEW_OPTIONS.iter().map(|(k, _)| *k).collect();
+            let known: Vec<&str> = VIEW_OPTIONS
+                .iter()
+                .map(|(k, _)| *k)
+                .chain(crate::meshes::MESH_KEYWORDS)
+                .collect();
             return Err(vsa_err(format!(
                 "view(): unknown argument '{key}' (known: {})",
                 known.join(", ")
@@ -253,6 +257,8 @@ fn searched(
 /// - a `StiffnessResult` or an `OptimizeResult` of this robot and task: that result (the sliders of an
 ///   `OptimizeResult` come from its own searches).
 ///
+/// Every kind takes `meshes` (`True`: the link meshes of the robot's URDF file, as `vsa view --meshes`; or
+/// the URDF file's path, for a robot built from text) and `package_dirs` (folders of `package://` names).
 /// The task must be spatial (6 x 6); a search needs its pose.
 #[pyfunction]
 #[pyo3(signature = (robot, task, q=None, **options))]
@@ -272,7 +278,8 @@ pub fn view(
             resolved.space.dim()
         )));
     }
-    let scene = match q.filter(|v| !v.is_none()) {
+    let meshes = crate::meshes::take_mesh_request(r, options)?;
+    let mut scene = match q.filter(|v| !v.is_none()) {
         Some(obj) if obj.is_instance_of::<StiffnessResult>() => {
             view_options(r, "stiffness result", options)?;
             let res = obj.cast::<StiffnessResult>()?.get();
@@ -311,6 +318,9 @@ pub fn view(
             searched(py, r, t, &resolved, None, &o)?
         }
     };
+    if let Some(m) = &meshes {
+        crate::meshes::attach(py, &mut scene, r, m)?;
+    }
     let html = py
         .detach(|| vsa_view::render_html(&scene))
         .map_err(view_err)?;

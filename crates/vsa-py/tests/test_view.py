@@ -148,3 +148,37 @@ def test_bad_view_input_raises_vsa_error(lwr4, panda, task, tmp_path):
     no_pose = vsa.Task(translational=[1e3, 2e3, 3e3], rotational=[10, 20, 30], axes_rpy_deg=[0, 0, 0])
     with raises("pose"):
         vsa.view(lwr4, no_pose)
+
+
+def test_meshes_are_drawn_as_by_the_command(task, tmp_path):
+    urdf = ROBOTS / "lwr4_meshes" / "lwr4_meshes.urdf"
+    robot = vsa.Robot.from_urdf(str(urdf), tip="lwr_flange")
+    assert not vsa.view(robot, task, Q).scene.get("meshes")
+    with pytest.warns(UserWarning) as record:
+        v = vsa.view(robot, task, Q, meshes=True)
+    said = " ".join(str(w.message) for w in record)
+    assert "missing.stl" in said and "link5.dae (link lwr_link_5) not drawn: only STL" in said
+    links = [m["link"] for m in v.scene["meshes"]]
+    assert links == ["lwr_base_link", "lwr_link_2", "lwr_link_4", "lwr_flange"]
+    # The same page as `vsa view --meshes`.
+    out = tmp_path / "cli.html"
+    done = cli("view", "--urdf", str(urdf), "--tip", "lwr_flange", "--task", str(TASK),
+               "--q=" + ",".join(map(str, Q)), "--meshes", "--out", str(out))
+    assert done.returncode == 0, done.stderr
+    assert page_scene(out.read_text())["meshes"] == v.scene["meshes"]
+    # A robot built from text has no file: meshes=True says so, the URDF's path works.
+    text = vsa.Robot.from_urdf_string(urdf.read_text(), tip="lwr_flange")
+    with pytest.raises(vsa.VsaError, match="meshes=True needs a robot read with Robot.from_urdf"):
+        vsa.view(text, task, Q, meshes=True)
+    with pytest.warns(UserWarning):
+        assert vsa.view(text, task, Q, meshes=str(urdf)).scene["meshes"] == v.scene["meshes"]
+    # No visual at all: a warning, and the skeleton.
+    with pytest.warns(UserWarning, match="No link mesh could be drawn"):
+        bare = vsa.view(vsa.Robot.from_urdf(str(LWR4), tip="lwr_flange"), task, Q, meshes=True)
+    assert not bare.scene.get("meshes")
+    with pytest.raises(vsa.VsaError, match="package_dirs applies only with meshes"):
+        vsa.view(robot, task, Q, package_dirs=[str(tmp_path)])
+    with pytest.raises(vsa.VsaError, match="meshes must be True, False or the URDF file's path, got 3"):
+        vsa.view(robot, task, Q, meshes=3)
+    with pytest.raises(vsa.VsaError, match=r"unknown argument 'mesh' \(known: .*meshes, package_dirs\)"):
+        vsa.view(robot, task, Q, mesh=True)

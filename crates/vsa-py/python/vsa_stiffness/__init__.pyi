@@ -219,13 +219,17 @@ def view(
     starts: Optional[int] = None,
     sweep_samples: int = 120,
     sweep_step: float = 0.05,
+    meshes: Union[bool, str, PathLike[str]] = False,
+    package_dirs: Optional[Sequence[Union[str, PathLike[str]]]] = None,
 ) -> View:
     """3-D view of `robot` for a spatial `task`: q=None searches (the options of `optimize`, plus the
     self-motion slider's sweep_samples per side and sweep_step in rad), a posture (n,) shows it with its best
     joint stiffness (starts, seed as `stiffness`), a StiffnessResult / OptimizeResult of this robot and task
     shows that result (threads and the sweep apply to an OptimizeResult). A posture or q0 outside the joint
     limits is refused; to view one, compute it with stiffness(..., allow_outside_limits=True) and pass the
-    result."""
+    result. meshes=True draws the link meshes of the robot's URDF file (as vsa view --meshes; give the
+    URDF's path for a robot built from text), package_dirs are the folders of its package:// names; a mesh
+    not drawn is a UserWarning."""
 
 class AtlasResult:
     """The stiffness atlas, one row per tool point (input order). Picklable; NaN (0 for counts) where a

@@ -328,7 +328,8 @@ pub fn view(
 }
 
 /// The search of an unpickled `optimize` result, run again from its own options (deterministic for any
-/// thread count). Errors unless it ends at the document's posture and objective to the last bit: a result
+/// thread count). Errors unless it ends at the document's posture, stiffness and objective to the last bit,
+/// after as many representatives, converged searches and distinct optima (the sliders show them): a result
 /// computed by another version of the package (or on another machine) would otherwise show other postures.
 fn rerun_search(
     py: Python<'_>,
@@ -347,7 +348,14 @@ fn rerun_search(
             })
         })
         .map_err(vsa_err)?;
-    if search.best.q != res.doc.q || search.best.objective != res.doc.objective {
+    let (b, d) = (&search.best, &res.doc);
+    let same = b.q == d.q
+        && b.k == d.k
+        && b.objective == d.objective
+        && search.representatives.len() == d.representatives
+        && search.confidence.converged_searches == d.confidence.converged_searches
+        && search.confidence.distinct_optima == d.confidence.distinct_optima;
+    if !same {
         return Err(vsa_err(format!(
             "view: this OptimizeResult was unpickled, and its search, run again for the view, ends elsewhere \
              (B = {} against {}): the result was computed by another version of vsa_stiffness or on another \

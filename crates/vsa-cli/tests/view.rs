@@ -239,6 +239,36 @@ fn meshes_are_drawn_only_with_the_flag_and_skipped_files_are_named() {
         "{err}"
     );
     let _ = std::fs::remove_file(&page);
+    // A URDF named relative to the working directory: the note names its folder in full.
+    let here = std::path::Path::new(&urdf)
+        .parent()
+        .unwrap()
+        .canonicalize()
+        .unwrap();
+    let page = std::env::temp_dir().join(format!("vsa-view-{}-here.html", std::process::id()));
+    let out = assert_cmd::Command::cargo_bin("vsa")
+        .unwrap()
+        .current_dir(&here)
+        .args([
+            "view",
+            "--urdf",
+            "lwr4_meshes.urdf",
+            "--tip",
+            "lwr_flange",
+            "--task",
+            &task,
+        ])
+        .args(["--q=0.1,0.5,-0.2,-1.2,0.3,0.8,0", "--meshes", "--out"])
+        .arg(&page)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(
+        err.contains(&format!("read from the URDF's folder, {})", here.display())),
+        "{err}"
+    );
+    let _ = std::fs::remove_file(&page);
     // --package-dir needs --meshes.
     let mut bad = base.to_vec();
     bad.extend(["--package-dir", "/tmp", "--out", "/tmp/never.html"]);

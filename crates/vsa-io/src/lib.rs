@@ -32,6 +32,7 @@ mod analyze;
 mod atlas;
 pub mod auto_space;
 mod error;
+mod exact;
 mod finger;
 mod fk;
 mod info;

@@ -21,10 +21,13 @@ use crate::task::{
 #[serde(deny_unknown_fields)]
 pub struct WaypointSpec {
     /// Position (m, world).
+    #[serde(deserialize_with = "crate::exact::three")]
     pub position: [f64; 3],
     /// URDF roll-pitch-yaw (degrees).
+    #[serde(default, deserialize_with = "crate::exact::three_opt")]
     pub rotation_rpy_deg: Option<[f64; 3]>,
     /// Unit quaternion w, x, y, z.
+    #[serde(default, deserialize_with = "crate::exact::four_opt")]
     pub quaternion_wxyz: Option<[f64; 4]>,
     /// This waypoint's desired stiffness (default: the file's `[stiffness]`).
     pub stiffness: Option<StiffnessSpec>,

@@ -35,10 +35,13 @@ pub struct TaskFile {
 #[serde(deny_unknown_fields)]
 pub struct PoseSpec {
     /// Position (m).
+    #[serde(deserialize_with = "crate::exact::three")]
     pub position: [f64; 3],
     /// URDF roll-pitch-yaw (degrees), `R = Rz(yaw) Ry(pitch) Rx(roll)`.
+    #[serde(default, deserialize_with = "crate::exact::three_opt")]
     pub rotation_rpy_deg: Option<[f64; 3]>,
     /// Unit quaternion w, x, y, z.
+    #[serde(default, deserialize_with = "crate::exact::four_opt")]
     pub quaternion_wxyz: Option<[f64; 4]>,
 }
 
@@ -56,6 +59,7 @@ pub struct StiffnessSpec {
     #[serde(default)]
     pub task_space: Option<TaskSpaceSpec>,
     /// Principal axes as URDF roll-pitch-yaw in degrees (columns of the rotation are the axes).
+    #[serde(default, deserialize_with = "crate::exact::three_opt")]
     pub axes_rpy_deg: Option<[f64; 3]>,
     /// Translational eigenvalues (N/m), one per translational direction of the task space.
     pub translational: Option<Vec<f64>>,
@@ -99,7 +103,7 @@ pub struct JointsSpec {
     #[serde(default)]
     pub rigid: Vec<String>,
     /// Per-joint bounds `name = [k_min, k_max]`.
-    #[serde(default)]
+    #[serde(default, deserialize_with = "crate::exact::two_by_name")]
     pub bounds: BTreeMap<String, [f64; 2]>,
 }
 

@@ -223,6 +223,45 @@ fn bad_bounds_name_their_key_and_joint() {
     );
 }
 
+/// A fixed-length array with more numbers than it takes is refused (the TOML reader alone would drop the
+/// rest), with its line; too few were refused already.
+#[test]
+fn fixed_length_arrays_refuse_extra_numbers() {
+    let text = std::fs::read_to_string(fixture("tasks/lwr4_paper_like.toml")).unwrap();
+    let refused = |from: &str, to: &str, needle: &str| {
+        assert!(text.contains(from), "{from}");
+        let e = err(&text.replace(from, to));
+        assert!(e.contains(needle) && e.contains("line "), "{to}: {e}");
+    };
+    refused(
+        "position = [0.45, 0.1, 0.55]",
+        "position = [0.45, 0.1, 0.55, 9.0]",
+        "invalid length 4, expected 3 numbers",
+    );
+    refused(
+        "rotation_rpy_deg = [180.0, 0.0, 0.0]",
+        "rotation_rpy_deg = [180.0, 0.0, 0.0, 45.0]",
+        "invalid length 4, expected 3 numbers",
+    );
+    refused(
+        "k_max = 10000.0",
+        "k_max = 10000.0\nbounds = { lwr_joint_3 = [5.0, 50.0, 1e9] }",
+        "lwr_joint_3: invalid length 3, expected 2 numbers",
+    );
+    refused(
+        "position = [0.45, 0.1, 0.55]",
+        "position = [0.45, 0.1]",
+        "invalid length 2, expected 3 numbers",
+    );
+    let q = "position = [0.45, 0.1, 0.55]\nquaternion_wxyz = [1.0, 0.0, 0.0, 0.0, 0.0]";
+    let e = err(&text
+        .replace("rotation_rpy_deg = [180.0, 0.0, 0.0]\n", "")
+        .replace("position = [0.45, 0.1, 0.55]", q));
+    assert!(e.contains("invalid length 5, expected 4 numbers"), "{e}");
+    let e = err(&text.replace("[0.0, 0.0, 30.0]", "[0.0, 0.0, 30.0, 1.0]"));
+    assert!(e.contains("invalid length 4, expected 3 numbers"), "{e}");
+}
+
 #[test]
 fn scenarios_parse_with_the_same_schema() {
     for name in ["lwr4_7dof", "lwr4_on_base_10dof"] {

@@ -249,3 +249,22 @@ where
 pub fn pose_out<'py>(py: Python<'py>, p: &Pose) -> PyResult<Bound<'py, PyArray2<f64>>> {
     matrix_out(py, &p.to_homogeneous())
 }
+
+/// The URDF text of a `str` or of UTF-8 `bytes`; anything else, or bytes that are not UTF-8, is a `VsaError`.
+pub(crate) fn urdf_text(xml: &Bound<'_, PyAny>) -> PyResult<String> {
+    if let Ok(text) = xml.extract::<String>() {
+        return Ok(text);
+    }
+    if let Ok(bytes) = xml.cast::<pyo3::types::PyBytes>() {
+        return String::from_utf8(bytes.as_bytes().to_vec()).map_err(|e| {
+            vsa_err(format!(
+                "from_urdf_string: the bytes are not UTF-8 text (at byte {})",
+                e.utf8_error().valid_up_to()
+            ))
+        });
+    }
+    Err(vsa_err(format!(
+        "from_urdf_string: xml must be the URDF text (str or UTF-8 bytes), got {}",
+        xml.get_type().name()?
+    )))
+}

@@ -16,6 +16,7 @@ mod columns;
 mod convert;
 mod documents;
 mod error;
+mod jacobians;
 mod keywords;
 mod meshes;
 mod pickle;

@@ -20,7 +20,8 @@ pub(crate) struct MeshRequest {
 }
 
 /// Reads `meshes` (`False`/`None`: none; `True`: the robot's own URDF file; a path: that URDF file, for a
-/// robot built from text) and `package_dirs` (a list of folders, only with meshes) from the keywords, and
+/// robot built from text) and `package_dirs` (a list of folders, only with meshes; `$ROS_PACKAGE_PATH` is
+/// searched after them, as by `vsa view`) from the keywords, and
 /// removes them from `options` so that the view's other keywords can be checked on their own.
 pub(crate) fn take_mesh_request(
     r: &Robot,
@@ -44,7 +45,8 @@ pub(crate) fn take_mesh_request(
             (true, None) => {
                 return Err(vsa_err(
                     "view: meshes=True needs a robot read with Robot.from_urdf (this one was built \
-                     from text); give the URDF file instead: meshes=\"path/to/robot.urdf\"",
+                     from URDF text, so it has no file); give the URDF file instead: \
+                     meshes=\"path/to/robot.urdf\"",
                 ));
             }
         },
@@ -69,10 +71,11 @@ pub(crate) fn take_mesh_request(
         None => Ok(None),
         Some(urdf) => Ok(Some(MeshRequest {
             urdf,
-            options: MeshOptions {
+            options: MeshOptions::from_front_end(
                 package_dirs,
-                ..MeshOptions::default()
-            },
+                std::env::var_os("ROS_PACKAGE_PATH"),
+                "package_dirs=[...]",
+            ),
         })),
     }
 }

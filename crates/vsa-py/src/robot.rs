@@ -10,6 +10,7 @@ use vsa_kinematics::{Chain, IkOptions, JacobianFrame, KinematicsData};
 
 use crate::convert::{array2_out, array3_out, floats, output_array3, pose_out, vector_out};
 use crate::error::{to_py, vsa_err};
+use crate::jacobians::{PARALLEL_BLOCK, PARALLEL_MIN_BATCH, fill_jacobians, overlap, write_rows};
 use crate::threads::with_threads;
 
 /// Parses a frame name exactly as `vsa fk --frame` does.
@@ -22,46 +23,6 @@ pub fn parse_frame(frame: &str) -> PyResult<JacobianFrame> {
             "frame '{other}' is not one of world, world-aligned, tool"
         ))),
     }
-}
-
-/// Below this many configurations `jacobians` runs on the calling thread: a Jacobian takes about 0.1 us,
-/// so a batch of 1000 is about as long as handing work to the pool and waking its threads.
-const PARALLEL_MIN_BATCH: usize = 1024;
-
-/// Configurations per parallel work item (one `KinematicsData` per worker, not per item).
-const PARALLEL_BLOCK: usize = 256;
-
-/// Writes the column-major 6 x n Jacobian row-major into `out` (length 6 n).
-fn write_rows(j: &nalgebra::Matrix6xX<f64>, out: &mut [f64]) {
-    let n = j.ncols();
-    for (c, col) in j.as_slice().chunks_exact(6).enumerate() {
-        for (r, x) in col.iter().enumerate() {
-            out[r * n + c] = *x;
-        }
-    }
-}
-
-/// Whether two slices share memory (views of one buffer that numpy's borrow check does not see, such as two
-/// memory maps of one file).
-fn overlap(a: &[f64], b: &[f64]) -> bool {
-    let (a, b) = (a.as_ptr_range(), b.as_ptr_range());
-    a.start < b.end && b.start < a.end
-}
-
-/// The Jacobians of the configurations in `qs` (rows of n values) into `out` (6 n values per row).
-fn fill_jacobians(
-    chain: &Chain,
-    data: &mut KinematicsData,
-    qs: &[f64],
-    out: &mut [f64],
-    frame: JacobianFrame,
-) -> Result<(), vsa_kinematics::KinematicsError> {
-    let n = chain.dof();
-    for (q, o) in qs.chunks_exact(n).zip(out.chunks_exact_mut(6 * n)) {
-        let j = vsa_kinematics::compute_jacobian(chain, data, q, frame)?;
-        write_rows(j, o);
-    }
-    Ok(())
 }
 
 /// A robot arm: the serial chain of movable joints from a base link to a tip link of a URDF.
@@ -150,6 +111,8 @@ impl Robot {
                     vsa_err(format!("{file}: {msg}"))
                 }
             })?;
+        // Absolute, so that `view(meshes=True)` still finds the file after a change of directory.
+        let path = std::path::absolute(&path).unwrap_or(path);
         Ok(Robot::build(xml, base, Some(path), chain))
     }
 
@@ -163,28 +126,46 @@ impl Robot {
         tip: &str,
         base: Option<String>,
     ) -> PyResult<Robot> {
-        let xml = urdf_text(xml)?;
+        let xml = crate::convert::urdf_text(xml)?;
         let chain = py
             .detach(|| Chain::from_urdf_str(&xml, base.as_deref(), tip))
             .map_err(to_py)?;
         Ok(Robot::build(xml, base, None, chain))
     }
 
-    /// Pickle support: the robot is rebuilt from its URDF text, base and tip.
+    /// Pickle support: the robot is rebuilt from its URDF text, base and tip, and keeps the path of the file
+    /// it was read from (for `view(meshes=True)`).
     fn __reduce__<'py>(
         slf: &Bound<'py, Self>,
     ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let me = slf.get();
-        let ctor = slf.get_type().getattr("from_urdf_string")?;
+        let ctor = slf.get_type().getattr("_from_state")?;
+        let py = slf.py();
         let args = PyTuple::new(
-            slf.py(),
+            py,
             [
-                me.urdf.clone().into_pyobject(slf.py())?.into_any(),
-                me.chain.tip_link().into_pyobject(slf.py())?.into_any(),
-                me.base.clone().into_pyobject(slf.py())?.into_any(),
+                me.urdf.clone().into_pyobject(py)?.into_any(),
+                me.chain.tip_link().into_pyobject(py)?.into_any(),
+                me.base.clone().into_pyobject(py)?.into_any(),
+                me.path.clone().into_pyobject(py)?.into_any(),
             ],
         )?;
         Ok((ctor, args))
+    }
+
+    /// Rebuilds a robot from the state `__reduce__` wrote (the URDF text, tip, base and file path).
+    #[staticmethod]
+    fn _from_state(
+        py: Python<'_>,
+        xml: String,
+        tip: &str,
+        base: Option<String>,
+        path: Option<std::path::PathBuf>,
+    ) -> PyResult<Robot> {
+        let chain = py
+            .detach(|| Chain::from_urdf_str(&xml, base.as_deref(), tip))
+            .map_err(to_py)?;
+        Ok(Robot::build(xml, base, path, chain))
     }
 
     fn __repr__(&self) -> String {
@@ -399,23 +380,4 @@ impl Robot {
         }
         Ok(array)
     }
-}
-
-/// The URDF text of a `str` or of UTF-8 `bytes`; anything else, or bytes that are not UTF-8, is a `VsaError`.
-fn urdf_text(xml: &Bound<'_, PyAny>) -> PyResult<String> {
-    if let Ok(text) = xml.extract::<String>() {
-        return Ok(text);
-    }
-    if let Ok(bytes) = xml.cast::<pyo3::types::PyBytes>() {
-        return String::from_utf8(bytes.as_bytes().to_vec()).map_err(|e| {
-            vsa_err(format!(
-                "from_urdf_string: the bytes are not UTF-8 text (at byte {})",
-                e.utf8_error().valid_up_to()
-            ))
-        });
-    }
-    Err(vsa_err(format!(
-        "from_urdf_string: xml must be the URDF text (str or UTF-8 bytes), got {}",
-        xml.get_type().name()?
-    )))
 }

@@ -23,6 +23,9 @@ pub struct MeshOptions {
     pub package_dirs: Vec<PathBuf>,
     /// Most triangles drawn in all (default 300 000, a few tens of MB of page); meshes beyond are skipped.
     pub max_triangles: usize,
+    /// How the note of a `package://` mesh not found names the way to give package folders (default
+    /// `MeshOptions::package_dirs`; the command says `--package-dir`, Python `package_dirs=[...]`).
+    pub package_option: String,
 }
 
 impl Default for MeshOptions {
@@ -30,6 +33,28 @@ impl Default for MeshOptions {
         MeshOptions {
             package_dirs: Vec::new(),
             max_triangles: 300_000,
+            package_option: "MeshOptions::package_dirs".into(),
+        }
+    }
+}
+
+impl MeshOptions {
+    /// The options of a front end: the folders it was given, then those of `ros_package_path` (the value
+    /// of `$ROS_PACKAGE_PATH`, folders separated as in `$PATH`), with its own name for the folders'
+    /// option in notes.
+    pub fn from_front_end(
+        package_dirs: Vec<PathBuf>,
+        ros_package_path: Option<std::ffi::OsString>,
+        package_option: &str,
+    ) -> Self {
+        let mut dirs = package_dirs;
+        if let Some(path) = ros_package_path {
+            dirs.extend(std::env::split_paths(&path));
+        }
+        MeshOptions {
+            package_dirs: dirs,
+            package_option: package_option.into(),
+            ..MeshOptions::default()
         }
     }
 }
@@ -100,7 +125,7 @@ fn carriers(model: &UrdfModel, chain: &Chain) -> Result<HashMap<String, Carrier>
 /// A `<mesh filename>` as a file: `package://name/rest` in the URDF's directory or a parent of it (as a
 /// directory `name`, or one of them being `name`), then the same for the URDF's real path (when it is
 /// reached through a symbolic link), or in `package_dirs`; `file://` absolute; anything else relative to
-/// the URDF's directory.
+/// the URDF's directory (or, for a URDF file that is a symbolic link, to the folder of the file it points to).
 pub fn resolve_mesh(filename: &str, urdf: &Path, package_dirs: &[PathBuf]) -> Option<PathBuf> {
     let dir = urdf.parent().unwrap_or(Path::new("."));
     if let Some(rest) = filename.strip_prefix("package://") {
@@ -133,7 +158,13 @@ pub fn resolve_mesh(filename: &str, urdf: &Path, package_dirs: &[PathBuf]) -> Op
         Some(abs) => PathBuf::from(abs),
         None => dir.join(filename),
     };
-    file.is_file().then_some(file)
+    if file.is_file() {
+        return Some(file);
+    }
+    // A URDF file that is a symbolic link: a relative name is relative to the file it points to.
+    let real = urdf.canonicalize().ok()?;
+    let beside = real.parent()?.join(filename);
+    (!filename.starts_with("file://") && beside.is_file()).then_some(beside)
 }
 
 /// Reads the visual meshes of the chain's links from the URDF at `urdf`. Returns the meshes and the notes
@@ -197,15 +228,21 @@ pub fn load_meshes(
     Ok((meshes, notes))
 }
 
-/// Why a mesh file was not found, with the advice that fits its kind of name: a package folder for
-/// `package://`, the folder searched for a relative name.
-fn not_found(file: &str, urdf: &Path) -> String {
+/// Why a mesh file was not found, with the advice that fits its kind of name: package folders for
+/// `package://` (named as the front end names them), the folder searched for a relative name.
+fn not_found(file: &str, urdf: &Path, options: &MeshOptions) -> String {
     if file.starts_with("package://") {
-        "the file is not found (give the packages' folder with --package-dir)".to_string()
+        format!(
+            "the file is not found (give the packages' folder with {})",
+            options.package_option
+        )
     } else if file.starts_with("file://") {
         "the file is not found".to_string()
     } else {
-        let dir = urdf.parent().unwrap_or(Path::new("."));
+        // `robot.urdf` has the empty parent: the working directory.
+        let dir = urdf.parent().filter(|d| !d.as_os_str().is_empty());
+        let dir = dir.unwrap_or(Path::new("."));
+        let dir = std::path::absolute(dir).unwrap_or_else(|_| dir.to_path_buf());
         format!(
             "the file is not found (a relative name is read from the URDF's folder, {})",
             dir.display()
@@ -222,8 +259,8 @@ fn read_mesh(
     if !file.to_ascii_lowercase().ends_with(".stl") {
         return Err("only STL meshes are drawn".into());
     }
-    let path =
-        resolve_mesh(file, urdf, &options.package_dirs).ok_or_else(|| not_found(file, urdf))?;
+    let path = resolve_mesh(file, urdf, &options.package_dirs)
+        .ok_or_else(|| not_found(file, urdf, options))?;
     let mut reader = std::fs::File::open(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let mesh =
         stl_io::read_stl(&mut reader).map_err(|e| format!("{}: not STL: {e}", path.display()))?;

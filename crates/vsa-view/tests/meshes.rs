@@ -157,8 +157,69 @@ fn the_triangle_budget_and_the_package_folders_change_what_is_drawn() -> TestRes
         std::fs::remove_file(&link)?;
         assert!(found.is_some_and(|f| f.ends_with("lwr4_meshes/meshes/box.stl")));
     }
+    // A URDF file that is itself a symbolic link: package and relative names both resolve.
+    #[cfg(unix)]
+    {
+        let file = Path::new(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("linked-{}.urdf", std::process::id()));
+        let _ = std::fs::remove_file(&file);
+        std::os::unix::fs::symlink(urdf().canonicalize()?, &file)?;
+        let package = resolve_mesh(name, &file, &[]);
+        let relative = resolve_mesh("meshes/tetra.stl", &file, &[]);
+        std::fs::remove_file(&file)?;
+        assert!(
+            package.is_some() && relative.is_some(),
+            "{package:?} {relative:?}"
+        );
+    }
     // Relative names are relative to the URDF's folder.
     assert!(resolve_mesh("meshes/tetra.stl", &urdf(), &[]).is_some());
     assert_eq!(resolve_mesh("meshes/tetra.stl", &elsewhere, &[]), None);
+    Ok(())
+}
+
+/// The front end's options: its folders, then those of `$ROS_PACKAGE_PATH`; a `package://` mesh not found
+/// names the front end's own option.
+#[test]
+fn front_end_options_add_the_ros_package_path_and_name_their_option() -> TestResult {
+    let os = std::env::join_paths(["/opt/a", "/opt/b"])?;
+    let o = MeshOptions::from_front_end(vec!["/mine".into()], Some(os), "package_dirs=[...]");
+    let dirs: Vec<&str> = o.package_dirs.iter().filter_map(|p| p.to_str()).collect();
+    assert_eq!(dirs, ["/mine", "/opt/a", "/opt/b"]);
+    assert_eq!(
+        MeshOptions::from_front_end(Vec::new(), None, "x").package_dirs,
+        Vec::<std::path::PathBuf>::new()
+    );
+    // A URDF whose package:// mesh is nowhere: the note names the option given.
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("pkg-{}", std::process::id()));
+    std::fs::create_dir_all(&dir)?;
+    let text = std::fs::read_to_string(urdf())?
+        .replace("meshes/missing.stl", "package://nowhere/missing.stl");
+    let moved = dir.join("r.urdf");
+    std::fs::write(&moved, text)?;
+    let (_, notes) = load_meshes(&moved, &chain(), &o)?;
+    let note = notes
+        .iter()
+        .find(|n| n.contains("nowhere"))
+        .cloned()
+        .unwrap_or_default();
+    assert!(
+        note.contains("give the packages' folder with package_dirs=[...]"),
+        "{notes:?}"
+    );
+    // A relative name not found: the note names the URDF's folder as an absolute path.
+    let rel = dir.join("rel.urdf");
+    std::fs::write(&rel, std::fs::read_to_string(urdf())?)?;
+    let (_, notes) = load_meshes(&rel, &chain(), &o)?;
+    let missing = notes
+        .iter()
+        .find(|n| n.contains("missing.stl"))
+        .cloned()
+        .unwrap_or_default();
+    assert!(
+        missing.contains(&format!("read from the URDF's folder, {}", dir.display())),
+        "{missing}"
+    );
+    std::fs::remove_dir_all(&dir)?;
     Ok(())
 }

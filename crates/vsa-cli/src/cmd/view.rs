@@ -70,14 +70,11 @@ pub struct ViewArgs {
 
 /// `--meshes`: the mesh options from `--package-dir` and `$ROS_PACKAGE_PATH`.
 fn mesh_options(a: &ViewArgs) -> MeshOptions {
-    let mut package_dirs = a.package_dir.clone();
-    if let Some(path) = std::env::var_os("ROS_PACKAGE_PATH") {
-        package_dirs.extend(std::env::split_paths(&path));
-    }
-    MeshOptions {
-        package_dirs,
-        ..MeshOptions::default()
-    }
+    MeshOptions::from_front_end(
+        a.package_dir.clone(),
+        std::env::var_os("ROS_PACKAGE_PATH"),
+        "--package-dir",
+    )
 }
 
 fn view_error(e: ViewError) -> CliError {

@@ -178,6 +178,34 @@ fn bad_posture_and_options_without_effect_exit_2_with_a_message() {
         assert!(err.contains(named), "{extra:?}: {err}");
     }
     assert!(!std::path::Path::new(&page).exists());
+    // An unreachable pose names the task file and the position, as vsa optimize does.
+    let far_task = std::env::temp_dir().join(format!("vsa-view-{}-far.toml", std::process::id()));
+    let text = std::fs::read_to_string(&task).unwrap();
+    std::fs::write(
+        &far_task,
+        text.replace("position = [0.45, 0.1, 0.55]", "position = [2.5, 0.0, 0.5]"),
+    )
+    .unwrap();
+    let out = vsa(&[
+        "view",
+        "--urdf",
+        urdf.as_str(),
+        "--tip",
+        "lwr_flange",
+        "--task",
+        far_task.to_str().unwrap(),
+        "--representatives",
+        "2",
+        "--out",
+        page.as_str(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("far.toml: [pose] position [2.5000, 0.0000, 0.5000] m"),
+        "{err}"
+    );
+    let _ = std::fs::remove_file(&far_task);
     // The defaults of those options do not count as given.
     let out = with(&[q, "--seed", "1"]);
     assert!(

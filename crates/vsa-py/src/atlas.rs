@@ -259,9 +259,10 @@ pub fn atlas(
     positions: &Bound<'_, PyAny>,
     representatives: i128,
     seed: i128,
-    threads: Option<usize>,
+    threads: Option<i128>,
     block: i128,
 ) -> PyResult<AtlasResult> {
+    let threads = crate::keywords::natural_opt(threads, "threads")?;
     let (representatives, seed) = (
         natural(representatives, "representatives")?,
         crate::keywords::seed(seed)?,

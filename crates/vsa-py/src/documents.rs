@@ -333,7 +333,7 @@ pub fn stiffness(
 /// search alone reached the best, `method="exhaustive"` with 1000 representatives finds rare better optima
 /// far more often. `threads` and `patience` are keyword arguments (`options`).
 #[pyfunction]
-#[pyo3(signature = (robot, task, representatives=vsa_io::DEFAULT_REPRESENTATIVES as i128, method="analytic", seed=0, q0=None, **options))]
+#[pyo3(signature = (robot, task, representatives=400, method="analytic", seed=0, q0=None, **options))]
 pub fn optimize(
     robot: &Bound<'_, Robot>,
     task: &Bound<'_, Task>,

@@ -16,11 +16,22 @@ pub(crate) fn seed(v: i128) -> PyResult<u64> {
     })
 }
 
-/// A count argument `name` (representatives, starts, block) as `usize`, taken as `i128` like [`seed`]: a
-/// negative value is a `VsaError` naming it.
+/// A count argument `name` (representatives, starts, block, threads) as `usize`, taken as `i128` like
+/// [`seed`]: a negative or too large value is a `VsaError` naming it.
 pub(crate) fn natural(v: i128, name: &str) -> PyResult<usize> {
-    usize::try_from(v)
-        .map_err(|_| vsa_err(format!("{name} must be a non-negative integer, got {v}")))
+    usize::try_from(v).map_err(|_| {
+        let what = if v < 0 {
+            "a non-negative integer"
+        } else {
+            "at most 2**64 - 1"
+        };
+        vsa_err(format!("{name} must be {what}, got {v}"))
+    })
+}
+
+/// An optional count argument (`threads=None`), as [`natural`].
+pub(crate) fn natural_opt(v: Option<i128>, name: &str) -> PyResult<Option<usize>> {
+    v.map(|v| natural(v, name)).transpose()
 }
 
 /// The keywords `optimize` accepts in `**options`.

@@ -7,7 +7,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use vsa_view::{MeshOptions, Scene};
 
-use crate::error::{to_py, vsa_err};
+use crate::error::vsa_err;
 use crate::robot::Robot;
 
 /// The keywords read here (every kind of view takes them).
@@ -50,11 +50,18 @@ pub(crate) fn take_mesh_request(
                 ));
             }
         },
-        Some(v) => Some(v.extract::<PathBuf>().map_err(|_| {
-            vsa_err(format!(
-                "view: meshes must be True, False or the URDF file's path, got {v}"
-            ))
-        })?),
+        Some(v) => {
+            let path = v
+                .extract::<PathBuf>()
+                .ok()
+                .filter(|p| !p.as_os_str().is_empty());
+            Some(path.ok_or_else(|| {
+                vsa_err(format!(
+                    "view: meshes must be True, False or the URDF file's path, got {}",
+                    v.repr().map_or_else(|_| v.to_string(), |r| r.to_string())
+                ))
+            })?)
+        }
     };
     let package_dirs: Vec<PathBuf> = match dirs {
         None => Vec::new(),
@@ -88,7 +95,12 @@ pub(crate) fn attach(
     r: &Robot,
     request: &MeshRequest,
 ) -> PyResult<()> {
-    vsa_view::attach_meshes(scene, &r.chain, &request.urdf, &request.options).map_err(to_py)?;
+    vsa_view::attach_meshes(scene, &r.chain, &request.urdf, &request.options).map_err(|e| {
+        vsa_err(format!(
+            "view: meshes from {}: {e} (is it this robot's URDF?)",
+            request.urdf.display()
+        ))
+    })?;
     for note in &scene.notes {
         if note.contains("not drawn") || note == vsa_view::NO_MESH_NOTE {
             crate::documents::warn(py, note)?;

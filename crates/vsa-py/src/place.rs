@@ -294,8 +294,9 @@ pub fn place(
     region: &Bound<'_, PyAny>,
     representatives: i128,
     seed: i128,
-    threads: Option<usize>,
+    threads: Option<i128>,
 ) -> PyResult<PlacementResult> {
+    let threads = crate::keywords::natural_opt(threads, "threads")?;
     let (representatives, seed) = (
         crate::keywords::natural(representatives, "representatives")?,
         crate::keywords::seed(seed)?,

@@ -318,9 +318,10 @@ impl Robot {
         py: Python<'py>,
         q: &Bound<'py, PyAny>,
         frame: &str,
-        threads: Option<usize>,
+        threads: Option<i128>,
         out: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray3<f64>>> {
+        let threads = crate::keywords::natural_opt(threads, "threads")?;
         let frame = parse_frame(frame)?;
         let qs = floats(q, "Q", 2)?;
         let (count, n) = (qs.shape()[0], qs.shape()[1]);

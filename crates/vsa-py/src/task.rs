@@ -22,20 +22,40 @@ pub struct Task {
     pub(crate) text: String,
 }
 
+/// A parser message about the task-file text written for `Task(...)`, in terms of its arguments:
+/// "what (in `key = value`)" becomes "argument = value: what" (`[weights] preset` and `matrix` are the
+/// argument `weights`).
+fn built_message(what: &str) -> String {
+    let Some((what, line)) = what.rsplit_once(" (in `") else {
+        return what.to_string();
+    };
+    let line = line.trim_end_matches(')').trim_end_matches('`');
+    match line.split_once(" = ") {
+        Some((key, value)) => {
+            let argument = match key {
+                "preset" | "matrix" => "weights",
+                other => other,
+            };
+            format!("{argument} = {value}: {what}")
+        }
+        None => what.to_string(),
+    }
+}
+
 /// The source name of a task built from arrays (`Task(...)`).
-const BUILT: &str = "<Task>";
+const BUILT: &str = "Task()";
 
 impl Task {
     fn parse(text: String, source: &str) -> PyResult<Task> {
         let file = TaskFile::parse(&text, source).map_err(|e| match e {
-            // A task built from arrays has no file: the parser's line and column are of text the user
-            // never wrote, so only what is wrong (and the key's line, which names the argument) is kept.
+            // A task built from arrays has no file: the parser's line, column and line text are of text the
+            // user never wrote, so only what is wrong is kept.
             vsa_io::IoError::Parse { message, .. } if source == BUILT => {
                 let what = message
                     .split_once(": ")
                     .filter(|(at, _)| at.starts_with("line "))
                     .map_or(message.as_str(), |(_, what)| what);
-                vsa_err(format!("Task(): {what}"))
+                vsa_err(format!("{BUILT}: {}", built_message(what)))
             }
             other => to_py(other),
         })?;
@@ -270,7 +290,7 @@ impl Task {
         &self.text
     }
 
-    /// Where the task came from (file name, `<string>` or `<Task>`).
+    /// Where the task came from (file name, `<string>`, or `Task()` for a task built from arrays).
     #[getter]
     fn source(&self) -> &str {
         &self.file.source

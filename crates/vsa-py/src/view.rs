@@ -61,13 +61,14 @@ impl View {
 
     fn __repr__(&self) -> String {
         let s = &self.scene.states[self.scene.initial];
+        let count = |n: usize, one: &str| format!("{n} {one}{}", if n == 1 { "" } else { "s" });
         format!(
-            "View('{}', B = {:.6}, B / ||K_CD||_G = {:.4}, {} postures, {} sliders)",
+            "View('{}', B = {:.6}, B / ||K_CD||_G = {:.4}, {}, {})",
             self.scene.robot.name,
             s.b,
             s.b_relative,
-            self.scene.states.len(),
-            self.scene.sliders.len()
+            count(self.scene.states.len(), "posture"),
+            count(self.scene.sliders.len(), "slider")
         )
     }
 }
@@ -93,12 +94,18 @@ struct ViewOptions {
     self_motion: SelfMotion,
 }
 
-fn int_arg<T: for<'a> FromPyObject<'a, 'a>>(v: &Bound<'_, PyAny>, key: &str) -> PyResult<T> {
-    v.extract::<T>().map_err(|_| {
+fn int_arg<T: TryFrom<usize>>(v: &Bound<'_, PyAny>, key: &str) -> PyResult<T> {
+    let n: i128 = v.extract().map_err(|_| {
         vsa_err(format!(
             "view: {key} must be a non-negative integer, got {v}"
         ))
-    })
+    })?;
+    let n = if key == "seed" {
+        usize::try_from(crate::keywords::seed(n)?).map_err(|_| vsa_err("view: seed too large"))?
+    } else {
+        crate::keywords::natural(n, key)?
+    };
+    T::try_from(n).map_err(|_| vsa_err(format!("view: {key} = {n} is too large")))
 }
 
 /// Reads the keyword arguments for a view of kind `kind` ("search", "posture" or "result"); a keyword that
@@ -225,7 +232,8 @@ fn searched(
     search: Option<&vsa_nullspace::OptimizeResult>,
     args: &ViewOptions,
 ) -> PyResult<Scene> {
-    let ns_task = stiffness_task(task, t.file.pose().map_err(to_py)?);
+    let pose = t.file.pose().map_err(to_py)?;
+    let ns_task = stiffness_task(task, pose);
     let options = OptimizeSceneOptions {
         self_motion: args.self_motion,
     };
@@ -238,7 +246,7 @@ fn searched(
                     let opts =
                         vsa_io::OptimizeDocument::options(&args.run).map_err(|e| e.to_string())?;
                     fresh = vsa_nullspace::optimize(&r.chain, &ns_task, &opts)
-                        .map_err(|e| e.to_string())?;
+                        .map_err(|e| vsa_io::search_error(e, task, &pose).to_string())?;
                     &fresh
                 }
             };
@@ -348,19 +356,30 @@ fn rerun_search(
             })
         })
         .map_err(vsa_err)?;
-    let (b, d) = (&search.best, &res.doc);
-    let same = b.q == d.q
-        && b.k == d.k
-        && b.objective == d.objective
-        && search.representatives.len() == d.representatives
-        && search.confidence.converged_searches == d.confidence.converged_searches
-        && search.confidence.distinct_optima == d.confidence.distinct_optima;
-    if !same {
+    let (b, d, c) = (&search.best, &res.doc, &search.confidence);
+    let differs = [
+        (b.objective != d.objective)
+            .then(|| format!("B = {} against {}", b.objective, d.objective)),
+        (b.q != d.q).then(|| "another posture".to_string()),
+        (b.k != d.k).then(|| "another joint stiffness".to_string()),
+        (search.representatives.len() != d.representatives).then(|| {
+            let (x, y) = (search.representatives.len(), d.representatives);
+            format!("{x} representatives against {y}")
+        }),
+        (c.converged_searches != d.confidence.converged_searches).then(|| {
+            let (x, y) = (c.converged_searches, d.confidence.converged_searches);
+            format!("{x} converged searches against {y}")
+        }),
+        (c.distinct_optima != d.confidence.distinct_optima).then(|| {
+            let (x, y) = (c.distinct_optima, d.confidence.distinct_optima);
+            format!("{x} distinct optima against {y}")
+        }),
+    ];
+    if let Some(what) = differs.into_iter().flatten().next() {
         return Err(vsa_err(format!(
             "view: this OptimizeResult was unpickled, and its search, run again for the view, ends elsewhere \
-             (B = {} against {}): the result was computed by another version of vsa_stiffness or on another \
-             machine; run optimize again",
-            search.best.objective, res.doc.objective
+             ({what}): the result was computed by another version of vsa_stiffness or on another machine; \
+             run optimize again"
         )));
     }
     Ok(search)

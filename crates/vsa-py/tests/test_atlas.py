@@ -171,6 +171,10 @@ def test_bad_atlas_input_raises_vsa_error(lwr4, task, result):
         vsa.atlas(lwr4, task, good, representatives=2_000_000)
     with raises("seed must be an integer from 0 to 2\\*\\*64 - 1, got -1"):
         vsa.atlas(lwr4, task, good, seed=-1)
+    with raises("threads must be a non-negative integer, got -1"):
+        vsa.atlas(lwr4, task, good, threads=-1)
+    with raises(r"block must be at most 2\*\*64 - 1, got 1180591620717411303424"):
+        vsa.atlas(lwr4, task, good, block=2**70)
     with raises("block must be at least 1"):
         vsa.atlas(lwr4, task, good, block=0)
     with raises("threads must be at least 1"):

@@ -198,7 +198,7 @@ def test_bad_task_arrays():
         (dict(stiffness=spd, k_min=np.nan), "k_min must be a number"),
         (dict(stiffness=spd, frame="base"), "frame"),
         (dict(stiffness=spd, task_space="planar-ab"), "task_space"),
-        (dict(stiffness=spd, weights="heavy"), r"^Task\(\): unknown variant `heavy`, expected `paper` or `uniform` \(in `preset = \"heavy\"`\)$"),
+        (dict(stiffness=spd, weights="heavy"), r"^Task\(\): weights = \"heavy\": unknown variant `heavy`, expected `paper` or `uniform`$"),
         (dict(stiffness=spd, weights=np.ones((3, 3))), "6 x 6"),
         (dict(stiffness=spd, colour=1), "unknown argument 'colour'"),
         (dict(stiffness=spd, pose=np.eye(3)), r"pose must have shape \(4, 4\)"),
@@ -258,7 +258,7 @@ def test_bad_solve_inputs(lwr4, task):
     assert vsa.stiffness(lwr4, Q, task, seed=2**64 - 1).objective > 0
     far = task_pose(task)
     far[:3, 3] = [3.0, 0.0, 0.5]
-    with pytest.raises(vsa.VsaError, match=r"^<Task>: \[pose\] position \[3.0000, 0.0000, 0.5000\] m \(3.0414 m from the base\): no configuration reaches"):
+    with pytest.raises(vsa.VsaError, match=r"^Task\(\): \[pose\] position \[3.0000, 0.0000, 0.5000\] m \(3.0414 m from the base\): no configuration reaches"):
         vsa.optimize(lwr4, vsa.Task(np.eye(6) * 100.0, pose=far), representatives=2)
 
 
@@ -330,6 +330,9 @@ def test_joint_limits_and_degrees_are_checked_as_by_the_command(lwr4, task):
 
 
 def test_the_default_representatives_are_the_commands(lwr4, task):
+    import inspect
+
+    assert inspect.signature(vsa.optimize).parameters["representatives"].default == 400
     # The exhaustive search runs every representative, so its count shows the default N: the command's 400.
     r = vsa.optimize(lwr4, task, method="exhaustive")
     assert r.representatives == 400 and r.confidence["converged_searches"] == 400
@@ -356,6 +359,6 @@ def test_results_list_their_attributes_and_tasks_say_what_they_ask(lwr4, task):
     built = vsa.Task(np.eye(6) * 100.0, frame="world", k_min=2.0, rigid=["lwr_joint_7"],
                      bounds={"lwr_joint_1": (5.0, 50.0)})
     assert repr(built) == (
-        "Task(source='<Task>', 6 x 6 stiffness in the world frame, no pose, k in [2, 100000], "
+        "Task(source='Task()', 6 x 6 stiffness in the world frame, no pose, k in [2, 100000], "
         "1 per-joint bounds, 1 rigid)"
     )

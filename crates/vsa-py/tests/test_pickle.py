@@ -128,11 +128,14 @@ def test_a_stale_or_corrupt_pickle_state_raises_vsa_error(lwr4):
     with pytest.raises(vsa.VsaError, match="its search, run again for the view, ends elsewhere"):
         vsa.view(lwr4, task, stale)
     # The same for a stiffness or a count of the searches that differ (the sliders show those searches).
-    for key, change in (("k", lambda v: [v[0] * (1 + 1e-12), *v[1:]]),
-                        ("confidence", lambda c: {**c, "distinct_optima": c["distinct_optima"] + 1})):
+    for key, change, said in (
+        ("k", lambda v: [v[0] * (1 + 1e-12), *v[1:]], "another joint stiffness"),
+        ("confidence", lambda c: {**c, "distinct_optima": c["distinct_optima"] + 1}, r"\d+ distinct optima against"),
+        ("representatives", lambda n: n + 1, "4 representatives against 5"),
+    ):
         e = json.loads(state[0])
         e[key] = change(e[key])
-        with pytest.raises(vsa.VsaError, match="ends elsewhere"):
+        with pytest.raises(vsa.VsaError, match=f"ends elsewhere \\({said}"):
             vsa.view(lwr4, task, ctor(json.dumps(e), *state[1:]))
     d["cartesian_stiffness"] = d["cartesian_stiffness"][:5]
     with pytest.raises(vsa.VsaError, match="cartesian_stiffness is not 6 x 6"):

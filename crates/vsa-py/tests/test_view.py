@@ -180,5 +180,36 @@ def test_meshes_are_drawn_as_by_the_command(task, tmp_path):
         vsa.view(robot, task, Q, package_dirs=[str(tmp_path)])
     with pytest.raises(vsa.VsaError, match="meshes must be True, False or the URDF file's path, got 3"):
         vsa.view(robot, task, Q, meshes=3)
+    with pytest.raises(vsa.VsaError, match="meshes must be True, False or the URDF file's path, got ''"):
+        vsa.view(robot, task, Q, meshes="")
+    with pytest.raises(vsa.VsaError, match=r"view: meshes from .*panda.urdf: .*lwr_flange.*is it this robot's URDF"):
+        vsa.view(robot, task, Q, meshes=str(ROBOTS / "panda.urdf"))
     with pytest.raises(vsa.VsaError, match=r"unknown argument 'mesh' \(known: .*meshes, package_dirs\)"):
         vsa.view(robot, task, Q, mesh=True)
+    with pytest.raises(vsa.VsaError, match=r"seed must be an integer from 0 to 2\*\*64 - 1, got -3"):
+        vsa.view(robot, task, Q, seed=-3)
+    # A pickled or copied robot keeps its URDF file, and so its meshes; so does one named relatively.
+    import copy
+    import os
+    import pickle
+
+    for clone in (pickle.loads(pickle.dumps(robot)), copy.deepcopy(robot)):
+        with pytest.warns(UserWarning):
+            assert vsa.view(clone, task, Q, meshes=True).scene["meshes"] == v.scene["meshes"]
+    here = os.getcwd()
+    try:
+        os.chdir(urdf.parent)
+        relative = vsa.Robot.from_urdf(urdf.name, tip="lwr_flange")
+        os.chdir(tmp_path)
+        with pytest.warns(UserWarning):
+            assert vsa.view(relative, task, Q, meshes=True).scene["meshes"] == v.scene["meshes"]
+    finally:
+        os.chdir(here)
+
+
+def test_an_unreachable_pose_names_the_task_and_the_position(lwr4):
+    far = np.eye(4)
+    far[:3, 3] = [3.0, 0.0, 0.5]
+    with pytest.raises(vsa.VsaError, match=r"^Task\(\): \[pose\] position \[3.0000, 0.0000, 0.5000\] m"):
+        vsa.view(lwr4, vsa.Task(np.eye(6) * 100.0, pose=far), representatives=2)
+

@@ -66,7 +66,7 @@ pub enum StiffnessError {
     /// Fewer joints are compliant than the task has dimensions (the others are declared rigid): the Cartesian
     /// stiffness is unbounded in some direction for every joint stiffness, whatever the rank of the Jacobian.
     #[error(
-        "only {compliant} compliant joints for a task of dimension {m} (the others are declared rigid): at least {m} joints must have a spring; declare fewer joints rigid or use a smaller task space"
+        "only {compliant} compliant joint(s) for a task of dimension {m} (the others are declared rigid): at least {m} joints must have a spring; declare fewer joints rigid or use a smaller task space"
     )]
     TooFewCompliantJoints {
         /// Number of compliant (not rigid) joints.

@@ -12,7 +12,7 @@ use crate::args::ChainArgs;
 use crate::cmd::optimize::with_threads;
 use crate::cmd::stiffness::load_task;
 use crate::error::{CliError, CliResult, input};
-use crate::text::print_json;
+use crate::text::{count, print_json};
 
 /// Arguments of `vsa atlas`.
 #[derive(clap::Args, Debug)]
@@ -166,15 +166,15 @@ fn points(a: &AtlasArgs) -> CliResult<Vec<vsa_atlas::ToolPoint>> {
 fn print_summary(doc: &AtlasDocument) {
     let s = &doc.shard;
     println!(
-        "atlas: {} of {} points reachable (shard {}/{}: points {}..{} of {}), {} representatives, {:.1} s ({:.0} points/s)",
+        "atlas: {} of {} reachable (shard {}/{}: points {}..{} of {}), {}, {:.1} s ({:.0} points/s)",
         doc.reachable,
-        s.points,
+        count(s.points, "point", "points"),
         s.index,
         s.count,
         s.first,
         s.first + s.points,
         s.total,
-        doc.representatives,
+        count(doc.representatives, "representative", "representatives"),
         doc.elapsed_s,
         doc.poses_per_s
     );

@@ -61,8 +61,8 @@ pub fn optimize_document(
     progress: Progress,
 ) -> CliResult<OptimizeDocument> {
     let what = format!(
-        "optimize ({} representatives, {} search)",
-        run.representatives,
+        "optimize ({}, {} search)",
+        count(run.representatives, "representative", "representatives"),
         wire_name(&run.method)
     );
     let (hook, bar) = progress.hook(what);

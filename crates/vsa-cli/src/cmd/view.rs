@@ -123,7 +123,8 @@ fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResul
         patience: a.patience,
     };
     let options = OptimizeDocument::options(&run)?;
-    let ns_task = stiffness_task(task, file.pose()?);
+    let pose = file.pose()?;
+    let ns_task = stiffness_task(task, pose);
     let self_motion = match a.sweep_samples {
         0 => SelfMotion::Skip,
         n => SelfMotion::Sweep {
@@ -132,8 +133,8 @@ fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResul
         },
     };
     with_threads(a.threads, || {
-        let result =
-            vsa_nullspace::optimize(chain, &ns_task, &options).map_err(crate::error::input)?;
+        let result = vsa_nullspace::optimize(chain, &ns_task, &options)
+            .map_err(|e| vsa_io::search_error(e, task, &pose))?;
         vsa_view::optimize_scene(
             chain,
             &ns_task,
@@ -175,11 +176,14 @@ pub fn run(a: &ViewArgs) -> CliResult<()> {
     let sliders: Vec<String> = scene
         .sliders
         .iter()
-        .map(|s| format!("{} ({} positions)", s.label, s.states.len()))
+        .map(|s| {
+            let n = count(s.states.len(), "position", "positions");
+            format!("{} ({n})", s.label)
+        })
         .collect();
     let meshes = match scene.meshes.len() {
         0 => String::new(),
-        n => format!(", {n} meshes"),
+        n => format!(", {}", count(n, "mesh", "meshes")),
     };
     println!(
         "wrote {}: B = {:.6} (B / ||K_CD||_G = {:.4}), {}{meshes}{}",

@@ -127,7 +127,7 @@ class Task:
         """The task as task-file text."""
     @property
     def source(self) -> str:
-        """The file the task came from, or <string> / <Task>."""
+        """The file the task came from, or <string> / Task() (built from arrays)."""
 
 class StiffnessResult:
     """The document of `vsa stiffness --json`; other keys (errors, method, active_bounds, joint_names,

@@ -1,7 +1,7 @@
 import re,sys
 log=open(sys.argv[1]).read()
 br=[];hits=[];tot=[];lm=[];pol=[];rep=[];ev=[];lmit=[];ik=[]
-for m in re.finditer(r'task (\d): reps ([\d.]+) ms; LM ([\d.]+) ms \((\d+) residual, (\d+) derivative, (\d+) IK evals\); polish (\d+) searches ([\d.]+) ms (\d+) B evals, hits (\d+), best/bk ([\d.inf]+).*total ([\d.]+) ms',log):
+for m in re.finditer(r'task (\d+): reps ([\d.]+) ms; LM ([\d.]+) ms \((\d+) residual, (\d+) derivative, (\d+) IK evals\); polish (\d+) searches ([\d.]+) ms (\d+) B evals, hits (\d+), best/bk ([\d.inf]+).*total ([\d.]+) ms',log):
     rep.append(float(m.group(2)));lm.append(float(m.group(3)));pol.append(float(m.group(8)));hits.append(int(m.group(10)));br.append(float(m.group(11)));tot.append(float(m.group(12)));ev.append(int(m.group(9)));lmit.append(int(m.group(4)));ik.append(int(m.group(6)))
 n=len(hits)
 import statistics

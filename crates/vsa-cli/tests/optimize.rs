@@ -258,7 +258,6 @@ fn optimize_bad_input_exits_2() {
         "far.toml",
         &text.replace("position = [0.45, 0.1, 0.55]", "position = [2.5, 0.0, 0.5]"),
     );
-    run(t(&[&far]), "reaches the pose");
     run(
         t(&[&far]),
         "far.toml: [pose] position [2.5000, 0.0000, 0.5000] m (2.5495 m from the base): no configuration",

@@ -300,11 +300,21 @@ impl TaskFile {
                 reason,
             } => match own.get(joint).copied().flatten() {
                 Some(name) => {
-                    self.invalid(&format!("[joints] bounds.{name}"), [k_min, k_max], reason)
+                    // A TOML dotted key: a name that is not a bare key is quoted (`bounds."joint.1"`).
+                    let bare = name
+                        .chars()
+                        .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-');
+                    let key = if bare {
+                        format!("[joints] bounds.{name}")
+                    } else {
+                        format!("[joints] bounds.{name:?}")
+                    };
+                    self.invalid(&key, [k_min, k_max], reason)
                 }
                 None => self.invalid("[joints] k_min, k_max", [k_min, k_max], reason),
             },
-            other => self.invalid("[joints] k_min, k_max", "", other.to_string()),
+            // Not reached: the bounds are one pair per joint by construction.
+            other => self.invalid("[joints]", "bounds", other.to_string()),
         }
     }
 

@@ -181,7 +181,6 @@ fn search_all(
     tracker: &Tracker<'_>,
 ) -> Result<Searched> {
     let (reps, samples) = representatives(chain, task, options)?;
-    tracker.set_total(2 * reps.len());
     let (searches, converged) = if options.screen_iterations == 0 {
         tracker.set_total(reps.len());
         let (m, cold) = (&options.method, SolveMethod::Global);

@@ -409,3 +409,41 @@ fn batch_refuses_keys_that_do_not_apply() {
         err(3)
     );
 }
+
+/// A `--q0` that the projection cannot bring onto the pose is dropped with a warning (on stderr and in the
+/// JSON), and the search runs from its own samples: the same posture as without it.
+#[test]
+fn a_start_far_from_the_pose_is_dropped_with_a_warning() {
+    let task = fixture("tasks/lwr4_paper_like.toml");
+    let run = |extra: &[&str]| {
+        let mut a = optimize_args(
+            "robots/lwr4.urdf",
+            &[task.as_str(), "--representatives", "6"],
+        );
+        a.extend(extra.iter().map(|s| s.to_string()));
+        a.push("--json".into());
+        let args: Vec<&str> = a.iter().map(String::as_str).collect();
+        let out = vsa(&args);
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert!(out.status.success(), "{err}");
+        let doc: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        (doc, err)
+    };
+    let (plain, err) = run(&[]);
+    assert!(
+        plain.get("warnings").is_none() && !err.contains("warning"),
+        "{err}"
+    );
+    let (far, err) = run(&["--q0=2,1,2,-0.1,2,1,2"]);
+    assert!(
+        err.contains("vsa: warning: q0: the projection onto the pose from it stopped"),
+        "{err}"
+    );
+    assert!(
+        far["warnings"][0]
+            .as_str()
+            .unwrap()
+            .contains("not among the starts")
+    );
+    assert_eq!(far["q"], plain["q"]);
+}

@@ -194,6 +194,10 @@ pub struct OptimizeDocument {
     pub frame: TaskFrame,
     /// How sure the search is.
     pub confidence: ConfidenceDocument,
+    /// What the user should know about the run (a `q0` that the projection could not bring onto the pose,
+    /// and so was not searched from); absent from the JSON when empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub warnings: Vec<String>,
 }
 
 impl OptimizeDocument {
@@ -230,6 +234,7 @@ impl OptimizeDocument {
             elapsed_s,
             frame: task.frame,
             confidence: (&result.confidence).into(),
+            warnings: result.start.warning("q0").into_iter().collect(),
         }
     }
 

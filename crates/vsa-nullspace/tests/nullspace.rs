@@ -407,6 +407,42 @@ fn optimize_bad_input_gives_clear_errors() {
     assert!(CartesianStiffness::new(m).is_err());
 }
 
+/// A start of the user's own that the projection cannot bring onto the pose is dropped, not fatal: the
+/// search runs from its own samples (the same result as without it) and says so; one that reaches the pose
+/// is used.
+#[test]
+fn a_start_that_does_not_reach_the_pose_is_dropped_and_said() {
+    use vsa_nullspace::{OptimizeOptions, StartPosture, optimize};
+    let chain = lwr4();
+    let task = task_from(&chain, &Q_STAR, &[100.0; 7]);
+    let opts = |q0: Option<Vec<f64>>| OptimizeOptions {
+        representatives: 6,
+        q0,
+        ..Default::default()
+    };
+    let plain = optimize(&chain, &task, &opts(None)).unwrap();
+    assert_eq!(plain.start, StartPosture::NotGiven);
+    assert_eq!(plain.start.warning("q0"), None);
+    let far = vec![2.0, 1.0, 2.0, -0.1, 2.0, 1.0, 2.0];
+    let dropped = optimize(&chain, &task, &opts(Some(far))).unwrap();
+    let StartPosture::NotReached { position_error, .. } = dropped.start else {
+        panic!("{:?}", dropped.start);
+    };
+    assert!(position_error > 1e-3, "{position_error}");
+    assert!(
+        dropped
+            .start
+            .warning("--q0")
+            .unwrap()
+            .starts_with("--q0: the projection")
+    );
+    assert_eq!(dropped.best.q, plain.best.q);
+    assert_eq!(dropped.representatives, plain.representatives);
+    let used = optimize(&chain, &task, &opts(Some(Q_STAR.to_vec()))).unwrap();
+    assert_eq!(used.start, StartPosture::Used);
+    assert_ne!(used.representatives, plain.representatives);
+}
+
 #[test]
 fn optimize_returns_feasible_descending_deterministic_results() {
     use vsa_nullspace::{OptimizeOptions, optimize};

@@ -384,6 +384,9 @@ pub fn optimize(
             })
         })
         .map_err(vsa_err)?;
+    for w in &doc.warnings {
+        warn(robot.py(), w)?;
+    }
     Ok(OptimizeResult {
         doc,
         search: Some(search),

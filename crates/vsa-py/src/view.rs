@@ -237,24 +237,31 @@ fn searched(
     let options = OptimizeSceneOptions {
         self_motion: args.self_motion,
     };
-    py.detach(|| {
-        with_threads(args.threads, || {
-            let fresh;
-            let result = match search {
-                Some(s) => s,
-                None => {
-                    let opts =
-                        vsa_io::OptimizeDocument::options(&args.run).map_err(|e| e.to_string())?;
-                    fresh = vsa_nullspace::optimize(&r.chain, &ns_task, &opts)
-                        .map_err(|e| vsa_io::search_error(e, task, &pose).to_string())?;
-                    &fresh
-                }
-            };
-            vsa_view::optimize_scene(&r.chain, &ns_task, result, &options)
-                .map_err(|e| e.to_string())
+    let mut dropped = None;
+    let scene = py
+        .detach(|| {
+            with_threads(args.threads, || {
+                let fresh;
+                let result = match search {
+                    Some(s) => s,
+                    None => {
+                        let opts = vsa_io::OptimizeDocument::options(&args.run)
+                            .map_err(|e| e.to_string())?;
+                        fresh = vsa_nullspace::optimize(&r.chain, &ns_task, &opts)
+                            .map_err(|e| vsa_io::search_error(e, task, &pose).to_string())?;
+                        dropped = fresh.start.warning("q0");
+                        &fresh
+                    }
+                };
+                vsa_view::optimize_scene(&r.chain, &ns_task, result, &options)
+                    .map_err(|e| e.to_string())
+            })
         })
-    })
-    .map_err(vsa_err)
+        .map_err(vsa_err)?;
+    if let Some(w) = dropped {
+        crate::documents::warn(py, &w)?;
+    }
+    Ok(scene)
 }
 
 /// A 3-D view (as `vsa view`) of `robot` for `task`. `q` chooses what is shown:

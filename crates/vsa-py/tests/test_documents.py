@@ -362,3 +362,13 @@ def test_results_list_their_attributes_and_tasks_say_what_they_ask(lwr4, task):
         "Task(source='Task()', 6 x 6 stiffness in the world frame, no pose, k in [2, 100000], "
         "1 per-joint bounds, 1 rigid)"
     )
+
+
+def test_a_start_far_from_the_pose_is_dropped_with_a_warning(lwr4, task):
+    plain = vsa.optimize(lwr4, task, representatives=6)
+    with pytest.warns(UserWarning, match="q0: the projection onto the pose from it stopped"):
+        far = vsa.optimize(lwr4, task, representatives=6, q0=[2.0, 1.0, 2.0, -0.1, 2.0, 1.0, 2.0])
+    assert "not among the starts" in far.warnings[0]
+    np.testing.assert_array_equal(far.q, plain.q)
+    with pytest.warns(UserWarning, match="not among the starts"):
+        vsa.view(lwr4, task, representatives=6, q0=[2.0, 1.0, 2.0, -0.1, 2.0, 1.0, 2.0], sweep_samples=0)

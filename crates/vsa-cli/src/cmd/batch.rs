@@ -239,6 +239,7 @@ fn batch_one(text: &str) -> CliResult<LineResult> {
             let file = line.task()?;
             let task = resolve(&file)?;
             let doc = optimize_document(&chain, &task, file.pose()?, &run, Progress::Off)?;
+            warnings.extend(doc.warnings.iter().cloned());
             BatchResult::Optimize(Box::new(doc))
         }
         BatchCommand::Stiffness => {

@@ -113,6 +113,9 @@ pub fn run(a: &OptimizeArgs) -> CliResult<()> {
     let doc = with_threads(a.threads, || {
         optimize_document(&chain, &task, pose, &run, progress)
     })?;
+    for w in &doc.warnings {
+        eprintln!("vsa: warning: {w}");
+    }
     if a.json {
         return print_json(&doc);
     }

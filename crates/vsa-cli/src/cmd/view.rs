@@ -135,6 +135,9 @@ fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResul
     with_threads(a.threads, || {
         let result = vsa_nullspace::optimize(chain, &ns_task, &options)
             .map_err(|e| vsa_io::search_error(e, task, &pose))?;
+        if let Some(w) = result.start.warning("--q0") {
+            eprintln!("vsa: warning: {w}");
+        }
         vsa_view::optimize_scene(
             chain,
             &ns_task,

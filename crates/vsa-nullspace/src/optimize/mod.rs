@@ -17,12 +17,15 @@ mod confidence;
 mod finalists;
 mod method;
 mod options;
+mod start;
 
 use finalists::{nested_finalists, screened_searches};
+use start::start_sample;
 
 pub use confidence::{Confidence, StopReason};
 pub use method::SearchMethod;
 pub use options::{OptimizeOptions, Stopping};
+pub use start::StartPosture;
 
 /// The result of [`optimize`].
 #[derive(Debug, Clone)]
@@ -42,6 +45,9 @@ pub struct OptimizeResult {
     pub representatives: Vec<Vec<f64>>,
     /// Manifold samples drawn (the representatives were chosen among them).
     pub samples: usize,
+    /// What became of [`OptimizeOptions::q0`]: not given, one of the starts, or dropped because the
+    /// projection from it did not reach the pose.
+    pub start: StartPosture,
 }
 
 /// Runs `method` from every start in parallel (rayon, one [`Evaluator`] per worker) and returns the results in
@@ -101,30 +107,6 @@ fn search_with(
             },
         )
         .collect()
-}
-
-/// `options.q0` projected onto the pose, if given (checked against the chain and the limits).
-fn start_sample(
-    chain: &Chain,
-    task: &StiffnessTask,
-    options: &OptimizeOptions,
-) -> Result<Vec<Vec<f64>>> {
-    let Some(q0) = &options.q0 else {
-        return Ok(Vec::new());
-    };
-    if q0.len() != chain.dof() {
-        return Err(NullspaceError::Kinematics(
-            vsa_kinematics::KinematicsError::DimensionMismatch {
-                what: "q0",
-                expected: chain.dof(),
-                got: q0.len(),
-            },
-        ));
-    }
-    let mut data = chain.new_data();
-    let projection = options.method.projection();
-    let q = crate::search::start_on_pose(chain, &mut data, &task.pose, q0, projection)?;
-    Ok(vec![q])
 }
 
 /// Samples and representatives of [`optimize`] with [`Stopping::All`]: `(representatives, number of samples)`. The samples are
@@ -285,5 +267,6 @@ pub fn optimize(
         searches,
         representatives: reps,
         samples,
+        start: StartPosture::of(chain, task, options)?,
     })
 }

@@ -65,12 +65,12 @@ pub enum StiffnessError {
     },
     /// Fewer joints are compliant than the task has dimensions (the others are declared rigid): the Cartesian
     /// stiffness is unbounded in some direction for every joint stiffness, whatever the rank of the Jacobian.
-    #[error(
-        "only {compliant} compliant joint(s) for a task of dimension {m} (the others are declared rigid): at least {m} joints must have a spring; declare fewer joints rigid or use a smaller task space"
-    )]
+    #[error("{}", too_few_compliant(*compliant, *joints, *m))]
     TooFewCompliantJoints {
         /// Number of compliant (not rigid) joints.
         compliant: usize,
+        /// Number of joints (compliant and rigid).
+        joints: usize,
         /// Task dimension.
         m: usize,
     },
@@ -163,5 +163,23 @@ pub(crate) fn rank_deficient(cols: &[Vector6<f64>], m: usize) -> StiffnessError 
             .count(),
         m,
         singular_values,
+    }
+}
+
+/// The message of [`StiffnessError::TooFewCompliantJoints`]: a chain with too few joints needs a smaller task
+/// space; one with joints declared rigid can also declare fewer.
+fn too_few_compliant(compliant: usize, joints: usize, m: usize) -> String {
+    if compliant == joints {
+        format!(
+            "the chain has {joints} joint(s) for a task of dimension {m}: at least {m} joints must have a \
+             spring; use a task space of at most {joints} directions"
+        )
+    } else {
+        format!(
+            "only {compliant} of the {joints} joints are compliant ({} declared rigid) for a task of \
+             dimension {m}: at least {m} joints must have a spring; declare fewer joints rigid or use a \
+             smaller task space",
+            joints - compliant
+        )
     }
 }

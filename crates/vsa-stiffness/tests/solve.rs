@@ -388,7 +388,31 @@ fn too_few_compliant_joints_is_reported_as_such() {
         .unwrap_err();
     assert_eq!(
         err,
-        StiffnessError::TooFewCompliantJoints { compliant: 5, m: 6 }
+        StiffnessError::TooFewCompliantJoints {
+            compliant: 5,
+            joints: 6,
+            m: 6
+        }
     );
-    assert!(err.to_string().contains("only 5 compliant joints"), "{err}");
+    assert!(
+        err.to_string()
+            .starts_with("only 5 of the 6 joints are compliant (1 declared rigid)"),
+        "{err}"
+    );
+    // Without rigid joints, too few joints: the advice is the task space alone.
+    let short = j.columns(0, 5).into_owned();
+    let e = StiffnessSolver::new()
+        .solve(
+            &short,
+            &target,
+            &WeightMatrix::paper_eq17(),
+            &JointStiffnessBounds::uniform(5, 1.0, 1e5).unwrap(),
+            &SolveOptions::default(),
+        )
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("the chain has 5 joint(s) for a task of dimension 6") && !e.contains("rigid"),
+        "{e}"
+    );
 }

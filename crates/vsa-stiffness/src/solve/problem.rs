@@ -134,6 +134,7 @@ impl Problem {
         if self.compliant < m {
             return Err(StiffnessError::TooFewCompliantJoints {
                 compliant: self.compliant,
+                joints: self.rigid.len(),
                 m,
             });
         }

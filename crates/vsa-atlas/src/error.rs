@@ -35,6 +35,19 @@ pub enum AtlasError {
         /// The valid range.
         reason: &'static str,
     },
+    /// A grid with more points than [`crate::MAX_GRID_POINTS`]: probably a mistake (each point is a posture
+    /// search of milliseconds, and the list alone would take gigabytes).
+    #[error(
+        "{what}: {count} points is more than {max}, probably a mistake (each point is a search of milliseconds)"
+    )]
+    TooLarge {
+        /// The grid (`grid`, `region`).
+        what: &'static str,
+        /// Its points (saturated at `usize::MAX`).
+        count: usize,
+        /// The most accepted.
+        max: usize,
+    },
     /// A grid axis that holds no value or a non-finite end.
     #[error("grid axis {axis}: {reason}")]
     InvalidGrid {

@@ -84,7 +84,10 @@ pub struct Grid {
 impl Grid {
     /// Number of points.
     pub fn len(&self) -> usize {
-        self.x.count * self.y.count * self.z.count
+        self.x
+            .count
+            .saturating_mul(self.y.count)
+            .saturating_mul(self.z.count)
     }
 
     /// Whether the grid has no point (an axis with count 0).
@@ -97,6 +100,7 @@ impl Grid {
         self.x.check("x")?;
         self.y.check("y")?;
         self.z.check("z")?;
+        check_size("grid", self.len())?;
         let (xs, ys, zs) = (self.x.values(), self.y.values(), self.z.values());
         let mut out = Vec::with_capacity(self.len());
         for &z in &zs {
@@ -108,6 +112,21 @@ impl Grid {
         }
         Ok(out)
     }
+}
+
+/// Most points of a grid of tool points or of base placements.
+pub const MAX_GRID_POINTS: usize = 10_000_000;
+
+/// Refuses a grid of more than [`MAX_GRID_POINTS`] points.
+pub(crate) fn check_size(what: &'static str, count: usize) -> Result<()> {
+    if count > MAX_GRID_POINTS {
+        return Err(AtlasError::TooLarge {
+            what,
+            count,
+            max: MAX_GRID_POINTS,
+        });
+    }
+    Ok(())
 }
 
 /// The points of shard `index` of `count` (numbered from 0) of a list of `len` points: consecutive ranges

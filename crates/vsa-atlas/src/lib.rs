@@ -19,7 +19,7 @@ mod reach;
 pub use atlas::{Atlas, AtlasEntry, AtlasOptions, atlas, atlas_with_progress};
 pub use engine::{Continuation, Progress};
 pub use error::{AtlasError, Result};
-pub use grid::{Grid, GridAxis, shard};
+pub use grid::{Grid, GridAxis, MAX_GRID_POINTS, shard};
 pub use place::{BasePlacement, Placement, PlacementCandidate, place, place_with_progress};
 pub use point::{Origin, PointOutcome, PointSolution, ToolPoint, Unreached};
 pub use reach::{Reachability, SEEDS};

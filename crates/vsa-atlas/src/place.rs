@@ -38,7 +38,9 @@ impl BasePlacement {
         for (axis, a) in [("x", &x), ("y", &y), ("yaw", &yaw)] {
             GridAxis::new(axis, a.start, a.end, a.count)?;
         }
-        let mut out = Vec::with_capacity(x.count * y.count * yaw.count);
+        let count = x.count.saturating_mul(y.count).saturating_mul(yaw.count);
+        crate::grid::check_size("region", count)?;
+        let mut out = Vec::with_capacity(count);
         for &t in &yaw.values() {
             for &b in &y.values() {
                 for &a in &x.values() {

@@ -317,6 +317,10 @@ fn place_bad_input_exits_2() {
     assert!(!csv.exists());
     bad(&args("0:1:0,0"), "nx = 0");
     bad(&args("0:1:2,0,nan"), "not finite");
+    bad(
+        &args("0.9:1.1:100000,-0.2:0.2:100000,0:1:100000"),
+        "region: 1000000000000000 points is more than 10000000",
+    );
     let mut many = args("0,0");
     let at = many.iter().position(|a| *a == "2").unwrap();
     many[at] = "2000000";

@@ -357,3 +357,69 @@ fn progress_lines_appear_with_the_flag_and_change_nothing_else() {
         assert_eq!(doc[key], plain[key], "{key}");
     }
 }
+
+/// Counts that would exhaust the memory are refused in one line (exit 2), in a command and in a batch line
+/// (the other lines still run): starts, atlas grids and placement regions.
+#[test]
+fn huge_counts_are_refused_not_a_crash() {
+    let (lwr4, task) = (
+        fixture("robots/lwr4.urdf"),
+        fixture("tasks/lwr4_paper_like.toml"),
+    );
+    let base = [
+        "--urdf",
+        lwr4.as_str(),
+        "--tip",
+        "lwr_flange",
+        "--task",
+        task.as_str(),
+    ];
+    let q = "--q=0.1,0.5,-0.2,-1.2,0.3,0.8,0";
+    let mut a = vec!["stiffness"];
+    a.extend(base);
+    a.extend([q, "--starts", "4294967296"]);
+    refused(&a, &["starts = 4294967296: more than 1000000"]);
+    let mut a = vec!["atlas"];
+    a.extend(base);
+    a.extend([
+        "--grid",
+        "0.2:0.7:100000,-0.4:0.4:100000,0.5",
+        "--out",
+        "/tmp/never-vsa.csv",
+    ]);
+    refused(&a, &["grid: 10000000000 points is more than 10000000"]);
+    assert!(!std::path::Path::new("/tmp/never-vsa.csv").exists());
+    // A batch line with such a count is an error record; the line before it still has its result.
+    let fk = format!(
+        r#"{{"id": "a", "command": "fk", "urdf": "{lwr4}", "tip": "lwr_flange", "q": [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0]}}"#
+    );
+    let big = format!(
+        r#"{{"id": "b", "command": "stiffness", "urdf": "{lwr4}", "tip": "lwr_flange", "task": "{task}", "q": [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0], "starts": 4294967296}}"#
+    );
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("vsa"))
+        .arg("batch")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(format!("{fk}\n{big}\n").as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let records: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(records.len(), 2, "{}", stderr(&out));
+    assert_eq!(records[0]["ok"], true);
+    assert_eq!(records[1]["ok"], false);
+    assert!(
+        records[1]["error"]
+            .to_string()
+            .contains("more than 1000000")
+    );
+}

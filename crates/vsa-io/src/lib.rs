@@ -71,7 +71,7 @@ pub use place::{
 };
 pub use resolve::{QUATERNION_TOLERANCE, Task};
 pub use scenario::{ScenarioFile, SearchSpec};
-pub use stiffness::{ErrorsDocument, StiffnessDocument, StiffnessRun};
+pub use stiffness::{ErrorsDocument, MAX_STARTS, StiffnessDocument, StiffnessRun, check_starts};
 pub use task::{JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightPreset, WeightsSpec};
 pub use task_space::TaskSpaceSpec;
 

@@ -46,6 +46,23 @@ impl From<&ErrorVector> for ErrorsDocument {
     }
 }
 
+/// Most starts of the stiffness solve a run accepts: beyond it the number is probably a mistake (10 000
+/// starts take about 0.4 s; 10^8 take an hour and 8 GB).
+pub const MAX_STARTS: usize = 1_000_000;
+
+/// Checks that a number of starts given by a user is at most [`MAX_STARTS`].
+pub fn check_starts(starts: usize) -> Result<()> {
+    if starts > MAX_STARTS {
+        return Err(IoError::Input {
+            message: format!(
+                "starts = {starts}: more than {MAX_STARTS} starts of the stiffness solve is probably a mistake \
+                 (10 000 take about 0.4 s)"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Options of [`StiffnessDocument::compute`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct StiffnessRun {
@@ -117,6 +134,7 @@ impl StiffnessDocument {
     /// Solves `task` at `q` (the Jacobian in the task's frame, its task-space rows) and builds the document.
     pub fn compute(chain: &Chain, q: &[f64], task: &Task, run: StiffnessRun) -> Result<Self> {
         check_q(chain, q, "q")?;
+        check_starts(run.starts)?;
         let mut data = chain.new_data();
         let j6 = compute_jacobian(chain, &mut data, q, task.frame.jacobian_frame())?;
         let j = task.space.jacobian(j6);

@@ -111,6 +111,7 @@ pub fn best_joint_stiffness(
     seed: i128,
 ) -> PyResult<BestStiffness> {
     let starts = crate::keywords::natural(starts, "starts")?;
+    vsa_io::check_starts(starts).map_err(crate::error::to_py)?;
     let seed = crate::keywords::seed(seed)?;
     let j = matrix(jacobian, "jacobian", None, None)?;
     let (m, n) = j.shape();

@@ -254,6 +254,10 @@ def test_bad_solve_inputs(lwr4, task):
         vsa.stiffness(lwr4, Q, task, seed=2**64)
     with pytest.raises(vsa.VsaError, match="^starts must be a non-negative integer, got -2$"):
         vsa.stiffness(lwr4, Q, task, starts=-2)
+    with pytest.raises(vsa.VsaError, match="starts = 1000000000000: more than 1000000"):
+        vsa.stiffness(lwr4, Q, task, starts=10**12)
+    with pytest.raises(vsa.VsaError, match="grid: 10000000000 points is more than 10000000"):
+        vsa.grid((0.3, 0.6, 100000), (0.0, 1.0, 100000), 0.4)
     # The largest seed is a seed.
     assert vsa.stiffness(lwr4, Q, task, seed=2**64 - 1).objective > 0
     far = task_pose(task)

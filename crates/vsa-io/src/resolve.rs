@@ -120,7 +120,9 @@ impl TaskFile {
         }
         if let Some(q) = self.pose.as_ref().and_then(|p| p.quaternion_wxyz) {
             let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
-            if norm != 1.0 && (norm - 1.0).abs() <= QUATERNION_TOLERANCE {
+            // Off 1 by round-off only (a quaternion written in full precision): normalised silently.
+            let off = (norm - 1.0).abs();
+            if off > 1e-12 && off <= QUATERNION_TOLERANCE {
                 w.push(format!(
                     "{file}: [pose] quaternion_wxyz = {q:?} has norm {norm}; normalised"
                 ));

@@ -85,6 +85,13 @@ fn probable_mistakes_are_warnings() {
     let r = t.pose().unwrap();
     assert!((r.rotation.matrix().determinant() - 1.0).abs() < 1e-12);
     assert!(t.warnings()[0].contains("normalised"));
+    // Off by round-off only (1 ulp, as from a rotation matrix converted in full precision): no warning.
+    let t = parse(&format!(
+        "{base}quaternion_wxyz = [{}, 0.0, {}, 0.0]\n",
+        s * (1.0 - f64::EPSILON),
+        s
+    ));
+    assert!(t.warnings().is_empty(), "{:?}", t.warnings());
 }
 
 #[test]

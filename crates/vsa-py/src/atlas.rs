@@ -15,8 +15,13 @@ use crate::task::Task;
 use crate::threads::with_threads;
 
 /// The library's task of an atlas: the task's stiffness, weights, bounds and its pose's orientation.
-pub(crate) fn atlas_task(r: &Robot, t: &Task, what: &str) -> PyResult<StiffnessTask> {
-    let task = t.file.resolve(&r.chain).map_err(to_py)?;
+pub(crate) fn atlas_task(
+    py: Python<'_>,
+    r: &Robot,
+    t: &Task,
+    what: &str,
+) -> PyResult<StiffnessTask> {
+    let task = t.resolve(py, &r.chain)?;
     if task.space.dim() != 6 {
         return Err(vsa_err(format!(
             "{}: the {what} needs a spatial (6 x 6) task; task_space has dimension {}",
@@ -269,7 +274,7 @@ pub fn atlas(
     );
     let block = natural(block, "block")?;
     let r = robot.get();
-    let ns_task = atlas_task(r, task.get(), "atlas")?;
+    let ns_task = atlas_task(robot.py(), r, task.get(), "atlas")?;
     let points = tool_points(positions)?;
     if representatives == 0 {
         return Err(vsa_err("representatives must be at least 1"));

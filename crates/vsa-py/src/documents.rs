@@ -308,7 +308,7 @@ pub fn stiffness(
         "q",
         crate::keywords::limit_policy(allow_outside_limits),
     )?;
-    let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
+    let resolved = t.resolve(robot.py(), &r.chain)?;
     let run = StiffnessRun {
         starts: starts.unwrap_or(0),
         seed,
@@ -349,7 +349,7 @@ pub fn optimize(
     let method = search_method(method)?;
     let (threads, patience, allow) = crate::keywords::optimize_keywords(options)?;
     let q0 = q0.map(|v| start_vector(r, v, allow)).transpose()?;
-    let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
+    let resolved = t.resolve(robot.py(), &r.chain)?;
     if resolved.space.dim() != 6 {
         return Err(to_py(vsa_io::IoError::Robot {
             file: resolved.source.clone(),

@@ -245,7 +245,7 @@ fn waypoints(r: &Robot, obj: &Bound<'_, PyAny>) -> PyResult<Vec<StiffnessTask>> 
                 "waypoints[{i}] is not a Task (give Task objects with a pose)"
             ))
         })?;
-        let task = crate::atlas::atlas_task(r, t.get(), "placement")
+        let task = crate::atlas::atlas_task(obj.py(), r, t.get(), "placement")
             .map_err(|e| vsa_err(format!("waypoints[{i}]: {e}")))?;
         out.push(task);
     }

@@ -42,11 +42,27 @@ fn built_message(what: &str) -> String {
     }
 }
 
+impl Task {
+    /// The task resolved against `chain` (as `vsa` resolves it), with the note of an automatic task space
+    /// as a `UserWarning` (the command prints it on stderr).
+    pub(crate) fn resolve(
+        &self,
+        py: Python<'_>,
+        chain: &vsa_kinematics::Chain,
+    ) -> PyResult<vsa_io::Task> {
+        let task = self.file.resolve(chain).map_err(to_py)?;
+        if let Some(note) = &task.task_space_note {
+            crate::documents::warn(py, note)?;
+        }
+        Ok(task)
+    }
+}
+
 /// The source name of a task built from arrays (`Task(...)`).
 const BUILT: &str = "Task()";
 
 impl Task {
-    fn parse(text: String, source: &str) -> PyResult<Task> {
+    fn parse(py: Python<'_>, text: String, source: &str) -> PyResult<Task> {
         let file = TaskFile::parse(&text, source).map_err(|e| match e {
             // A task built from arrays has no file: the parser's line, column and line text are of text the
             // user never wrote, so only what is wrong is kept.
@@ -65,6 +81,10 @@ impl Task {
         file.weights(m).map_err(to_py)?;
         if file.pose.is_some() {
             file.pose().map_err(to_py)?;
+        }
+        // The warnings `vsa` prints for a task file (a rotation that looks like radians, ...).
+        for w in file.warnings() {
+            crate::documents::warn(py, &w)?;
         }
         Ok(Task { file, text })
     }
@@ -218,6 +238,7 @@ impl Task {
     #[new]
     #[pyo3(signature = (stiffness=None, **options))]
     fn new(
+        py: Python<'_>,
         stiffness: Option<&Bound<'_, PyAny>>,
         options: Option<&Bound<'_, PyDict>>,
     ) -> PyResult<Task> {
@@ -266,23 +287,23 @@ impl Task {
         doc.insert("joints".into(), Value::Table(joints_table(&opt)?));
         let text = toml::to_string(&doc)
             .map_err(|e| vsa_err(format!("internal: cannot write the task: {e}")))?;
-        Task::parse(text, BUILT)
+        Task::parse(py, text, BUILT)
     }
 
     /// Reads a task file (TOML, docs/TASKS.md).
     #[staticmethod]
-    fn from_toml(path: std::path::PathBuf) -> PyResult<Task> {
+    fn from_toml(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Task> {
         let file = path.display().to_string();
         let text = std::fs::read_to_string(&path)
             .map_err(|e| vsa_err(format!("cannot read task file {file}: {e}")))?;
-        Task::parse(text, &file)
+        Task::parse(py, text, &file)
     }
 
     /// Parses task-file text; `source` names it in messages.
     #[staticmethod]
     #[pyo3(signature = (text, source="<string>"))]
-    fn from_toml_string(text: String, source: &str) -> PyResult<Task> {
-        Task::parse(text, source)
+    fn from_toml_string(py: Python<'_>, text: String, source: &str) -> PyResult<Task> {
+        Task::parse(py, text, source)
     }
 
     /// The task as task-file text (what a pickle carries).

@@ -285,7 +285,7 @@ pub fn view(
 ) -> PyResult<View> {
     let (r, t) = (robot.get(), task.get());
     let py = robot.py();
-    let resolved = t.file.resolve(&r.chain).map_err(to_py)?;
+    let resolved = t.resolve(py, &r.chain)?;
     if resolved.space.dim() != 6 {
         return Err(vsa_err(format!(
             "{}: view needs a spatial (6 x 6) task; task_space has dimension {}",

@@ -376,3 +376,19 @@ def test_a_start_far_from_the_pose_is_dropped_with_a_warning(lwr4, task):
     np.testing.assert_array_equal(far.q, plain.q)
     with pytest.warns(UserWarning, match="not among the starts"):
         vsa.view(lwr4, task, representatives=6, q0=[2.0, 1.0, 2.0, -0.1, 2.0, 1.0, 2.0], sweep_samples=0)
+
+
+def test_task_warnings_and_notes_are_user_warnings(tmp_path):
+    # What `vsa` prints on stderr for a task reaches Python users as UserWarnings.
+    text = TASK.read_text().replace("rotation_rpy_deg = [180.0, 0.0, 0.0]", "rotation_rpy_deg = [3.14159, 0.0, 0.0]")
+    path = tmp_path / "rad.toml"
+    path.write_text(text)
+    with pytest.warns(UserWarning, match="looks like radians"):
+        vsa.Task.from_toml(str(path))
+    with pytest.warns(UserWarning, match="looks like radians"):
+        vsa.Task.from_toml_string(text)
+    pendulum = vsa.Robot.from_urdf(str(ROBOTS / "pendulum_gripper.urdf"), tip="hand")
+    spatial = vsa.Task.from_toml(str(TASKS / "pendulum_spatial.toml"))
+    with pytest.warns(UserWarning, match="planar-yz"):
+        r = vsa.stiffness(pendulum, [0.3, 0.5], spatial)
+    assert r.task_space == ["vy", "vz"]

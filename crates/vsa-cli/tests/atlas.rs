@@ -321,6 +321,13 @@ fn place_bad_input_exits_2() {
         &args("0.9:1.1:100000,-0.2:0.2:100000,0:1:100000"),
         "region: 1000000000000000 points is more than 10000000",
     );
+    // A table file name that is not .csv is refused, as by vsa atlas.
+    let mut json = args("0,0");
+    let json_out = dir.join("p.json");
+    let at = json.iter().position(|a| *a == c).unwrap();
+    json[at] = json_out.to_str().unwrap();
+    bad(&json, "unknown table format '.json'");
+    assert!(!json_out.exists());
     let mut many = args("0,0");
     let at = many.iter().position(|a| *a == "2").unwrap();
     many[at] = "2000000";

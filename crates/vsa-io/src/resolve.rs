@@ -118,6 +118,16 @@ impl TaskFile {
                 ));
             }
         }
+        for name in self
+            .joints
+            .rigid
+            .iter()
+            .filter(|n| self.joints.bounds.contains_key(*n))
+        {
+            w.push(format!(
+                "{file}: [joints] joint '{name}' is rigid and has bounds; it is rigid (the bounds are unused)"
+            ));
+        }
         if let Some(q) = self.pose.as_ref().and_then(|p| p.quaternion_wxyz) {
             let norm = q.iter().map(|x| x * x).sum::<f64>().sqrt();
             // Off 1 by round-off only (a quaternion written in full precision): normalised silently.
@@ -153,7 +163,15 @@ impl TaskFile {
             }
             self.square(rows, m, "[stiffness] matrix")?
         } else if m == 6 {
-            let axes = rotation_from_rpy(degrees(s.axes_rpy_deg.unwrap_or([0.0; 3])));
+            let rpy = s.axes_rpy_deg.unwrap_or([0.0; 3]);
+            if let Some(i) = rpy.iter().position(|x| !x.is_finite()) {
+                return Err(self.invalid(
+                    "[stiffness] axes_rpy_deg",
+                    rpy,
+                    format!("entry {i} is {}: the angles must be finite", rpy[i]),
+                ));
+            }
+            let axes = rotation_from_rpy(degrees(rpy));
             let t = self.eigenvalues("translational", &s.translational, 3)?;
             let r = self.eigenvalues("rotational", &s.rotational, 3)?;
             return CartesianStiffness::from_principal_axes(
@@ -186,7 +204,17 @@ impl TaskFile {
                 v,
                 format!("needs {want} values (one per direction of the task space)"),
             )),
-            Some(v) => Ok(v.clone()),
+            Some(v) => match v.iter().position(|x| !x.is_finite()) {
+                Some(i) => Err(self.invalid(
+                    &full,
+                    v,
+                    format!(
+                        "entry {i} is {}: every eigenvalue must be a finite number",
+                        v[i]
+                    ),
+                )),
+                None => Ok(v.clone()),
+            },
         }
     }
 
@@ -288,6 +316,19 @@ impl TaskFile {
             bounds = bounds.with_rigid(index("[joints] rigid", name)?);
         }
         Ok(bounds)
+    }
+
+    /// Checks the stiffness bounds that need no robot: the global `k_min, k_max` and every per-joint pair
+    /// (the joint names are checked against a chain by [`TaskFile::bounds`]).
+    pub fn check_bounds(&self) -> Result<()> {
+        let j = &self.joints;
+        JointStiffnessBounds::new(vec![j.k_min], vec![j.k_max])
+            .map_err(|e| self.bounds_error(e, &[None]))?;
+        for (name, [a, b]) in &j.bounds {
+            JointStiffnessBounds::new(vec![*a], vec![*b])
+                .map_err(|e| self.bounds_error(e, &[Some(name.as_str())]))?;
+        }
+        Ok(())
     }
 
     /// The error of bounds that describe no spring, naming the key that set them: `[joints] bounds` and the

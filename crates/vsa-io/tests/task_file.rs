@@ -269,6 +269,52 @@ fn fixed_length_arrays_refuse_extra_numbers() {
     assert!(e.contains("invalid length 4, expected 3 numbers"), "{e}");
 }
 
+/// Bounds are checked without a robot too (a task built in Python fails where it is made), and a joint both
+/// rigid and bounded is a warning.
+#[test]
+fn bounds_are_checked_before_a_robot_is_known() {
+    let text = std::fs::read_to_string(fixture("tasks/lwr4_paper_like.toml")).unwrap();
+    let t = parse(&text.replace("k_min = 10.0", "k_min = 0.0"));
+    let e = t.check_bounds().unwrap_err().to_string();
+    assert!(e.contains("[joints] k_min, k_max = [0.0, 10000.0]"), "{e}");
+    let t = parse(&text.replace(
+        "k_max = 10000.0",
+        "k_max = 10000.0\nbounds = { elbow = [5.0, 1.0] }\nrigid = [\"elbow\"]",
+    ));
+    let e = t.check_bounds().unwrap_err().to_string();
+    assert!(
+        e.contains("[joints] bounds.elbow = [5.0, 1.0]: k_min > k_max"),
+        "{e}"
+    );
+    assert!(
+        t.warnings()
+            .iter()
+            .any(|w| w.contains("'elbow' is rigid and has bounds"))
+    );
+    assert!(parse(&text).check_bounds().is_ok());
+}
+
+/// A NaN in the eigenvalue form names its key and entry.
+#[test]
+fn non_finite_eigenvalues_and_axes_name_their_key_and_entry() {
+    let text = std::fs::read_to_string(fixture("tasks/lwr4_paper_like.toml")).unwrap();
+    let e = err(&text.replace("[500.0, 1500.0, 3000.0]", "[500.0, 1500.0, nan]"));
+    assert!(
+        e.contains("[stiffness] translational = [500.0, 1500.0, NaN]: entry 2 is NaN"),
+        "{e}"
+    );
+    let e = err(&text.replace("[20.0, 60.0, 150.0]", "[nan, 60.0, 150.0]"));
+    assert!(
+        e.contains("[stiffness] rotational") && e.contains("entry 0 is NaN"),
+        "{e}"
+    );
+    let e = err(&text.replace("[0.0, 0.0, 30.0]", "[0.0, inf, 30.0]"));
+    assert!(
+        e.contains("[stiffness] axes_rpy_deg") && e.contains("entry 1 is inf"),
+        "{e}"
+    );
+}
+
 #[test]
 fn scenarios_parse_with_the_same_schema() {
     for name in ["lwr4_7dof", "lwr4_on_base_10dof"] {

@@ -277,6 +277,21 @@ fn region(obj: &Bound<'_, PyAny>) -> PyResult<Vec<BasePlacement>> {
     if out.is_empty() {
         return Err(vsa_err("region has no placement (R = 0)"));
     }
+    // A yaw beyond one turn is degrees given where radians are expected (the command's --region takes
+    // degrees).
+    if let Some((i, p)) = out
+        .iter()
+        .enumerate()
+        .find(|(_, p)| p.yaw.abs() > std::f64::consts::TAU)
+    {
+        return Err(vsa_err(format!(
+            "region[{i}, 2]: yaw {} rad is more than one turn; this looks like degrees ({} deg = {:.4} \
+             rad): the yaw of region is in radians here (vsa place --region takes degrees)",
+            p.yaw,
+            p.yaw,
+            p.yaw.to_radians()
+        )));
+    }
     Ok(out)
 }
 

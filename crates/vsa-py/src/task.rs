@@ -82,6 +82,7 @@ impl Task {
         if file.pose.is_some() {
             file.pose().map_err(to_py)?;
         }
+        file.check_bounds().map_err(to_py)?;
         // The warnings `vsa` prints for a task file (a rotation that looks like radians, ...).
         for w in file.warnings() {
             crate::documents::warn(py, &w)?;

@@ -273,6 +273,8 @@ def test_bad_place_input_raises_vsa_error(lwr4, tmp_path):
         vsa.place(lwr4, [], REGION_ARRAY)
     with raises("representatives = 2000000: more than 1000000"):
         vsa.place(lwr4, str(path), REGION_ARRAY, representatives=2_000_000)
+    with raises(r"region\[1, 2\]: yaw -30 rad is more than one turn; this looks like degrees \(-30 deg = -0.5236 rad\)"):
+        vsa.place(lwr4, str(path), [[0.9, 0.0, 0.5], [1.0, 0.1, -30.0]])
     with raises("representatives must be a non-negative integer, got -3"):
         vsa.place(lwr4, str(path), REGION_ARRAY, representatives=-3)
     no_pose = vsa.Task(translational=[1e3, 2e3, 3e3], rotational=[10, 20, 30], axes_rpy_deg=[0, 0, 0])

@@ -264,7 +264,7 @@ pub fn run(a: &AtlasArgs) -> CliResult<()> {
 }
 
 /// Errors for an `--out` whose extension is not a table format this build writes.
-fn check_format(path: &Path) -> CliResult<()> {
+pub(crate) fn check_format(path: &Path) -> CliResult<()> {
     match path.extension().and_then(|e| e.to_str()) {
         Some("csv") | None => Ok(()),
         Some(other) => Err(CliError::Input(format!(

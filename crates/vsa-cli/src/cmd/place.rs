@@ -72,6 +72,9 @@ fn print_text(doc: &PlaceDocument) {
 
 /// Runs `vsa place`.
 pub fn run(a: &PlaceArgs) -> CliResult<()> {
+    if let Some(out) = &a.out {
+        crate::cmd::atlas::check_format(out)?;
+    }
     if a.representatives == 0 {
         return Err(CliError::Input(
             "--representatives must be at least 1".into(),

@@ -284,7 +284,8 @@ def grid(
     text of `vsa atlas --grid` ("x0:x1:nx,y0:y1:ny,z0:z1:nz")."""
 
 def shard(points: int, index: int, count: int, block: int = 64) -> Tuple[int, int]:
-    """Rows (start, stop) of part `index` of `count` of `points` points, cut at multiples of `block`."""
+    """Rows (start, stop) of part `index` (from 0 to count - 1; `vsa atlas --shard` counts from 1) of `count` of
+    `points` points, cut at multiples of `block`."""
 
 class PlacementResult:
     """Every candidate base placement and the best one (as `vsa place`)."""

@@ -15,7 +15,7 @@ use vsa_io::{OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun};
 use vsa_nullspace::StiffnessTask;
 
 use crate::convert::{array2_out, floats, vector_out};
-use crate::error::{to_py, vsa_err};
+use crate::error::{to_py, vsa_err, warn};
 use crate::keywords::natural;
 use crate::robot::Robot;
 use crate::task::Task;
@@ -275,14 +275,6 @@ pub(crate) fn start_vector(
         warn(v.py(), &w)?;
     }
     Ok(q0)
-}
-
-/// Emits `message` as a Python `UserWarning` (at the caller's line).
-pub(crate) fn warn(py: Python<'_>, message: &str) -> PyResult<()> {
-    let text = std::ffi::CString::new(message.replace('\0', " "))
-        .map_err(|e| vsa_err(format!("warning text: {e}")))?;
-    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
-    PyErr::warn(py, &category, &text, 1)
 }
 
 /// Best joint stiffness of `robot` at posture `q` for `task` (as `vsa stiffness`): the Jacobian in the

@@ -1,7 +1,7 @@
-//! The package's one exception type.
+//! The package's one exception type, and its warnings (`UserWarning`).
 
-use pyo3::PyErr;
 use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
 
 pyo3::create_exception!(
     vsa_stiffness,
@@ -20,4 +20,12 @@ pub fn vsa_err(msg: impl Into<String>) -> PyErr {
 /// Maps any library error to a `VsaError` with its message.
 pub fn to_py<E: std::fmt::Display>(e: E) -> PyErr {
     vsa_err(e.to_string())
+}
+
+/// Emits `message` as a Python `UserWarning` (at the caller's line).
+pub(crate) fn warn(py: Python<'_>, message: &str) -> PyResult<()> {
+    let text = std::ffi::CString::new(message.replace('\0', " "))
+        .map_err(|e| vsa_err(format!("warning text: {e}")))?;
+    let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
+    PyErr::warn(py, &category, &text, 1)
 }

@@ -103,7 +103,7 @@ pub(crate) fn attach(
     })?;
     for note in &scene.notes {
         if note.contains("not drawn") || note == vsa_view::NO_MESH_NOTE {
-            crate::documents::warn(py, note)?;
+            crate::error::warn(py, note)?;
         }
     }
     Ok(())

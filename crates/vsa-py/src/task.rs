@@ -52,7 +52,7 @@ impl Task {
     ) -> PyResult<vsa_io::Task> {
         let task = self.file.resolve(chain).map_err(to_py)?;
         if let Some(note) = &task.task_space_note {
-            crate::documents::warn(py, note)?;
+            crate::error::warn(py, note)?;
         }
         Ok(task)
     }
@@ -85,7 +85,7 @@ impl Task {
         file.check_bounds().map_err(to_py)?;
         // The warnings `vsa` prints for a task file (a rotation that looks like radians, ...).
         for w in file.warnings() {
-            crate::documents::warn(py, &w)?;
+            crate::error::warn(py, &w)?;
         }
         Ok(Task { file, text })
     }

@@ -259,7 +259,7 @@ fn searched(
         })
         .map_err(vsa_err)?;
     if let Some(w) = dropped {
-        crate::documents::warn(py, &w)?;
+        crate::error::warn(py, &w)?;
     }
     Ok(scene)
 }

@@ -194,14 +194,16 @@ pub fn optimize(
     task: &StiffnessTask,
     options: &OptimizeOptions,
 ) -> Result<OptimizeResult> {
-    if options.representatives == 0 {
+    let cap = options.representatives;
+    if cap == 0 {
+        let reason = "need at least one representative";
+        let (name, value) = ("representatives", 0.0);
         return Err(NullspaceError::InvalidOption {
-            name: "representatives",
-            value: 0.0,
-            reason: "need at least one representative",
+            name,
+            value,
+            reason,
         });
     }
-    let cap = options.representatives;
     // An upper bound: every representative is searched at most twice (screened, then as a finalist), so the
     // total only shrinks (when the finalists are chosen, and at the end to what was done).
     let tracker = Tracker::new(&options.progress, 2 * cap);
@@ -239,17 +241,7 @@ pub fn optimize(
     } = run;
     let mut finals: Vec<f64> = converged.iter().map(|&i| searches[i].objective).collect();
     let confidence = Confidence::of(&mut finals, stop, reps.len());
-    let (best_index, _) =
-        searches
-            .iter()
-            .enumerate()
-            .fold((0usize, f64::INFINITY), |acc, (i, r)| {
-                if r.objective < acc.1 {
-                    (i, r.objective)
-                } else {
-                    acc
-                }
-            });
+    let best_index = lowest(&searches);
     let mut best = searches[best_index].clone();
     let mut eval = Evaluator::new(chain, task)?;
     let solution = eval.solve_full(&best.q)?;
@@ -269,4 +261,19 @@ pub fn optimize(
         samples,
         start: StartPosture::of(chain, task, options)?,
     })
+}
+
+/// The index of the search with the lowest `B` (the first of equals; 0 for none).
+fn lowest(searches: &[LocalSearchResult]) -> usize {
+    searches
+        .iter()
+        .enumerate()
+        .fold((0usize, f64::INFINITY), |acc, (i, r)| {
+            if r.objective < acc.1 {
+                (i, r.objective)
+            } else {
+                acc
+            }
+        })
+        .0
 }

@@ -34,6 +34,24 @@ fn ok_json(args: &[&str]) -> (serde_json::Value, String) {
 
 const PANDA_TIP: &str = "panda_flange";
 
+/// `vsa batch` with `input` on stdin.
+fn batch(input: &str) -> std::process::Output {
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("vsa"))
+        .arg("batch")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
+}
+
 #[test]
 fn joint_values_in_degrees_are_refused_and_say_so() {
     let panda = fixture("robots/panda.urdf");
@@ -273,20 +291,7 @@ fn batch_lines_check_joint_values_too() {
         line(""),
         line(r#", "allow_outside_limits": true"#)
     );
-    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("vsa"))
-        .arg("batch")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = batch(&input);
     assert_eq!(out.status.code(), Some(2));
     let records: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
         .lines()
@@ -396,20 +401,7 @@ fn huge_counts_are_refused_not_a_crash() {
     let big = format!(
         r#"{{"id": "b", "command": "stiffness", "urdf": "{lwr4}", "tip": "lwr_flange", "task": "{task}", "q": [0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0], "starts": 4294967296}}"#
     );
-    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("vsa"))
-        .arg("batch")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(format!("{fk}\n{big}\n").as_bytes())
-        .unwrap();
-    let out = child.wait_with_output().unwrap();
+    let out = batch(&format!("{fk}\n{big}\n"));
     let records: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
         .lines()
         .map(|l| serde_json::from_str(l).unwrap())

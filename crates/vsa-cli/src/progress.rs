@@ -72,10 +72,12 @@ impl Progress {
     }
 }
 
-/// `optimize: 40/200 local searches, 3.1 s, ETA 12 s`.
+/// `optimize: 40/200 local searches, 3.1 s, ETA 12 s`. The ETA is "unknown" until 2 % of the total is done
+/// (the first searches say little about the rest: the first line of a 2000-search run said 886 s for a run of
+/// 1.7 s).
 pub fn line(what: &str, done: usize, total: usize, elapsed: Duration) -> String {
     let t = elapsed.as_secs_f64();
-    let eta = if done == 0 {
+    let eta = if done == 0 || 50 * done < total {
         "unknown".to_string()
     } else {
         format!(
@@ -96,6 +98,9 @@ mod tests {
         assert_eq!(l, "optimize: 40/200 local searches, 2.0 s, ETA 8 s");
         assert!(line("x", 0, 10, Duration::ZERO).ends_with("ETA unknown"));
         assert!(line("x", 10, 10, Duration::from_secs(1)).ends_with("ETA 0 s"));
+        // Too little done to tell: 1 of 2000.
+        assert!(line("x", 1, 2000, Duration::from_millis(400)).ends_with("ETA unknown"));
+        assert!(line("x", 40, 2000, Duration::from_secs(1)).ends_with("ETA 49 s"));
     }
 
     #[test]

@@ -53,6 +53,11 @@ pub fn check_joint_values_hinted(
     allow: &str,
 ) -> Result<Vec<String>> {
     crate::check_q(chain, q, what)?;
+    // A rotational entry beyond one turn elsewhere in the vector: an entry outside its limits but within
+    // one turn is then probably degrees too (`6, -30, 12, -115, ...`).
+    let turn = chain.joints().iter().zip(q).position(|(j, v)| {
+        j.kind.is_rotational() && v.is_finite() && v.abs() > std::f64::consts::TAU
+    });
     let mut warnings = Vec::new();
     for (i, (joint, &v)) in chain.joints().iter().zip(q).enumerate() {
         let name = &joint.name;
@@ -67,8 +72,14 @@ pub fn check_joint_values_hinted(
                 short(v)
             )));
         }
-        let hint = degree_hint(joint.kind, v);
         let (lo, hi) = (joint.limits.lower, joint.limits.upper);
+        let mut hint = degree_hint(joint.kind, v);
+        if let Some(j) = turn.filter(|_| hint.is_empty() && !(lo..=hi).contains(&v)) {
+            hint = format!(
+                ": the vector looks like degrees (entry {j} is {}); joint values are in radians",
+                short(q[j])
+            );
+        }
         if v >= lo && v <= hi {
             if !hint.is_empty() {
                 warnings.push(format!("{what} entry {i} (joint {name}) is {v} rad{hint}"));
@@ -224,6 +235,25 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.contains("1 values") && e.contains("3 joints"), "{e}");
+    }
+
+    #[test]
+    fn an_entry_within_one_turn_of_a_vector_in_degrees_says_so() {
+        // Entry 0 (6) is within one turn but outside [-2, 2]; entry 1 (90, continuous) shows the vector is
+        // in degrees.
+        let e = check_joint_values(&chain(), &[6.0, 90.0, 0.2], "--q", LimitPolicy::Refuse)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("entry 0 (joint a) is 6 rad")
+                && e.contains("the vector looks like degrees (entry 1 is 90)"),
+            "{e}"
+        );
+        // Without such an entry the message is the plain limit one.
+        let e = check_joint_values(&chain(), &[6.0, 1.0, 0.2], "--q", LimitPolicy::Refuse)
+            .unwrap_err()
+            .to_string();
+        assert!(!e.contains("degrees"), "{e}");
     }
 
     #[test]

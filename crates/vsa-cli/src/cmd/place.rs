@@ -11,7 +11,7 @@ use crate::args::ChainArgs;
 use crate::cmd::atlas::{Bar, write_whole};
 use crate::cmd::optimize::with_threads;
 use crate::error::{CliError, CliResult, input};
-use crate::text::print_json;
+use crate::text::{count, print_json};
 
 /// Arguments of `vsa place`.
 #[derive(clap::Args, Debug)]
@@ -47,8 +47,8 @@ pub struct PlaceArgs {
 fn print_text(doc: &PlaceDocument) {
     let b = &doc.best;
     println!(
-        "best of {} placements: x {:.4} m, y {:.4} m, yaw {:.2} deg: worst B / ||K_CD||_G {:.6}, mean {:.6} ({:.1} s)",
-        doc.candidates.len(),
+        "best of {}: x {:.4} m, y {:.4} m, yaw {:.2} deg: worst B / ||K_CD||_G {:.6}, mean {:.6} ({:.1} s)",
+        count(doc.candidates.len(), "placement", "placements"),
         b.x,
         b.y,
         b.yaw_deg,

@@ -58,6 +58,8 @@ pub struct OptimizeOptions {
     /// the seed, for any thread count.
     pub seed: u64,
     /// An optional posture to start from as well (projected onto the pose; it is the first representative).
+    /// One the projection does not bring onto the pose is left out, and [`super::OptimizeResult::start`]
+    /// says so.
     pub q0: Option<Vec<f64>>,
     /// Screening: every representative first gets this many search iterations with a cheap inner stiffness
     /// solve (one local solve from the compliance fit instead of the multi-start global one); only the

@@ -31,18 +31,18 @@ pub(super) fn start_sample(
     task: &StiffnessTask,
     options: &OptimizeOptions,
 ) -> Result<Vec<Vec<f64>>> {
-    Ok(project(chain, task, options)?.into_iter().collect())
+    Ok(project(chain, task, options)?.0.into_iter().collect())
 }
 
-/// `Some(q)` on the pose, `None` without `q0`; the projection's failure to reach the pose is
-/// [`NullspaceError::Kinematics`] with [`KinematicsError::IkFailed`], which [`StartPosture::of`] reads.
+/// `q0` on the pose (`None` without `q0` or when the projection does not reach the pose) and what became
+/// of it. A `q0` of the wrong length or outside the limits is an error.
 fn project(
     chain: &Chain,
     task: &StiffnessTask,
     options: &OptimizeOptions,
-) -> Result<Option<Vec<f64>>> {
+) -> Result<(Option<Vec<f64>>, StartPosture)> {
     let Some(q0) = &options.q0 else {
-        return Ok(None);
+        return Ok((None, StartPosture::NotGiven));
     };
     if q0.len() != chain.dof() {
         return Err(NullspaceError::Kinematics(
@@ -56,8 +56,18 @@ fn project(
     let mut data = chain.new_data();
     let projection = options.method.projection();
     match crate::search::start_on_pose(chain, &mut data, &task.pose, q0, projection) {
-        Ok(q) => Ok(Some(q)),
-        Err(NullspaceError::Kinematics(KinematicsError::IkFailed { .. })) => Ok(None),
+        Ok(q) => Ok((Some(q), StartPosture::Used)),
+        Err(NullspaceError::Kinematics(KinematicsError::IkFailed {
+            position_error,
+            rotation_error,
+            ..
+        })) => Ok((
+            None,
+            StartPosture::NotReached {
+                position_error,
+                rotation_error,
+            },
+        )),
         Err(e) => Err(e),
     }
 }
@@ -70,23 +80,7 @@ impl StartPosture {
         task: &StiffnessTask,
         options: &OptimizeOptions,
     ) -> Result<Self> {
-        let Some(q0) = &options.q0 else {
-            return Ok(StartPosture::NotGiven);
-        };
-        let mut data = chain.new_data();
-        let projection = options.method.projection();
-        match crate::search::start_on_pose(chain, &mut data, &task.pose, q0, projection) {
-            Ok(_) => Ok(StartPosture::Used),
-            Err(NullspaceError::Kinematics(KinematicsError::IkFailed {
-                position_error,
-                rotation_error,
-                ..
-            })) => Ok(StartPosture::NotReached {
-                position_error,
-                rotation_error,
-            }),
-            Err(e) => Err(e),
-        }
+        Ok(project(chain, task, options)?.1)
     }
 
     /// The warning to show a user who gave `q0` as `what` (`--q0`) when it was dropped, else `None`.

@@ -10,6 +10,8 @@
 //! 5. `pytest crates/vsa-py/tests` (values against `fixtures/reference`, the CLI's JSON, pickling, threads,
 //!    bad input, the README's Python example, the atlas on a local Dask cluster).
 //!
+//! When step 1 fails, steps 2-5 still run and the command fails afterwards naming each part that failed.
+//!
 //! Python 3.9 or newer is needed (`python3`, or the interpreter named by the `PYTHON` variable).
 
 use std::path::{Path, PathBuf};
@@ -91,17 +93,43 @@ fn ensure_venv(venv: &Path) -> Result<PathBuf> {
     Ok(python)
 }
 
-/// Runs every test. `root` is the workspace root (the current directory).
+/// The build directory cargo uses: `CARGO_TARGET_DIR` if set (relative to the root), else `target/`.
+fn target_dir(root: &Path) -> PathBuf {
+    match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(dir) => root.join(dir),
+        None => root.join("target"),
+    }
+}
+
+/// Runs every test. `root` is the workspace root (the current directory). When the Rust tests fail, the
+/// Python suite still runs, so that one failure does not hide the other half's state; the command then
+/// fails naming each part that failed.
 pub fn run_all(root: &Path, opts: &Options) -> Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    if !opts.python_only {
+    let rust = if opts.python_only {
+        Ok(())
+    } else {
         run(
             Command::new(&cargo).args(["test", "--workspace"]),
             "cargo test --workspace",
-        )?;
+        )
+    };
+    if let Err(e) = &rust {
+        eprintln!("xtask test: {e:#}; running the Python suite anyway");
     }
+    let python = run_python(root, opts, &cargo);
+    match (rust, python) {
+        (Ok(()), Ok(())) => Ok(()),
+        (Err(r), Ok(())) => bail!("the Rust tests failed ({r:#}); the Python tests passed"),
+        (Ok(()), Err(p)) => Err(p.context("the Rust tests passed; the Python tests failed")),
+        (Err(r), Err(p)) => bail!("both parts failed: Rust ({r:#}) and Python ({p:#})"),
+    }
+}
+
+/// Steps 2-5: the `vsa` binary, the virtual environment, the package, pytest.
+fn run_python(root: &Path, opts: &Options, cargo: &str) -> Result<()> {
     run(
-        Command::new(&cargo).args(["build", "-p", "vsa-cli", "--bin", "vsa"]),
+        Command::new(cargo).args(["build", "-p", "vsa-cli", "--bin", "vsa"]),
         "cargo build -p vsa-cli (the vsa binary for the comparison tests)",
     )?;
     let venv = root.join("target").join("python");
@@ -122,7 +150,7 @@ pub fn run_all(root: &Path, opts: &Options) -> Result<()> {
             .env("VIRTUAL_ENV", &venv),
         "maturin develop (the vsa_stiffness package into target/python)",
     )?;
-    let vsa = root.join("target").join("debug").join("vsa");
+    let vsa = target_dir(root).join("debug").join("vsa");
     run(
         Command::new(&python)
             .args(["-m", "pytest", "crates/vsa-py/tests", "-q"])

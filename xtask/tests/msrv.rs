@@ -1,6 +1,11 @@
-//! The workspace's `rust-version` is true: no dependency in `Cargo.lock` needs a newer Rust. (A CI step with
-//! the old toolchain itself is not available here; clippy's `incompatible_msrv` lint, part of `-D warnings`,
-//! checks the standard-library APIs our own code uses against the same number.)
+//! The workspace's `rust-version` is true: no dependency in `Cargo.lock` that a build on this machine compiles
+//! needs a newer Rust. (A CI step with the old toolchain itself is not available here; clippy's
+//! `incompatible_msrv` lint, part of `-D warnings`, checks the standard-library APIs our own code uses against
+//! the same number.)
+//!
+//! The check reads `cargo metadata --offline` filtered to the host platform (`rustc -vV`): a build downloads
+//! only the crates of its own platform, so an unfiltered `cargo metadata --offline` fails on a fresh cargo home
+//! for want of Windows-only crates (`anstyle-wincon`, `windows-sys`) that no build here ever fetched.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 /// `major.minor.patch` as numbers (a missing patch is 0: "1.89" is "1.89.0").
@@ -12,13 +17,31 @@ fn version(v: &str) -> [u64; 3] {
     out
 }
 
+/// The host's target triple, as `rustc -vV` prints it (`host: x86_64-unknown-linux-gnu`).
+fn host_triple() -> String {
+    let rustc = std::env::var("RUSTC").unwrap_or_else(|_| "rustc".into());
+    let out = std::process::Command::new(rustc)
+        .arg("-vV")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "rustc -vV failed");
+    let text = String::from_utf8(out.stdout).unwrap();
+    text.lines()
+        .find_map(|l| l.strip_prefix("host: "))
+        .unwrap_or_else(|| panic!("no `host:` line in rustc -vV:\n{text}"))
+        .trim()
+        .to_string()
+}
+
 #[test]
 fn no_locked_dependency_needs_a_newer_rust_than_the_declared_one() {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let host = host_triple();
     let out = std::process::Command::new(cargo)
         .current_dir(root)
         .args(["metadata", "--format-version", "1", "--locked", "--offline"])
+        .args(["--filter-platform", &host])
         .output()
         .unwrap();
     assert!(
@@ -34,6 +57,26 @@ fn no_locked_dependency_needs_a_newer_rust_than_the_declared_one() {
         .map(|m| m.as_str().unwrap())
         .collect();
     let packages = meta["packages"].as_array().unwrap();
+    // The filter keeps what a build here compiles (the libraries' dependencies are all there) and drops
+    // what only another platform's build would fetch.
+    let names: Vec<&str> = packages
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    for needed in [
+        "faer", "nalgebra", "clap", "pyo3", "serde", "rayon", "plotters",
+    ] {
+        assert!(
+            names.contains(&needed),
+            "{needed} missing from the {host} packages"
+        );
+    }
+    if !host.contains("windows") {
+        assert!(
+            !names.contains(&"anstyle-wincon"),
+            "a Windows-only crate is in the {host} packages"
+        );
+    }
     let declared: Vec<String> = packages
         .iter()
         .filter(|p| members.contains(&p["id"].as_str().unwrap()))

@@ -257,7 +257,7 @@ impl AtlasResult {
 /// (default: all cores); the result is identical for any thread count and for any split of the points
 /// into consecutive parts whose lengths are multiples of `block` (see `shard`).
 #[pyfunction]
-#[pyo3(signature = (robot, task, positions, representatives=10, seed=0, threads=None, block=64))]
+#[pyo3(signature = (robot, task, positions, representatives=10, seed=0, *, threads=None, block=64))]
 pub fn atlas(
     robot: &Bound<'_, Robot>,
     task: &Bound<'_, Task>,

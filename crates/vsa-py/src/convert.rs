@@ -4,7 +4,8 @@
 //! the users of this package pass all of those. So every array argument goes through [`floats`]: a
 //! C-contiguous `float64` numpy array is read in place (no copy), anything else is converted once with
 //! `numpy.require(x, float64, ["C", "A", "E"])` (C order, aligned, a base-class array), and a failure of that conversion, a wrong shape or a
-//! non-finite entry becomes a `VsaError` naming the argument.
+//! non-finite entry becomes a `VsaError` naming the argument (a `TypeError` where numpy's failure is one: an
+//! object that is neither a number nor a sequence).
 
 use nalgebra::DMatrix;
 use numpy::ndarray::{Array2, Array3};
@@ -12,6 +13,7 @@ use numpy::{
     IntoPyArray, PyArray1, PyArray2, PyArray3, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn,
     PyUntypedArrayMethods,
 };
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 
@@ -84,6 +86,17 @@ fn usable<D: numpy::ndarray::Dimension>(a: &Bound<'_, numpy::PyArray<f64, D>>) -
     a.is_c_contiguous() && (a.data() as usize).is_multiple_of(std::mem::align_of::<f64>())
 }
 
+/// The error of an argument numpy cannot read as floats: a `TypeError` where numpy's is one (an object that
+/// is not a number or a sequence), else a `VsaError` (numbers that do not parse, ragged rows).
+fn not_numbers(py: Python<'_>, e: &PyErr, what: &str) -> PyErr {
+    let message = format!("{what} is not an array of numbers ({e})");
+    if e.is_instance_of::<PyTypeError>(py) {
+        PyTypeError::new_err(message)
+    } else {
+        vsa_err(message)
+    }
+}
+
 /// Reads `obj` as a float64 array of any shape (entries may be infinite or NaN); `what` names it in errors.
 pub fn floats_any<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<Floats<'py>> {
     let array = match obj.cast::<PyArrayDyn<f64>>() {
@@ -94,7 +107,7 @@ pub fn floats_any<'py>(obj: &Bound<'py, PyAny>, what: &str) -> PyResult<Floats<'
             let f = REQUIRE.import(obj.py(), "numpy", "require")?;
             let converted = f
                 .call1((obj, "float64", ["C", "A", "E"]))
-                .map_err(|e| vsa_err(format!("{what} is not an array of numbers ({e})")))?;
+                .map_err(|e| not_numbers(obj.py(), &e, what))?;
             converted
                 .cast_into::<PyArrayDyn<f64>>()
                 .map_err(|e| vsa_err(format!("{what} is not an array of numbers ({e})")))?

@@ -1,8 +1,8 @@
-//! The keyword-only arguments of `optimize` (`threads=`, `patience=`, `allow_outside_limits=`), read from
-//! its `**options` so that unknown or misspelt keywords are refused instead of ignored.
+//! The values of integer and flag arguments: Python's integers checked into the library's types, so that a
+//! negative or too large count is a `VsaError` naming the argument (a wrong type is the binding's
+//! `TypeError`).
 
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 
 use crate::error::vsa_err;
 
@@ -34,50 +34,6 @@ pub(crate) fn natural_opt(v: Option<i128>, name: &str) -> PyResult<Option<usize>
     v.map(|v| natural(v, name)).transpose()
 }
 
-/// The keywords `optimize` accepts in `**options`.
-const KNOWN: [&str; 3] = ["threads", "patience", "allow_outside_limits"];
-
-/// A non-negative integer keyword (`None` passes as absent).
-fn count(v: &Bound<'_, PyAny>, key: &str) -> PyResult<Option<usize>> {
-    if v.is_none() {
-        return Ok(None);
-    }
-    v.extract::<usize>().map(Some).map_err(|_| {
-        vsa_err(format!(
-            "optimize: {key} must be a non-negative integer, got {v}"
-        ))
-    })
-}
-
-/// `(threads, patience, the policy of allow_outside_limits)` from the keyword arguments of `optimize`; an
-/// unknown keyword is an error naming it and the known ones.
-pub(crate) fn optimize_keywords(
-    options: Option<&Bound<'_, PyDict>>,
-) -> PyResult<(Option<usize>, Option<usize>, vsa_io::LimitPolicy)> {
-    let (mut threads, mut patience, mut allow) = (None, None, false);
-    for (key, v) in options.into_iter().flat_map(|d| d.iter()) {
-        let key: String = key.extract()?;
-        match key.as_str() {
-            "threads" => threads = count(&v, &key)?,
-            "patience" => patience = count(&v, &key)?,
-            "allow_outside_limits" => {
-                allow = v.extract::<bool>().map_err(|_| {
-                    vsa_err(format!(
-                        "optimize: allow_outside_limits must be True or False, got {v}"
-                    ))
-                })?;
-            }
-            _ => {
-                return Err(vsa_err(format!(
-                    "optimize(): unknown argument '{key}' (keyword arguments: {})",
-                    KNOWN.join(", ")
-                )));
-            }
-        }
-    }
-    Ok((threads, patience, limit_policy(allow)))
-}
-
 /// The policy of an `allow_outside_limits` argument.
 pub(crate) fn limit_policy(allow_outside_limits: bool) -> vsa_io::LimitPolicy {
     if allow_outside_limits {
@@ -85,4 +41,13 @@ pub(crate) fn limit_policy(allow_outside_limits: bool) -> vsa_io::LimitPolicy {
     } else {
         vsa_io::LimitPolicy::Refuse
     }
+}
+
+/// The posture search named `name` as the CLI spells it (`analytic`, `exhaustive`, `paper`).
+pub(crate) fn search_method(name: &str) -> PyResult<vsa_io::names::SearchMethodName> {
+    serde_json::from_value(serde_json::Value::String(name.into())).map_err(|_| {
+        vsa_err(format!(
+            "method '{name}' is not one of analytic, exhaustive, paper"
+        ))
+    })
 }

@@ -21,11 +21,14 @@ mod keywords;
 mod meshes;
 mod pickle;
 mod place;
+mod results;
 mod robot;
 mod stiffness;
 mod task;
+mod task_args;
 mod threads;
 mod view;
+mod view_args;
 
 pub use error::VsaError;
 
@@ -42,8 +45,8 @@ fn _vsa_stiffness(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<robot::Robot>()?;
     m.add_class::<task::Task>()?;
     m.add_class::<stiffness::BestStiffness>()?;
-    m.add_class::<documents::StiffnessResult>()?;
-    m.add_class::<documents::OptimizeResult>()?;
+    m.add_class::<results::StiffnessResult>()?;
+    m.add_class::<results::OptimizeResult>()?;
     m.add_class::<view::View>()?;
     m.add_class::<atlas::AtlasResult>()?;
     m.add_class::<place::PlacementResult>()?;

@@ -3,15 +3,12 @@
 
 use std::path::PathBuf;
 
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
 use vsa_view::{MeshOptions, Scene};
 
 use crate::error::vsa_err;
 use crate::robot::Robot;
-
-/// The keywords read here (every kind of view takes them).
-pub(crate) const MESH_KEYWORDS: [&str; 2] = ["meshes", "package_dirs"];
 
 /// Which URDF to read the meshes from, and the folders of its `package://` names.
 pub(crate) struct MeshRequest {
@@ -19,59 +16,48 @@ pub(crate) struct MeshRequest {
     options: MeshOptions,
 }
 
-/// Reads `meshes` (`False`/`None`: none; `True`: the robot's own URDF file; a path: that URDF file, for a
-/// robot built from text) and `package_dirs` (a list of folders, only with meshes; `$ROS_PACKAGE_PATH` is
-/// searched after them, as by `vsa view`) from the keywords, and
-/// removes them from `options` so that the view's other keywords can be checked on their own.
-pub(crate) fn take_mesh_request(
-    r: &Robot,
-    options: Option<&Bound<'_, PyDict>>,
-) -> PyResult<Option<MeshRequest>> {
-    let Some(d) = options else {
+/// The URDF file of the `meshes` argument: `False`/`None`: none; `True`: the robot's own URDF file; a path:
+/// that URDF file, for a robot built from text. Another type is a `TypeError`.
+fn mesh_file(r: &Robot, meshes: Option<&Bound<'_, PyAny>>) -> PyResult<Option<PathBuf>> {
+    let Some(v) = meshes.filter(|v| !v.is_none()) else {
         return Ok(None);
     };
-    let meshes = d.get_item("meshes")?.filter(|v| !v.is_none());
-    let dirs = d.get_item("package_dirs")?.filter(|v| !v.is_none());
-    for key in MESH_KEYWORDS {
-        if d.contains(key)? {
-            d.del_item(key)?;
-        }
+    let shown = || v.repr().map_or_else(|_| v.to_string(), |r| r.to_string());
+    if let Ok(flag) = v.extract::<bool>() {
+        return match (flag, r.urdf_path()) {
+            (false, _) => Ok(None),
+            (true, Some(p)) => Ok(Some(p.to_path_buf())),
+            (true, None) => Err(vsa_err(
+                "view: meshes=True needs a robot read with Robot.from_urdf (this one was built \
+                 from URDF text, so it has no file); give the URDF file instead: \
+                 meshes=\"path/to/robot.urdf\"",
+            )),
+        };
     }
-    let urdf = match meshes {
-        None => None,
-        Some(v) if v.extract::<bool>().is_ok() => match (v.extract::<bool>()?, r.urdf_path()) {
-            (false, _) => None,
-            (true, Some(p)) => Some(p.to_path_buf()),
-            (true, None) => {
-                return Err(vsa_err(
-                    "view: meshes=True needs a robot read with Robot.from_urdf (this one was built \
-                     from URDF text, so it has no file); give the URDF file instead: \
-                     meshes=\"path/to/robot.urdf\"",
-                ));
-            }
-        },
-        Some(v) => {
-            let path = v
-                .extract::<PathBuf>()
-                .ok()
-                .filter(|p| !p.as_os_str().is_empty());
-            Some(path.ok_or_else(|| {
-                vsa_err(format!(
-                    "view: meshes must be True, False or the URDF file's path, got {}",
-                    v.repr().map_or_else(|_| v.to_string(), |r| r.to_string())
-                ))
-            })?)
-        }
-    };
-    let package_dirs: Vec<PathBuf> = match dirs {
-        None => Vec::new(),
-        Some(v) => v.extract().map_err(|_| {
-            vsa_err(format!(
-                "view: package_dirs must be a list of folders, got {v}"
-            ))
-        })?,
-    };
-    match urdf {
+    let path = v.extract::<PathBuf>().map_err(|_| {
+        PyTypeError::new_err(format!(
+            "view: meshes must be True, False or the URDF file's path, got {}",
+            shown()
+        ))
+    })?;
+    if path.as_os_str().is_empty() {
+        return Err(vsa_err(format!(
+            "view: meshes must be True, False or the URDF file's path, got {}",
+            shown()
+        )));
+    }
+    Ok(Some(path))
+}
+
+/// The meshes a view draws: those of [`mesh_file`] with `package_dirs` (folders, only with meshes;
+/// `$ROS_PACKAGE_PATH` is searched after them, as by `vsa view`).
+pub(crate) fn mesh_request(
+    r: &Robot,
+    meshes: Option<&Bound<'_, PyAny>>,
+    package_dirs: Option<Vec<PathBuf>>,
+) -> PyResult<Option<MeshRequest>> {
+    let package_dirs = package_dirs.unwrap_or_default();
+    match mesh_file(r, meshes)? {
         None if !package_dirs.is_empty() => Err(vsa_err(
             "view: package_dirs applies only with meshes (meshes=True or the URDF file)",
         )),

@@ -9,8 +9,8 @@ use vsa_io::{AtlasRun, PlaceDocument, WaypointsFile};
 use vsa_nullspace::StiffnessTask;
 
 use crate::convert::{array2_out, floats, vector_out};
-use crate::documents::json_loads;
 use crate::error::{to_py, vsa_err};
+use crate::results::json_loads;
 use crate::robot::Robot;
 use crate::task::Task;
 use crate::threads::with_threads;
@@ -302,7 +302,7 @@ fn region(obj: &Bound<'_, PyAny>) -> PyResult<Vec<BasePlacement>> {
 /// `seed` as in `atlas`, on `threads` threads (the result does not depend on it). Raises `VsaError` when
 /// no placement reaches every waypoint.
 #[pyfunction]
-#[pyo3(signature = (robot, waypoints, region, representatives=10, seed=0, threads=None))]
+#[pyo3(signature = (robot, waypoints, region, representatives=10, seed=0, *, threads=None))]
 pub fn place(
     robot: &Bound<'_, Robot>,
     waypoints: &Bound<'_, PyAny>,

@@ -312,7 +312,7 @@ impl Robot {
     /// not sharing memory with `Q`) the Jacobians are written into it and it is returned: a loop that calls
     /// this repeatedly then reuses memory the process has already touched instead of a fresh array each
     /// time. Other Python threads must not use `out` during the call (the GIL is released).
-    #[pyo3(name = "jacobians", signature = (q, frame="world-aligned", threads=None, out=None))]
+    #[pyo3(name = "jacobians", signature = (q, frame="world-aligned", *, threads=None, out=None))]
     fn jacobians_py<'py>(
         &self,
         py: Python<'py>,

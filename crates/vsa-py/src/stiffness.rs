@@ -2,6 +2,7 @@
 
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 use vsa_stiffness::{
     CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolution, StiffnessSolver,
     WeightMatrix,
@@ -54,12 +55,14 @@ impl BestStiffness {
     /// The error vector of eq. (11) (6 x 6 tasks) with the keys of the `errors` of `vsa stiffness --json`,
     /// else `None`.
     #[getter]
-    fn errors<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
+    fn errors<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
         let Some(e) = &self.solution.errors else {
             return Ok(None);
         };
-        let text = vsa_io::to_json(&vsa_io::ErrorsDocument::from(e)).map_err(to_py)?;
-        Ok(Some(crate::documents::json_loads(py, &text)?))
+        Ok(Some(crate::results::errors_dict(
+            py,
+            &vsa_io::ErrorsDocument::from(e),
+        )?))
     }
 
     /// Starts of the global search that were run (1 for the direct methods).
@@ -98,19 +101,20 @@ fn bound_values(obj: &Bound<'_, PyAny>, what: &str, n: usize) -> PyResult<Vec<f6
 /// Best joint stiffness (eq. 12) for a task Jacobian `J` (m, n) and a desired stiffness `K_desired` (m, m,
 /// symmetric positive definite) in the same frame, within `k_min <= k <= k_max` (numbers or (n,) arrays;
 /// `k_max` may be `inf`). `weights`: `None` for eq. (17) (m = 6) or uniform (m < 6), or an (m, m) array of
-/// positive weights. `starts` (0 = automatic) and `seed` drive the multi-start search of redundant arms.
+/// positive weights. `starts` (`None`: automatic, as 0 is) and `seed` drive the multi-start search of
+/// redundant arms.
 #[pyfunction]
-#[pyo3(signature = (jacobian, k_desired, k_min, k_max, weights=None, starts=0, seed=0))]
+#[pyo3(signature = (jacobian, k_desired, k_min, k_max, weights=None, starts=None, seed=0))]
 pub fn best_joint_stiffness(
     jacobian: &Bound<'_, PyAny>,
     k_desired: &Bound<'_, PyAny>,
     k_min: &Bound<'_, PyAny>,
     k_max: &Bound<'_, PyAny>,
     weights: Option<&Bound<'_, PyAny>>,
-    starts: i128,
+    starts: Option<i128>,
     seed: i128,
 ) -> PyResult<BestStiffness> {
-    let starts = crate::keywords::natural(starts, "starts")?;
+    let starts = starts.map_or(Ok(0), |s| crate::keywords::natural(s, "starts"))?;
     vsa_io::check_starts(starts).map_err(crate::error::to_py)?;
     let seed = crate::keywords::seed(seed)?;
     let j = matrix(jacobian, "jacobian", None, None)?;

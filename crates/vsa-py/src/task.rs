@@ -1,15 +1,14 @@
 //! `Task`: a task file (docs/TASKS.md) read by the same parser as the `vsa` command, or built from arrays.
 //!
-//! A task built from arrays is written as task-file text (a `toml::Table`) and parsed like a file, so both
+//! A task built from arrays is written as task-file text (`task_args.rs`) and parsed like a file, so both
 //! constructors share one set of rules and messages, and pickling is the text.
 
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use toml::{Table, Value};
 use vsa_io::TaskFile;
 
-use crate::convert::{floats, matrix};
 use crate::error::{to_py, vsa_err};
+use crate::task_args::TaskArgs;
 
 /// A desired Cartesian stiffness (and optionally a tool pose) with weights and joint stiffness bounds.
 ///
@@ -91,142 +90,6 @@ impl Task {
     }
 }
 
-fn rows(m: &nalgebra::DMatrix<f64>) -> Value {
-    Value::Array(
-        (0..m.nrows())
-            .map(|r| Value::Array((0..m.ncols()).map(|c| Value::Float(m[(r, c)])).collect()))
-            .collect(),
-    )
-}
-
-fn floats_value(v: &[f64]) -> Value {
-    Value::Array(v.iter().map(|x| Value::Float(*x)).collect())
-}
-
-/// The `[stiffness]` table from the constructor's arguments.
-fn stiffness_table(
-    stiffness: Option<&Bound<'_, PyAny>>,
-    axes_rpy_deg: Option<&Bound<'_, PyAny>>,
-    translational: Option<&Bound<'_, PyAny>>,
-    rotational: Option<&Bound<'_, PyAny>>,
-) -> PyResult<Table> {
-    let mut t = Table::new();
-    if let Some(k) = stiffness {
-        if translational.is_some() || rotational.is_some() || axes_rpy_deg.is_some() {
-            return Err(vsa_err(
-                "give either stiffness (a matrix) or translational/rotational eigenvalues with axes_rpy_deg, not both",
-            ));
-        }
-        t.insert("matrix".into(), rows(&matrix(k, "stiffness", None, None)?));
-    }
-    if let Some(a) = axes_rpy_deg {
-        let a = floats(a, "axes_rpy_deg", 1)?;
-        if a.shape()[0] != 3 {
-            return Err(vsa_err(format!(
-                "axes_rpy_deg has {} values but 3 are needed (roll, pitch, yaw in degrees)",
-                a.shape()[0]
-            )));
-        }
-        t.insert("axes_rpy_deg".into(), floats_value(a.slice()?));
-    }
-    for (key, v) in [("translational", translational), ("rotational", rotational)] {
-        if let Some(v) = v {
-            t.insert(key.into(), floats_value(floats(v, key, 1)?.slice()?));
-        }
-    }
-    Ok(t)
-}
-
-/// The keyword arguments of `Task(...)` besides `stiffness`.
-const TASK_OPTIONS: [&str; 11] = [
-    "pose",
-    "translational",
-    "rotational",
-    "axes_rpy_deg",
-    "frame",
-    "task_space",
-    "weights",
-    "k_min",
-    "k_max",
-    "bounds",
-    "rigid",
-];
-
-fn text_arg(v: &Bound<'_, PyAny>, what: &str) -> PyResult<String> {
-    v.extract::<String>()
-        .map_err(|_| vsa_err(format!("{what} must be a string")))
-}
-
-/// A name or a list of names.
-fn names_arg(v: &Bound<'_, PyAny>, what: &str) -> PyResult<Value> {
-    if let Ok(name) = v.extract::<String>() {
-        return Ok(Value::String(name));
-    }
-    let names: Vec<String> = v
-        .extract()
-        .map_err(|_| vsa_err(format!("{what} must be a name or a list of names")))?;
-    Ok(Value::Array(names.into_iter().map(Value::String).collect()))
-}
-
-/// `[pose]` from a (4, 4) homogeneous transform (position and unit quaternion).
-fn pose_table(p: &Bound<'_, PyAny>) -> PyResult<Table> {
-    let p = crate::convert::pose(p, "pose")?;
-    let q = nalgebra::UnitQuaternion::from_rotation_matrix(&p.rotation);
-    let mut t = Table::new();
-    let v = p.translation.vector;
-    t.insert("position".into(), floats_value(&[v.x, v.y, v.z]));
-    t.insert(
-        "quaternion_wxyz".into(),
-        floats_value(&[q.w, q.i, q.j, q.k]),
-    );
-    Ok(t)
-}
-
-type Opt<'a, 'py> = dyn Fn(&str) -> PyResult<Option<Bound<'py, PyAny>>> + 'a;
-
-/// `[joints]`: `k_min`, `k_max` (numbers), `bounds` ({name: (k_min, k_max)}), `rigid` (names).
-fn joints_table(opt: &Opt<'_, '_>) -> PyResult<Table> {
-    let mut j = Table::new();
-    for key in ["k_min", "k_max"] {
-        if let Some(v) = opt(key)? {
-            // k_max may be infinite (no upper limit); NaN and non-numbers are refused here.
-            let f = crate::convert::floats_any(&v, key)?;
-            let x = match (f.shape(), f.slice()?) {
-                ([], [x]) if !x.is_nan() => *x,
-                _ => return Err(vsa_err(format!("{key} must be a number"))),
-            };
-            j.insert(key.into(), Value::Float(x));
-        }
-    }
-    if let Some(r) = opt("rigid")? {
-        let names: Vec<String> = r
-            .extract()
-            .map_err(|_| vsa_err("rigid must be a list of joint names"))?;
-        j.insert(
-            "rigid".into(),
-            Value::Array(names.into_iter().map(Value::String).collect()),
-        );
-    }
-    if let Some(b) = opt("bounds")? {
-        let b = b
-            .cast::<PyDict>()
-            .map_err(|_| vsa_err("bounds must be a dict {joint name: (k_min, k_max)}"))?;
-        let mut t = Table::new();
-        for (name, pair) in b.iter() {
-            let name: String = name
-                .extract()
-                .map_err(|_| vsa_err("bounds: keys must be joint names"))?;
-            let v = floats(&pair, &format!("bounds['{name}']"), 1)?;
-            if v.shape()[0] != 2 {
-                return Err(vsa_err(format!("bounds['{name}'] must be (k_min, k_max)")));
-            }
-            t.insert(name, floats_value(v.slice()?));
-        }
-        j.insert("bounds".into(), Value::Table(t));
-    }
-    Ok(j)
-}
-
 #[pymethods]
 impl Task {
     /// A task from arrays. `stiffness`: the desired (m, m) matrix (symmetric positive definite), or
@@ -235,60 +98,48 @@ impl Task {
     /// `"world"`; `task_space`: a preset name (`"spatial"`, `"planar-xy"`, ...) or a list of directions
     /// (`["vx", "vy", "wz"]`); `weights`: `None` (eq. (17) for 6 x 6, else uniform), `"paper"`,
     /// `"uniform"` or an (m, m) array; joint stiffness bounds `k_min`, `k_max` for every joint, per-joint
-    /// `bounds={"joint": (k_min, k_max)}` and `rigid` joint names.
+    /// `bounds={"joint": (k_min, k_max)}` and `rigid` joint names. An argument left at `None` takes the task
+    /// file's default (the tool frame, a task space chosen from the
+    /// stiffness's size, `k_min = 1`, `k_max = 1e5`).
     #[new]
-    #[pyo3(signature = (stiffness=None, **options))]
-    fn new(
-        py: Python<'_>,
-        stiffness: Option<&Bound<'_, PyAny>>,
-        options: Option<&Bound<'_, PyDict>>,
+    #[pyo3(signature = (
+        stiffness=None, *, pose=None, translational=None, rotational=None, axes_rpy_deg=None, frame=None,
+        task_space=None, weights=None, k_min=None, k_max=None, bounds=None, rigid=None
+    ))]
+    #[expect(
+        clippy::too_many_arguments,
+        reason = "each parameter is a keyword of the Python signature (an options struct cannot be one)"
+    )]
+    fn new<'py>(
+        py: Python<'py>,
+        stiffness: Option<Bound<'py, PyAny>>,
+        pose: Option<Bound<'py, PyAny>>,
+        translational: Option<Bound<'py, PyAny>>,
+        rotational: Option<Bound<'py, PyAny>>,
+        axes_rpy_deg: Option<Bound<'py, PyAny>>,
+        frame: Option<String>,
+        task_space: Option<Bound<'py, PyAny>>,
+        weights: Option<Bound<'py, PyAny>>,
+        k_min: Option<Bound<'py, PyAny>>,
+        k_max: Option<Bound<'py, PyAny>>,
+        bounds: Option<Bound<'py, PyDict>>,
+        rigid: Option<Vec<String>>,
     ) -> PyResult<Task> {
-        let opt = |key: &str| -> PyResult<Option<Bound<'_, PyAny>>> {
-            match options {
-                Some(d) => Ok(d.get_item(key)?.filter(|v| !v.is_none())),
-                None => Ok(None),
-            }
-        };
-        if let Some(d) = options {
-            for key in d.keys() {
-                let key: String = key.extract()?;
-                if !TASK_OPTIONS.contains(&key.as_str()) {
-                    return Err(vsa_err(format!(
-                        "Task(): unknown argument '{key}' (known: stiffness, {})",
-                        TASK_OPTIONS.join(", ")
-                    )));
-                }
-            }
-        }
-        let mut doc = Table::new();
-        if let Some(p) = opt("pose")? {
-            doc.insert("pose".into(), Value::Table(pose_table(&p)?));
-        }
-        let mut s = stiffness_table(
+        let args = TaskArgs {
             stiffness,
-            opt("axes_rpy_deg")?.as_ref(),
-            opt("translational")?.as_ref(),
-            opt("rotational")?.as_ref(),
-        )?;
-        if let Some(f) = opt("frame")? {
-            s.insert("frame".into(), Value::String(text_arg(&f, "frame")?));
-        }
-        if let Some(ts) = opt("task_space")? {
-            s.insert("task_space".into(), names_arg(&ts, "task_space")?);
-        }
-        doc.insert("stiffness".into(), Value::Table(s));
-        if let Some(w) = opt("weights")? {
-            let mut t = Table::new();
-            match w.extract::<String>() {
-                Ok(name) => t.insert("preset".into(), Value::String(name)),
-                Err(_) => t.insert("matrix".into(), rows(&matrix(&w, "weights", None, None)?)),
-            };
-            doc.insert("weights".into(), Value::Table(t));
-        }
-        doc.insert("joints".into(), Value::Table(joints_table(&opt)?));
-        let text = toml::to_string(&doc)
-            .map_err(|e| vsa_err(format!("internal: cannot write the task: {e}")))?;
-        Task::parse(py, text, BUILT)
+            pose,
+            translational,
+            rotational,
+            axes_rpy_deg,
+            frame,
+            task_space,
+            weights,
+            k_min,
+            k_max,
+            bounds,
+            rigid,
+        };
+        Task::parse(py, args.text()?, BUILT)
     }
 
     /// Reads a task file (TOML, docs/TASKS.md).

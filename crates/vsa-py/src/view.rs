@@ -3,15 +3,16 @@
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use vsa_io::names::SearchMethodName;
-use vsa_io::{OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun};
-use vsa_view::{EmbedOptions, OptimizeSceneOptions, Scene, SelfMotion, ViewError};
+use vsa_io::{OptimizeDocument, StiffnessDocument, StiffnessRun};
+use vsa_view::{EmbedOptions, OptimizeSceneOptions, Scene, ViewError};
 
-use crate::documents::{OptimizeResult, StiffnessResult, json_loads, stiffness_task};
+use crate::documents::stiffness_task;
 use crate::error::{to_py, vsa_err};
+use crate::results::{OptimizeResult, StiffnessResult, json_loads};
 use crate::robot::Robot;
 use crate::task::Task;
 use crate::threads::with_threads;
+use crate::view_args::{ViewArgs, ViewOptions, view_options};
 
 /// A 3-D view of a robot with the desired and the obtained Cartesian stiffness at its tool: the page of
 /// `vsa view`, self-contained (three.js and the data are inside; nothing is fetched when it opens).
@@ -71,116 +72,6 @@ impl View {
             count(self.scene.sliders.len(), "slider")
         )
     }
-}
-
-/// The keyword arguments of `view`, and which kind of view each applies to.
-const VIEW_OPTIONS: [(&str, &str); 9] = [
-    ("representatives", "search"),
-    ("method", "search"),
-    ("patience", "search"),
-    ("q0", "search"),
-    ("seed", "search posture"),
-    ("threads", "search result"),
-    ("sweep_samples", "search result"),
-    ("sweep_step", "search result"),
-    ("starts", "posture"),
-];
-
-/// The keyword arguments of `view`, with the defaults of `vsa view`.
-struct ViewOptions {
-    run: OptimizeRun,
-    starts: usize,
-    threads: Option<usize>,
-    self_motion: SelfMotion,
-}
-
-fn int_arg<T: TryFrom<usize>>(v: &Bound<'_, PyAny>, key: &str) -> PyResult<T> {
-    let n: i128 = v.extract().map_err(|_| {
-        vsa_err(format!(
-            "view: {key} must be a non-negative integer, got {v}"
-        ))
-    })?;
-    let n = if key == "seed" {
-        usize::try_from(crate::keywords::seed(n)?).map_err(|_| vsa_err("view: seed too large"))?
-    } else {
-        crate::keywords::natural(n, key)?
-    };
-    T::try_from(n).map_err(|_| vsa_err(format!("view: {key} = {n} is too large")))
-}
-
-/// Reads the keyword arguments for a view of kind `kind` ("search", "posture" or "result"); a keyword that
-/// does not apply to that kind is an error (it would be silently ignored otherwise).
-fn view_options(r: &Robot, kind: &str, kw: Option<&Bound<'_, PyDict>>) -> PyResult<ViewOptions> {
-    let mut o = ViewOptions {
-        run: OptimizeRun {
-            q0: None,
-            representatives: vsa_io::DEFAULT_REPRESENTATIVES,
-            method: SearchMethodName::Analytic,
-            seed: 0,
-            patience: None,
-        },
-        starts: 0,
-        threads: None,
-        self_motion: SelfMotion::Sweep {
-            step: 0.05,
-            max_samples_per_side: 120,
-        },
-    };
-    let (mut samples, mut step) = (120usize, 0.05f64);
-    for (key, v) in kw.into_iter().flat_map(|d| d.iter()) {
-        let key: String = key.extract()?;
-        let Some((_, kinds)) = VIEW_OPTIONS.iter().find(|(k, _)| *k == key) else {
-            let known: Vec<&str> = VIEW_OPTIONS
-                .iter()
-                .map(|(k, _)| *k)
-                .chain(crate::meshes::MESH_KEYWORDS)
-                .collect();
-            return Err(vsa_err(format!(
-                "view(): unknown argument '{key}' (known: {})",
-                known.join(", ")
-            )));
-        };
-        if !kinds.split(' ').any(|k| k == kind) {
-            return Err(vsa_err(format!(
-                "view(): {key} does not apply to the view of a {kind} (it applies to: {})",
-                kinds.replace(' ', ", ")
-            )));
-        }
-        if v.is_none() {
-            continue;
-        }
-        match key.as_str() {
-            "representatives" => o.run.representatives = int_arg(&v, &key)?,
-            "method" => {
-                let name: String = v
-                    .extract()
-                    .map_err(|_| vsa_err("view: method must be a string"))?;
-                o.run.method = crate::documents::search_method(&name)?;
-            }
-            "q0" => {
-                let refuse = vsa_io::LimitPolicy::Refuse;
-                o.run.q0 = Some(crate::documents::start_vector(r, &v, refuse)?);
-            }
-            "seed" => o.run.seed = int_arg(&v, &key)?,
-            "patience" => o.run.patience = Some(int_arg(&v, &key)?),
-            "threads" => o.threads = Some(int_arg(&v, &key)?),
-            "sweep_samples" => samples = int_arg(&v, &key)?,
-            "sweep_step" => {
-                step = v.extract().map_err(|_| {
-                    vsa_err(format!("view: sweep_step must be a number (rad), got {v}"))
-                })?;
-            }
-            _ => o.starts = int_arg(&v, &key)?,
-        }
-    }
-    o.self_motion = match samples {
-        0 => SelfMotion::Skip,
-        n => SelfMotion::Sweep {
-            step,
-            max_samples_per_side: n,
-        },
-    };
-    Ok(o)
 }
 
 fn view_err(e: ViewError) -> PyErr {
@@ -275,13 +166,57 @@ fn searched(
 /// Every kind takes `meshes` (`True`: the link meshes of the robot's URDF file, as `vsa view --meshes`; or
 /// the URDF file's path, for a robot built from text) and `package_dirs` (folders of `package://` names).
 /// The task must be spatial (6 x 6); a search needs its pose.
+///
+/// Every keyword left at `None` takes the default of `vsa view` (400 representatives, the analytic
+/// search, seed 0, all cores, 120 samples 0.05 rad apart); a keyword given for a kind of view it does not
+/// apply to is an error.
 #[pyfunction]
-#[pyo3(signature = (robot, task, q=None, **options))]
-pub fn view(
+#[pyo3(signature = (
+    robot, task, q=None, *, representatives=None, method=None, patience=None, seed=None, threads=None,
+    q0=None, starts=None, sweep_samples=None, sweep_step=None, meshes=None, package_dirs=None
+))]
+#[expect(
+    clippy::too_many_arguments,
+    reason = "each parameter is a keyword of the Python signature (an options struct cannot be one)"
+)]
+pub fn view<'py>(
+    robot: &Bound<'py, Robot>,
+    task: &Bound<'py, Task>,
+    q: Option<&Bound<'py, PyAny>>,
+    representatives: Option<i128>,
+    method: Option<String>,
+    patience: Option<i128>,
+    seed: Option<i128>,
+    threads: Option<i128>,
+    q0: Option<Bound<'py, PyAny>>,
+    starts: Option<i128>,
+    sweep_samples: Option<i128>,
+    sweep_step: Option<f64>,
+    meshes: Option<&Bound<'py, PyAny>>,
+    package_dirs: Option<Vec<std::path::PathBuf>>,
+) -> PyResult<View> {
+    let args = ViewArgs {
+        representatives,
+        method,
+        patience,
+        seed,
+        threads,
+        q0,
+        starts,
+        sweep_samples,
+        sweep_step,
+    };
+    let meshes = crate::meshes::mesh_request(robot.get(), meshes, package_dirs)?;
+    view_of(robot, task, q, &args, meshes)
+}
+
+/// The page of `view` with its keyword arguments read.
+fn view_of(
     robot: &Bound<'_, Robot>,
     task: &Bound<'_, Task>,
     q: Option<&Bound<'_, PyAny>>,
-    options: Option<&Bound<'_, PyDict>>,
+    options: &ViewArgs<'_>,
+    meshes: Option<crate::meshes::MeshRequest>,
 ) -> PyResult<View> {
     let (r, t) = (robot.get(), task.get());
     let py = robot.py();
@@ -293,7 +228,6 @@ pub fn view(
             resolved.space.dim()
         )));
     }
-    let meshes = crate::meshes::take_mesh_request(r, options)?;
     let mut scene = match q.filter(|v| !v.is_none()) {
         Some(obj) if obj.is_instance_of::<StiffnessResult>() => {
             view_options(r, "stiffness result", options)?;

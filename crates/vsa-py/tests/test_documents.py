@@ -200,7 +200,6 @@ def test_bad_task_arrays():
         (dict(stiffness=spd, task_space="planar-ab"), "task_space"),
         (dict(stiffness=spd, weights="heavy"), r"^Task\(\): weights = \"heavy\": unknown variant `heavy`, expected `paper` or `uniform`$"),
         (dict(stiffness=spd, weights=np.ones((3, 3))), "6 x 6"),
-        (dict(stiffness=spd, colour=1), "unknown argument 'colour'"),
         (dict(stiffness=spd, pose=np.eye(3)), r"pose must have shape \(4, 4\)"),
         (dict(stiffness=spd, translational=[1.0, 2.0, 3.0]), "not both"),
         (dict(translational=[1.0, 2.0]), "translational"),
@@ -208,6 +207,9 @@ def test_bad_task_arrays():
     ):
         with pytest.raises(vsa.VsaError, match=match):
             vsa.Task(**kwargs)
+    # A misspelt or unknown keyword is Python's TypeError, as for any function.
+    with pytest.raises(TypeError, match="unexpected keyword argument 'colour'"):
+        vsa.Task(stiffness=spd, colour=1)
 
 
 def test_bad_solve_inputs(lwr4, task):
@@ -238,9 +240,11 @@ def test_bad_solve_inputs(lwr4, task):
         vsa.optimize(lwr4, task, representatives=2, method="paper", patience=2)
     with pytest.raises(vsa.VsaError, match="the exhaustive search runs all N"):
         vsa.optimize(lwr4, task, representatives=2, method="exhaustive", patience=2)
-    with pytest.raises(vsa.VsaError, match="patience must be a non-negative integer"):
+    with pytest.raises(vsa.VsaError, match="^patience must be a non-negative integer, got -1$"):
+        vsa.optimize(lwr4, task, representatives=2, patience=-1)
+    with pytest.raises(TypeError, match="while processing 'patience'"):
         vsa.optimize(lwr4, task, representatives=2, patience=1.5)
-    with pytest.raises(vsa.VsaError, match=r"unknown argument 'patiense' \(keyword arguments: threads, patience, allow_outside_limits\)"):
+    with pytest.raises(TypeError, match="unexpected keyword argument 'patiense'"):
         vsa.optimize(lwr4, task, representatives=2, patiense=2)
     with pytest.raises(vsa.VsaError, match="q0 has 2 values"):
         vsa.optimize(lwr4, task, representatives=2, q0=[0.0, 0.0])
@@ -326,7 +330,7 @@ def test_joint_limits_and_degrees_are_checked_as_by_the_command(lwr4, task):
     said = [str(w.message) for w in record]
     assert any("outside its limits" in m for m in said), said
     assert any("clamped into them (lwr_joint_2 2.2 -> 2.0944)" in m for m in said), said
-    with pytest.raises(vsa.VsaError, match="allow_outside_limits must be True or False"):
+    with pytest.raises(TypeError, match="while processing 'allow_outside_limits'"):
         vsa.optimize(lwr4, task, representatives=2, allow_outside_limits="yes")
     # view checks its posture the same way.
     with pytest.raises(vsa.VsaError, match="outside its limits"):

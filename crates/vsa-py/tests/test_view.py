@@ -114,7 +114,7 @@ def test_bad_view_input_raises_vsa_error(lwr4, panda, task, tmp_path):
         vsa.view(lwr4, task, Q[:6])
     with raises(r"q\[2\] is NaN"):
         vsa.view(lwr4, task, [0, 0, float("nan"), 0, 0, 0, 0])
-    with raises("unknown argument 'representative'"):
+    with pytest.raises(TypeError, match="unexpected keyword argument 'representative'"):
         vsa.view(lwr4, task, representative=3)
     with raises("starts does not apply to the view of a search"):
         vsa.view(lwr4, task, starts=2)
@@ -178,13 +178,13 @@ def test_meshes_are_drawn_as_by_the_command(task, tmp_path):
     assert not bare.scene.get("meshes")
     with pytest.raises(vsa.VsaError, match="package_dirs applies only with meshes"):
         vsa.view(robot, task, Q, package_dirs=[str(tmp_path)])
-    with pytest.raises(vsa.VsaError, match="meshes must be True, False or the URDF file's path, got 3"):
+    with pytest.raises(TypeError, match="meshes must be True, False or the URDF file's path, got 3"):
         vsa.view(robot, task, Q, meshes=3)
     with pytest.raises(vsa.VsaError, match="meshes must be True, False or the URDF file's path, got ''"):
         vsa.view(robot, task, Q, meshes="")
     with pytest.raises(vsa.VsaError, match=r"view: meshes from .*panda.urdf: .*lwr_flange.*is it this robot's URDF"):
         vsa.view(robot, task, Q, meshes=str(ROBOTS / "panda.urdf"))
-    with pytest.raises(vsa.VsaError, match=r"unknown argument 'mesh' \(known: .*meshes, package_dirs\)"):
+    with pytest.raises(TypeError, match="unexpected keyword argument 'mesh'"):
         vsa.view(robot, task, Q, mesh=True)
     with pytest.raises(vsa.VsaError, match=r"seed must be an integer from 0 to 2\*\*64 - 1, got -3"):
         vsa.view(robot, task, Q, seed=-3)

@@ -1,7 +1,7 @@
 """Type stubs of vsa_stiffness. Units: m, rad, N/m, Nm/rad; twist rows [v; w]; poses (4, 4) in base coordinates."""
 
 from os import PathLike
-from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, Union
+from typing import Any, Dict, List, Literal, Optional, Sequence, Tuple, TypedDict, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -11,6 +11,35 @@ __version__: str
 ArrayLike = npt.ArrayLike
 Frame = Literal["world", "world-aligned", "tool"]
 F64 = npt.NDArray[np.float64]
+JointBound = Literal["free", "k_min", "k_max", "rigid"]
+SearchMethod = Literal["analytic", "exhaustive", "paper"]
+
+class Errors(TypedDict):
+    """The error vector of eq. (11): `errors` of the results (axis angles in degrees, None where undefined;
+    relative errors as fractions)."""
+
+    axis_t_deg: Optional[float]
+    axis_r_deg: Optional[float]
+    axis_t_defined: str
+    axis_r_defined: str
+    rel_t: float
+    rel_r: float
+    coupling: float
+
+class PoseError(TypedDict):
+    """`OptimizeResult.pose_error`: how far the posture's tool is from the pose."""
+
+    position_m: float
+    rotation_rad: float
+
+class Confidence(TypedDict):
+    """`OptimizeResult.confidence`: how sure the posture search is."""
+
+    stop: Literal["stalled", "confirmed", "cap"]
+    representatives: int
+    converged_searches: int
+    distinct_optima: int
+    best_hits: int
 
 class VsaError(ValueError):
     """Bad input (shape, NaN, non-SPD stiffness, bounds, frame name, file, unreachable pose)."""
@@ -55,6 +84,7 @@ class Robot:
         self,
         q: ArrayLike,
         frame: Frame = "world-aligned",
+        *,
         threads: Optional[int] = None,
         out: Optional[F64] = None,
     ) -> F64:
@@ -75,10 +105,10 @@ class BestStiffness:
     def cartesian_stiffness(self) -> F64:
         """(m, m) obtained K_C(k), in the frame of the desired stiffness."""
     @property
-    def active_bounds(self) -> List[str]:
+    def active_bounds(self) -> List[JointBound]:
         """Per joint: "free", "k_min", "k_max" or "rigid"."""
     @property
-    def errors(self) -> Optional[Dict[str, Optional[float]]]:
+    def errors(self) -> Optional[Errors]:
         """Error vector of eq. (11) (axis angles in degrees, relative errors as fractions); None for m < 6."""
     @property
     def starts(self) -> int:
@@ -93,10 +123,11 @@ def best_joint_stiffness(
     k_min: Union[float, ArrayLike],
     k_max: Union[float, ArrayLike],
     weights: Optional[ArrayLike] = None,
-    starts: int = 0,
+    starts: Optional[int] = None,
     seed: int = 0,
 ) -> BestStiffness:
-    """Best joint stiffness (eq. 12) for J (m, n) and an SPD K_desired (m, m) in the same frame."""
+    """Best joint stiffness (eq. 12) for J (m, n) and an SPD K_desired (m, m) in the same frame; starts=None
+    (or 0): automatic."""
 
 class Task:
     """Desired stiffness (N/m, Nm/rad; tool frame unless frame="world"), optional pose, weights, bounds."""
@@ -109,14 +140,16 @@ class Task:
         translational: Optional[ArrayLike] = None,
         rotational: Optional[ArrayLike] = None,
         axes_rpy_deg: Optional[ArrayLike] = None,
-        frame: Literal["tool", "world"] = "tool",
+        frame: Optional[Literal["tool", "world"]] = None,
         task_space: Union[str, Sequence[str], None] = None,
         weights: Union[None, Literal["paper", "uniform"], ArrayLike] = None,
-        k_min: float = 1.0,
-        k_max: float = 1e5,
+        k_min: Optional[float] = None,
+        k_max: Optional[float] = None,
         bounds: Optional[Dict[str, Sequence[float]]] = None,
         rigid: Optional[Sequence[str]] = None,
-    ) -> None: ...
+    ) -> None:
+        """A task from arrays; None takes the task file's default (tool frame, a task space chosen from the
+        stiffness's size, k_min = 1, k_max = 1e5)."""
     @staticmethod
     def from_toml(path: Union[str, PathLike[str]]) -> "Task":
         """Reads a task file (docs/TASKS.md); unknown keys are errors."""
@@ -130,29 +163,98 @@ class Task:
         """The file the task came from, or <string> / Task() (built from arrays)."""
 
 class StiffnessResult:
-    """The document of `vsa stiffness --json`; other keys (errors, method, active_bounds, joint_names,
-    starts, iterations, stopped_because, kkt_residual, frame, task_space) are attributes too. It pickles,
-    every number exact."""
+    """The document of `vsa stiffness --json`, one attribute per key. It pickles, every number exact."""
 
-    q: F64
-    k: F64
-    objective: float
-    cartesian_stiffness: F64
-    def to_dict(self) -> Dict[str, Any]: ...
-    def __getattr__(self, name: str) -> Any: ...
+    @property
+    def q(self) -> F64:
+        """(n,) posture, rad or m."""
+    @property
+    def k(self) -> F64:
+        """(n,) joint stiffnesses, N/m or Nm/rad (+inf for rigid joints; null in to_dict())."""
+    @property
+    def joint_names(self) -> List[str]: ...
+    @property
+    def objective(self) -> float:
+        """||K_C - K_CD||_G."""
+    @property
+    def cartesian_stiffness(self) -> F64:
+        """(m, m) obtained stiffness in the task frame."""
+    @property
+    def errors(self) -> Optional[Errors]:
+        """Eq. (11) for a spatial task, else None."""
+    @property
+    def method(self) -> Literal[
+        "exact-linear", "compliance-fit", "stiffness-space-local", "stiffness-space-global", "stiffness-space-warm"
+    ]: ...
+    @property
+    def active_bounds(self) -> List[JointBound]: ...
+    @property
+    def starts(self) -> int: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def stopped_because(self) -> Literal["exact", "converged", "stalled", "max-iterations"]: ...
+    @property
+    def kkt_residual(self) -> float: ...
+    @property
+    def frame(self) -> Literal["tool", "world"]: ...
+    @property
+    def task_space(self) -> List[str]: ...
+    def to_dict(self) -> Dict[str, Any]:
+        """The keys and numbers of `vsa stiffness --json`."""
 
 class OptimizeResult:
-    """The document of `vsa optimize --json`; other keys (errors, pose_error, active_bounds, joint_names,
-    stopped_because, method, representatives, samples, iterations, evaluations, seed, patience, elapsed_s, frame)
-    are attributes too. It pickles, every number exact; `view` of an unpickled result runs the same
-    (deterministic) search again for its sliders."""
+    """The document of `vsa optimize --json`, one attribute per key. It pickles, every number exact; `view` of
+    an unpickled result runs the same (deterministic) search again for its sliders."""
 
-    q: F64
-    k: F64
-    objective: float
-    cartesian_stiffness: F64
-    def to_dict(self) -> Dict[str, Any]: ...
-    def __getattr__(self, name: str) -> Any: ...
+    @property
+    def q(self) -> F64:
+        """(n,) posture found, rad or m."""
+    @property
+    def k(self) -> F64:
+        """(n,) joint stiffnesses (+inf for rigid joints; null in to_dict())."""
+    @property
+    def joint_names(self) -> List[str]: ...
+    @property
+    def objective(self) -> float:
+        """B(q) = ||K_C - K_CD||_G."""
+    @property
+    def cartesian_stiffness(self) -> F64:
+        """(6, 6) obtained stiffness in the task frame."""
+    @property
+    def errors(self) -> Optional[Errors]: ...
+    @property
+    def active_bounds(self) -> List[JointBound]: ...
+    @property
+    def pose_error(self) -> PoseError: ...
+    @property
+    def stopped_because(self) -> Literal["step-too-small", "max-iterations", "no-nullspace", "converged"]: ...
+    @property
+    def method(self) -> SearchMethod: ...
+    @property
+    def representatives(self) -> int: ...
+    @property
+    def samples(self) -> int: ...
+    @property
+    def iterations(self) -> int: ...
+    @property
+    def evaluations(self) -> int: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def patience(self) -> Optional[int]:
+        """None for the paper's and the exhaustive search."""
+    @property
+    def elapsed_s(self) -> float: ...
+    @property
+    def frame(self) -> Literal["tool", "world"]: ...
+    @property
+    def confidence(self) -> Confidence: ...
+    @property
+    def warnings(self) -> List[str]:
+        """What to know about the run (also given as UserWarnings); usually empty."""
+    def to_dict(self) -> Dict[str, Any]:
+        """The keys and numbers of `vsa optimize --json` (warnings only when there are some)."""
 
 def stiffness(
     robot: Robot,
@@ -171,7 +273,7 @@ def optimize(
     robot: Robot,
     task: Task,
     representatives: int = 400,
-    method: Literal["analytic", "exhaustive", "paper"] = "analytic",
+    method: SearchMethod = "analytic",
     seed: int = 0,
     q0: Optional[ArrayLike] = None,
     *,
@@ -210,16 +312,16 @@ def view(
     task: Task,
     q: Union[None, ArrayLike, StiffnessResult, OptimizeResult] = None,
     *,
-    representatives: int = 400,
-    method: Literal["analytic", "exhaustive", "paper"] = "analytic",
+    representatives: Optional[int] = None,
+    method: Optional[SearchMethod] = None,
     patience: Optional[int] = None,
-    seed: int = 0,
+    seed: Optional[int] = None,
     threads: Optional[int] = None,
     q0: Optional[ArrayLike] = None,
     starts: Optional[int] = None,
-    sweep_samples: int = 120,
-    sweep_step: float = 0.05,
-    meshes: Union[bool, str, PathLike[str]] = False,
+    sweep_samples: Optional[int] = None,
+    sweep_step: Optional[float] = None,
+    meshes: Union[None, bool, str, PathLike[str]] = None,
     package_dirs: Optional[Sequence[Union[str, PathLike[str]]]] = None,
 ) -> View:
     """3-D view of `robot` for a spatial `task`: q=None searches (the options of `optimize`, plus the
@@ -229,7 +331,9 @@ def view(
     limits is refused; to view one, compute it with stiffness(..., allow_outside_limits=True) and pass the
     result. meshes=True draws the link meshes of the robot's URDF file (as vsa view --meshes; give the
     URDF's path for a robot built from text), package_dirs are the folders of its package:// names; a mesh
-    not drawn is a UserWarning."""
+    not drawn is a UserWarning. A keyword left at None takes the default of `vsa view` (400 representatives, the
+    analytic search, seed 0, all cores, sweep_samples 120, sweep_step 0.05); one given for a kind of view it
+    does not apply to is a VsaError."""
 
 class AtlasResult:
     """The stiffness atlas, one row per tool point (input order). Picklable; NaN (0 for counts) where a
@@ -269,6 +373,7 @@ def atlas(
     positions: ArrayLike,
     representatives: int = 10,
     seed: int = 0,
+    *,
     threads: Optional[int] = None,
     block: int = 64,
 ) -> AtlasResult:
@@ -308,6 +413,7 @@ def place(
     region: ArrayLike,
     representatives: int = 10,
     seed: int = 0,
+    *,
     threads: Optional[int] = None,
 ) -> PlacementResult:
     """Mount placement over an (R, 2) / (R, 3) region (x, y m, yaw rad) for a waypoints file or a list of

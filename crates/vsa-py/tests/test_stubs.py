@@ -1,4 +1,5 @@
-"""The type stubs (vsa_stiffness/__init__.pyi) name every public function and method with its arguments."""
+"""The type stubs (vsa_stiffness/__init__.pyi) name every public function and method with its arguments: the
+same names, kinds (positional or keyword-only) and defaults as at run time, and no **kwargs."""
 
 import ast
 import inspect
@@ -27,9 +28,26 @@ def stub_defs():
     return out
 
 
-def names(fn):
+def stub_params(fn):
+    """(name, kind, default) of the stub's parameters (self left out); default is the literal's value, or
+    `inspect.Parameter.empty` (none, or not a literal)."""
     a = fn.args
-    return [x.arg for x in a.posonlyargs + a.args + a.kwonlyargs if x.arg != "self"]
+    P = inspect.Parameter
+    positional = [(x, P.POSITIONAL_ONLY) for x in a.posonlyargs] + [(x, P.POSITIONAL_OR_KEYWORD) for x in a.args]
+    defaults = [P.empty] * (len(positional) - len(a.defaults)) + list(a.defaults)
+    out = [(x, kind, d) for (x, kind), d in zip(positional, defaults)]
+    out += [(x, P.KEYWORD_ONLY, d if d is not None else P.empty) for x, d in zip(a.kwonlyargs, a.kw_defaults)]
+    assert a.vararg is None and a.kwarg is None, f"{fn.name}: the stubs declare no *args or **kwargs"
+
+    def value(d):
+        if d is P.empty:
+            return P.empty
+        try:
+            return ast.literal_eval(d)
+        except ValueError:
+            return P.empty
+
+    return [(x.arg, kind, value(d)) for x, kind, d in out if x.arg != "self"]
 
 
 DEFS = stub_defs()
@@ -54,10 +72,12 @@ def test_stub_arguments_are_the_real_ones(owner, name, node):
     except (TypeError, ValueError):
         pytest.skip(f"{name} has no runtime signature")
     params = [p for p in sig.parameters.values() if p.name not in ("self", "cls")]
-    real = [p.name for p in params if p.kind is not inspect.Parameter.VAR_KEYWORD]
-    stub = names(node)
-    if any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params):
-        # Keyword options read by the function itself: the stub spells them out after the real ones.
-        assert stub[: len(real)] == real
-    else:
-        assert stub == real
+    assert all(p.kind not in (p.VAR_KEYWORD, p.VAR_POSITIONAL) for p in params), sig
+    stub = stub_params(node)
+    assert [(n, k) for n, k, _ in stub] == [(p.name, p.kind) for p in params]
+    for (n, _, default), p in zip(stub, params):
+        if default is not inspect.Parameter.empty:
+            assert p.default == default, (n, p.default, default)
+        else:
+            assert p.default is inspect.Parameter.empty or name.startswith("_"), f"{n}: the stub gives no default"
+

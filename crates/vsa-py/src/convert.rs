@@ -276,7 +276,7 @@ pub(crate) fn urdf_text(xml: &Bound<'_, PyAny>) -> PyResult<String> {
             ))
         });
     }
-    Err(vsa_err(format!(
+    Err(PyTypeError::new_err(format!(
         "from_urdf_string: xml must be the URDF text (str or UTF-8 bytes), got {}",
         xml.get_type().name()?
     )))

@@ -2,6 +2,7 @@
 //! waypoints gets its stiffness. The result keeps the `vsa-io` document the CLI prints.
 
 use numpy::{PyArray1, PyArray2};
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use vsa_atlas::{BasePlacement, Placement};
@@ -236,12 +237,14 @@ fn waypoints(r: &Robot, obj: &Bound<'_, PyAny>) -> PyResult<Vec<StiffnessTask>> 
         .map(|l| l.to_tuple())
         .or_else(|_| obj.cast::<PyTuple>().cloned());
     let items = list.map_err(|_| {
-        vsa_err("waypoints must be a waypoints file (path) or a list of Task objects with poses")
+        PyTypeError::new_err(
+            "waypoints must be a waypoints file (path) or a list of Task objects with poses",
+        )
     })?;
     let mut out = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
         let t = item.cast::<Task>().map_err(|_| {
-            vsa_err(format!(
+            PyTypeError::new_err(format!(
                 "waypoints[{i}] is not a Task (give Task objects with a pose)"
             ))
         })?;

@@ -265,9 +265,10 @@ def test_bad_place_input_raises_vsa_error(lwr4, tmp_path):
         vsa.place(lwr4, str(path), [[1.0, 0.0], [np.nan, 0.0]])
     with raises("cannot read task file"):
         vsa.place(lwr4, str(tmp_path / "missing.toml"), REGION_ARRAY)
-    with raises("waypoints must be a waypoints file"):
+    # Not a file or a list of Tasks: a wrong type.
+    with pytest.raises(TypeError, match="waypoints must be a waypoints file"):
         vsa.place(lwr4, 3, REGION_ARRAY)
-    with raises(r"waypoints\[0\] is not a Task"):
+    with pytest.raises(TypeError, match=r"waypoints\[0\] is not a Task"):
         vsa.place(lwr4, ["x"], REGION_ARRAY)
     with raises("waypoints is empty"):
         vsa.place(lwr4, [], REGION_ARRAY)

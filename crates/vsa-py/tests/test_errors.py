@@ -146,7 +146,7 @@ def test_bad_urdf_files(tmp_path):
         vsa.Robot.from_urdf(str(ROBOTS / "panda.urdf"), tip="panda_link0", base="panda_flange")
     with raises("cannot read URDF"):
         vsa.Robot.from_urdf_string("not xml at all", tip="a")
-    with raises(r"xml must be the URDF text \(str or UTF-8 bytes\), got int"):
+    with pytest.raises(TypeError, match=r"xml must be the URDF text \(str or UTF-8 bytes\), got int"):
         vsa.Robot.from_urdf_string(3, tip="a")
     with raises("the bytes are not UTF-8 text"):
         vsa.Robot.from_urdf_string(b"<robot \xff", tip="a")

@@ -242,6 +242,10 @@ def test_a_wrong_value_of_the_right_type_is_a_vsa_error(lwr4, calls):
         lwr4.fk(object())
     with pytest.raises(TypeError, match="pose is not an array of numbers"):
         vsa.Task(np.eye(6), pose=object())
+    with pytest.raises(TypeError, match="xml must be the URDF text"):
+        vsa.Robot.from_urdf_string(3.0, tip="lwr_flange")
+    with pytest.raises(TypeError, match=r"waypoints\[1\] is not a Task"):
+        vsa.place(lwr4, [task, "task.toml"], [[0.0, 0.0]])
 
 
 def plain(value):

@@ -42,7 +42,7 @@ def public_callables():
 
 
 @pytest.fixture(scope="module")
-def calls(lwr4):
+def calls(lwr4, tmp_path_factory):
     """Qualified name -> (callable bound to an instance where needed, positional args, keyword args) of a call
     that succeeds: a misspelt keyword added to it is the only thing wrong."""
     task = vsa.Task.from_toml(str(TASK))
@@ -85,14 +85,13 @@ def calls(lwr4):
         "AtlasResult.from_dict": (vsa.AtlasResult.from_dict, (atl.to_dict(),), {}),
         "AtlasResult.concatenate": (vsa.AtlasResult.concatenate, ([atl, atl],), {}),
         "PlacementResult.to_dict": (pl.to_dict, (), {}),
-        "View.save": None,  # writes a file: called in test_view
+        "View.save": (page.save, (tmp_path_factory.mktemp("view") / "page.html",), {}),
         "View.iframe": (page.iframe, (), dict(height=300)),
     }
 
 
 def test_every_public_callable_is_in_the_table(calls):
-    table = {name for name, call in calls.items() if call is not None} | {"View.save"}
-    assert set(public_callables()) == table
+    assert set(public_callables()) == set(calls)
 
 
 def test_no_public_signature_takes_arbitrary_keywords():
@@ -134,18 +133,13 @@ def misspelt(name, taken):
 
 def test_the_table_calls_succeed(calls):
     # So that the TypeError of the next test comes from the misspelt keyword alone.
-    for name, call in calls.items():
-        if call is not None:
-            f, args, kwargs = call
-            f(*args, **kwargs)
+    for f, args, kwargs in calls.values():
+        f(*args, **kwargs)
 
 
 def test_a_misspelt_keyword_is_a_type_error_naming_it(calls):
     checked = 0
-    for name, call in calls.items():
-        if call is None:
-            continue
-        f, args, kwargs = call
+    for name, (f, args, kwargs) in calls.items():
         params = list(inspect.signature(f).parameters)
         for p in params or ["x"]:
             typo = misspelt(p, params)

@@ -42,7 +42,6 @@ pub mod names;
 mod optimize;
 mod place;
 mod resolve;
-mod scenario;
 mod stiffness;
 mod task;
 pub mod task_space;
@@ -70,7 +69,6 @@ pub use place::{
     place_csv,
 };
 pub use resolve::{QUATERNION_TOLERANCE, Task};
-pub use scenario::{ScenarioFile, SearchSpec};
 pub use stiffness::{ErrorsDocument, MAX_STARTS, StiffnessDocument, StiffnessRun, check_starts};
 pub use task::{JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightPreset, WeightsSpec};
 pub use task_space::TaskSpaceSpec;

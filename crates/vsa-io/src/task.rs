@@ -127,7 +127,7 @@ fn default_k_max() -> f64 {
 }
 
 /// Parses TOML `text` into `T`; a syntax or schema error names `source` and carries the parser's message on
-/// one line (with its line and key). Shared by task, waypoints and scenario files.
+/// one line (with its line and key). Shared by task and waypoints files.
 pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &str) -> Result<T> {
     toml::from_str(text).map_err(|e: toml::de::Error| IoError::Parse {
         file: source.to_string(),

@@ -2,7 +2,7 @@
 //! value, and probable mistakes are warnings.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use vsa_io::{ScenarioFile, TaskFile};
+use vsa_io::TaskFile;
 
 fn fixture(rel: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -313,13 +313,4 @@ fn non_finite_eigenvalues_and_axes_name_their_key_and_entry() {
         e.contains("[stiffness] axes_rpy_deg") && e.contains("entry 1 is inf"),
         "{e}"
     );
-}
-
-#[test]
-fn scenarios_parse_with_the_same_schema() {
-    for name in ["lwr4_7dof", "lwr4_on_base_10dof"] {
-        let s = ScenarioFile::load(&fixture(&format!("scenarios/{name}.toml"))).unwrap();
-        let t = s.task();
-        assert!(t.pose().is_ok() && t.desired().is_ok(), "{name}");
-    }
 }

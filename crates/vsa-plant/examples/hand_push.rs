@@ -1,12 +1,20 @@
-//! Fig. 6 in numbers: the LWR4 fixture holds a pose with a stiffness that is low along x and high along y
-//! and z; a hand force of 40 N is applied slowly in 8 directions of the x-y plane. Prints, per controller,
-//! the stiffness error at the peak force and the net work over the push.
+//! A hand push on the simulated LWR4: the arm holds a pose with a stiffness that is low along y (a soft
+//! base joint) and high elsewhere; a force of 15 N is applied slowly at the tool in 4 directions of the x-y
+//! plane, once under the joint stiffness controller (eq. 13) and once under the two-layer controller
+//! (eq. 14-16). Prints, per run, the stiffness error at the peak force (the displacement against the ideal
+//! `K_C^-1 f`) and the work the hand did beside what the link damping dissipated.
 //!
 //! Run with `cargo run --release -p vsa-plant --example hand_push`.
 
-use vsa_kinematics::{Chain, forward_kinematics};
-use vsa_plant::closed_loop::{ForceLoop, PushOptions, Scenario, loop_experiment, push_experiment};
-use vsa_stiffness::JointStiffnessBounds;
+use nalgebra::{DVector, Vector3, Vector6};
+use vsa_control::{
+    Controller, JointStiffnessController, JointStiffnessOptions, TwoLayerController,
+    TwoLayerOptions,
+};
+use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian, forward_kinematics};
+use vsa_plant::closed_loop::{ClosedLoopOptions, simulate};
+use vsa_plant::{ActuatorParams, HandPush, Integrator, Plant};
+use vsa_stiffness::{JointStiffnessBounds, cartesian_stiffness};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let urdf = concat!(
@@ -17,85 +25,78 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let q0 = [0.0, 0.6, 0.0, -1.6, 0.0, 0.9, 0.0];
     let mut data = arm.new_data();
     let x_d = *forward_kinematics(&arm, &mut data, &q0)?;
-    // Low along y, high in the other directions: a soft base joint (the arm points along x, so joint 1
-    // moves the tool along y), every other joint stiff. Built from joint stiffnesses, hence exactly
-    // realisable at q0.
+    // Built from joint stiffnesses, hence exactly realisable at q0 (the arm points along x, so the base
+    // joint moves the tool along y).
     let k_design = [60.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0, 2000.0];
-    let j = vsa_kinematics::TaskSpace::SPATIAL.jacobian(vsa_kinematics::compute_jacobian(
-        &arm,
-        &mut data,
-        &q0,
-        vsa_kinematics::JacobianFrame::WorldAligned,
-    )?);
-    let desired = vsa_stiffness::cartesian_stiffness(&j, &k_design)?;
-    println!("tool at {:.3?}", x_d.translation.vector.as_slice());
-    println!(
-        "desired K_T diagonal: {:.0?}",
-        (0..3).map(|i| desired.matrix()[(i, i)]).collect::<Vec<_>>()
-    );
+    let j = compute_jacobian(&arm, &mut data, &q0, JacobianFrame::WorldAligned)?;
+    let target = cartesian_stiffness(&TaskSpace::SPATIAL.jacobian(j), &k_design)?;
+    let compliance = target.compliance();
     let bounds = JointStiffnessBounds::uniform(7, 10.0, 5000.0)?;
-    let t = std::time::Instant::now();
-    let opts = PushOptions {
-        peak_force: 15.0,
-        ramp: 3.0,
-        hold: 1.0,
-        params: vsa_plant::ActuatorParams {
-            link_damping: 10.0,
-            ..Default::default()
-        },
-        ..PushOptions::default()
+    let params = ActuatorParams {
+        link_damping: 10.0,
+        ..ActuatorParams::default()
     };
-    let scenario = Scenario {
-        chain: &arm,
-        x_d,
-        desired,
-        bounds,
-        q_seed: q0.to_vec(),
-    };
-    let r = push_experiment(&scenario, &opts)?;
-    println!("q_d = {:.3?}\nk_d = {:.1?}", r.q_d, r.k_d);
-    for tr in &r.traces {
-        let peak = tr
-            .displacement
-            .iter()
-            .map(|d| (d[0] * d[0] + d[1] * d[1]).sqrt())
-            .fold(0.0, f64::max);
-        println!(
-            "{:>9} {:>5.0} deg: peak |dx_xy| {:.1} mm, stiffness error at peak {:>6.2} %, net work - dissipated {:+.2e} J of {:.2e} J",
-            tr.controller.name(),
-            tr.direction_deg,
-            1e3 * peak,
-            100.0 * tr.peak_error(),
-            tr.net_work - tr.dissipated,
-            tr.peak_work
-        );
-    }
-    for ramp in [3.0, 12.0] {
-        let lo = PushOptions {
-            ramp,
-            ..opts.clone()
+    for direction_deg in [0.0f64, 45.0, 90.0, 135.0] {
+        let a = direction_deg.to_radians();
+        let push = HandPush {
+            direction: Vector3::new(a.cos(), a.sin(), 0.0),
+            peak: 15.0,
+            start: 0.0,
+            ramp: 3.0,
+            hold: 1.0,
         };
-        let turn = ForceLoop {
-            from_deg: 0.0,
-            to_deg: 90.0,
-        };
-        let loops = loop_experiment(&scenario, &turn, &lo)?;
-        println!("ramp {ramp} s");
-        for tr in &loops {
+        let controllers: [(&str, Box<dyn Controller + '_>); 2] = [
+            (
+                "eq. (13)",
+                Box::new(JointStiffnessController::new(
+                    &arm,
+                    &x_d,
+                    &target,
+                    bounds.clone(),
+                    &q0,
+                    &JointStiffnessOptions::default(),
+                )?),
+            ),
+            (
+                "two-layer",
+                Box::new(TwoLayerController::new(
+                    &arm,
+                    &x_d,
+                    &target,
+                    bounds.clone(),
+                    &TwoLayerOptions::default(),
+                )?),
+            ),
+        ];
+        for (name, mut controller) in controllers {
+            let mut plant = Plant::new(&arm, params, Integrator::Rk4, &q0, &k_design)?;
+            // An ideally gravity-compensated arm: only the stiffness acts.
+            plant.set_gravity(Vector3::zeros());
+            let options = ClosedLoopOptions {
+                duration: push.end(),
+                ..ClosedLoopOptions::default()
+            };
+            // The error at the last sample of the peak force (the most settled one).
+            let mut at_peak = 0.0;
+            let report = simulate(&mut plant, controller.as_mut(), &push, &options, |s| {
+                if push.magnitude(s.time) >= push.peak {
+                    let f = Vector6::new(s.wrench[0], s.wrench[1], s.wrench[2], 0.0, 0.0, 0.0);
+                    let ideal = (&compliance * DVector::from_column_slice(f.as_slice()))
+                        .fixed_rows::<3>(0)
+                        .into_owned();
+                    let d = s.tool.translation.vector - x_d.translation.vector;
+                    at_peak = (d - ideal).norm() / ideal.norm();
+                }
+            })?;
             println!(
-                "closed force loop 0 -> 90 deg, {:>9}: net work {:+.3e} J, dissipated {:.3e} J, difference {:+.2e} J ({:.2} % of the work put in)",
-                tr.controller.name(),
-                tr.net_work,
-                tr.dissipated,
-                tr.net_work - tr.dissipated,
-                100.0 * (tr.net_work - tr.dissipated).abs() / tr.peak_work.abs().max(1e-12)
+                "{direction_deg:>5.0} deg, {name:>9}: stiffness error at the peak {:>6.2} %, work {:+.3e} J, \
+                 dissipated {:.3e} J, {} updates",
+                100.0 * at_peak,
+                report.net_work,
+                report.dissipated,
+                report.updates
             );
         }
     }
-    println!(
-        "simulated {} pushes in {:.2} s",
-        r.traces.len(),
-        t.elapsed().as_secs_f64()
-    );
     Ok(())
 }

@@ -37,9 +37,8 @@
 //!
 //! ## Closed loop
 //! The plant executes the [`ActuatorCommand`] of `vsa-control` (re-exported here), the type a driver for
-//! real joints would execute too. [`closed_loop`] runs a [`vsa_control::Controller`] on the plant: the
-//! hand-push, closed-force-loop and staircase experiments of Fig. 6 and the ablation of the terms of
-//! eq. (16).
+//! real joints would execute too. [`closed_loop::simulate`] runs a [`vsa_control::Controller`] on the plant
+//! under a [`WrenchProfile`], shows the samples to an observer and sums the work and the damping losses.
 
 pub mod closed_loop;
 mod history;
@@ -67,9 +66,6 @@ pub enum PlantError {
     /// A controller failure in a closed-loop run.
     #[error(transparent)]
     Control(#[from] vsa_control::ControlError),
-    /// A stiffness failure in a closed-loop setup (the realisable target).
-    #[error(transparent)]
-    Stiffness(#[from] vsa_stiffness::StiffnessError),
     /// A parameter out of range.
     #[error("invalid plant parameter {name} = {value}: {reason}")]
     InvalidParameter {

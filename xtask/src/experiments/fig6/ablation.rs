@@ -2,12 +2,12 @@
 //! terms 1 + 2 + 3 with the off-diagonal part of `J^T K_C J` in software, each measured by the stiffness
 //! error at the peak of a hand push and by the energy remainder of a closed force loop.
 
+use anyhow::Result;
 use vsa_control::{Eq16Terms, JointStiffnessMode, TwoLayerOptions};
 
 use super::experiments::{ForceLoop, hand_push};
-use super::simulate::{ControllerSpec, simulate};
-use super::{PushOptions, Scenario, Setup};
-use crate::Result;
+use super::run::{ControllerSpec, simulate};
+use super::setup::{PushOptions, Scenario, Setup};
 
 /// One configuration of the two-layer controller in [`ablation`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -1,19 +1,32 @@
 //! Fig. 6: hand pushes on the simulated VSA robot. The x-y displacement under eq. (13) and the two-layer
 //! controller beside the ideal K_C^-1 f, the stiffness error versus deflection from static equilibria, and the
-//! work over a closed force loop.
+//! work over a closed force loop. The protocols (`setup`, `run`, `experiments`, `ablation`) are the
+//! reproduction's: vsa-plant gives the plant and the closed loop of a controller on it.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
 use vsa_kinematics::{Chain, JacobianFrame, TaskSpace, compute_jacobian, forward_kinematics};
-use vsa_plant::closed_loop::{
-    AblationRow, ControllerKind, ForceLoop, PushOptions, PushResult, PushTrace, Scenario,
-    Staircase, StaircasePoints, ablation, loop_experiment, push_experiment, staircase_experiment,
-};
 use vsa_stiffness::{JointStiffnessBounds, cartesian_stiffness};
 
-use crate::experiment::{Context, Experiment, Value, bar, val};
+mod ablation;
+mod experiments;
+mod run;
+mod setup;
+#[cfg(test)]
+mod tests;
+mod trace;
+
+use ablation::{AblationRow, ablation};
+use experiments::{
+    ForceLoop, PushResult, Staircase, StaircasePoints, loop_experiment, push_experiment,
+    staircase_experiment,
+};
+use setup::{ControllerKind, PushOptions, Scenario};
+use trace::PushTrace;
+
+use crate::experiment::{Context, Experiment, Published, Value, bar, val};
 use crate::plot::{self, Chart, Kind, Series};
 
 /// The experiment's name.
@@ -41,6 +54,15 @@ pub struct Fig6Data {
 
 /// The experiment.
 pub struct Fig6;
+
+/// What Fig. 6 publishes for the conclusions: the worst stiffness error at the peak of the pushes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evidence {
+    /// Worst relative stiffness error of eq. (13).
+    pub eq13_worst_error: f64,
+    /// Worst relative stiffness error of the two-layer controller.
+    pub two_layer_worst_error: f64,
+}
 
 fn color(kind: ControllerKind) -> usize {
     match kind {
@@ -202,6 +224,14 @@ impl Experiment for Fig6 {
             loop_work(d),
             ablation_table(d)
         )
+    }
+
+    fn publish(d: &Fig6Data, to: &mut Published) {
+        let (eq13_worst_error, two_layer_worst_error) = d.worst();
+        to.put(Evidence {
+            eq13_worst_error,
+            two_layer_worst_error,
+        });
     }
 
     fn values(d: &Fig6Data) -> Vec<Value> {

@@ -1,9 +1,6 @@
-//! The closed loop of a controller of `vsa-control` on the simulated robot, and the experiments of Fig. 6
-//! built on it: a hand force applied slowly at the tool in several directions of the x-y plane
-//! ([`push_experiment`]), a closed loop in force space for the work balance ([`loop_experiment`]), static
-//! equilibria at increasing force ([`staircase_experiment`]), and the ablation of the terms of eq. (16)
-//! ([`ablation`]), for the joint stiffness controller (eq. 13) and the two-layer controller (eq. 14-16),
-//! beside the ideal displacement `K_C^-1 f`.
+//! What every closed-loop experiment of Fig. 6 starts from: a hand push, a closed force loop, static equilibria
+//! (a staircase) and the ablation of the terms of eq. (16), each for the joint stiffness controller (eq. 13)
+//! and the two-layer controller (eq. 14-16), beside the ideal displacement `K_C^-1 f`.
 //!
 //! Setup (documented defaults of [`PushOptions`]): the plant without gravity (an ideally
 //! gravity-compensated arm, so that only the stiffness acts), link damping 5 Nms/rad, RK4 at
@@ -12,25 +9,14 @@
 //! for the desired matrix is computed at `q_d` and the Cartesian stiffness it produces becomes the target of
 //! both controllers and of the ideal, so that the comparison isolates the large-deflection effect.
 
-mod ablation;
-mod experiments;
-mod simulate;
-mod trace;
-
-pub use ablation::{AblationRow, AblationVariant, ablation};
-pub use experiments::{
-    ForceLoop, PushResult, Staircase, StaircasePoints, loop_experiment, push_experiment,
-    staircase_experiment,
-};
-pub use trace::PushTrace;
-
+use anyhow::{Result, bail};
 use vsa_control::{JointStiffnessOptions, TwoLayerOptions};
 use vsa_kinematics::{Chain, JacobianFrame, Pose, TaskSpace, compute_jacobian, solve_ik};
 use vsa_stiffness::{
     CartesianStiffness, JointStiffnessBounds, SolveOptions, StiffnessSolver, WeightMatrix,
 };
 
-use crate::{ActuatorParams, PlantError, Result};
+use vsa_plant::ActuatorParams;
 
 /// What every experiment starts from: the robot, the pose to hold, the desired stiffness (base axes at the
 /// tool point), the joint stiffness bounds and the seed of the inverse kinematics for `x_d`.
@@ -76,12 +62,8 @@ pub struct PushOptions {
 impl PushOptions {
     /// Checks every option.
     pub fn validate(&self) -> Result<()> {
-        let bad = |name, value: f64, reason| {
-            Err(PlantError::InvalidParameter {
-                name,
-                value,
-                reason,
-            })
+        let bad = |name: &str, value: f64, reason: &str| -> Result<()> {
+            bail!("invalid push option {name} = {value}: {reason}")
         };
         if self.directions == 0 {
             return bad("directions", 0.0, "need at least one push direction");

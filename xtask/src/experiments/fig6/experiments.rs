@@ -1,28 +1,23 @@
 //! The experiments of Fig. 6: hand pushes, a closed force loop and static equilibria (a staircase).
 
+use anyhow::{Result, bail};
 use nalgebra::{Vector3, Vector6};
-use vsa_stiffness::CartesianStiffness;
+use vsa_plant::HandPush;
 
-use super::simulate::{ControllerSpec, simulate};
-use super::{ControllerKind, PushOptions, PushTrace, Scenario, Setup};
-use crate::{HandPush, PlantError, Result};
+use super::run::{ControllerSpec, simulate};
+use super::setup::{ControllerKind, PushOptions, Scenario, Setup};
+use super::trace::{PushTrace, rel_err};
 
 /// The result of [`push_experiment`].
 #[derive(Debug, Clone)]
 pub struct PushResult {
-    /// The equilibrium posture `q_d`.
-    pub q_d: Vec<f64>,
-    /// The joint stiffness of eq. (13) at `q_d`.
-    pub k_d: Vec<f64>,
-    /// The target stiffness (base axes at the tool point), realisable at `q_d`.
-    pub target: CartesianStiffness,
     /// One trace per controller and direction (eq. 13 first, then the two-layer controller).
     pub traces: Vec<PushTrace>,
 }
 
 /// Runs the pushes (`options.directions` of them, each ramped to `options.peak_force`, held and
 /// released) for both controllers. `x_d` is reached by IK from the seed; the desired stiffness is replaced
-/// by the realisable target of [`super::realisable_target`].
+/// by the realisable target of [`super::setup::realisable_target`].
 pub fn push_experiment(scenario: &Scenario<'_>, options: &PushOptions) -> Result<PushResult> {
     options.validate()?;
     let setup = Setup::new(scenario, &options.joint.ik)?;
@@ -40,16 +35,11 @@ pub fn push_experiment(scenario: &Scenario<'_>, options: &PushOptions) -> Result
             )?);
         }
     }
-    Ok(PushResult {
-        q_d: setup.q_d,
-        k_d: setup.k_d,
-        target: setup.target,
-        traces,
-    })
+    Ok(PushResult { traces })
 }
 
 /// The push of `options` along `angle_deg` (from +x in the x-y plane), starting at t = 0.
-pub(crate) fn hand_push(angle_deg: f64, options: &PushOptions) -> HandPush {
+pub fn hand_push(angle_deg: f64, options: &PushOptions) -> HandPush {
     let a = angle_deg.to_radians();
     HandPush {
         direction: Vector3::new(a.cos(), a.sin(), 0.0),
@@ -71,7 +61,7 @@ pub struct ForceLoop {
 
 impl ForceLoop {
     /// The wrench at time `t` for the ramp, hold and peak of `o`; and the end time of the loop (s).
-    pub(crate) fn profile(&self, o: &PushOptions) -> (impl Fn(f64) -> Vector6<f64> + use<>, f64) {
+    pub fn profile(&self, o: &PushOptions) -> (impl Fn(f64) -> Vector6<f64> + use<>, f64) {
         let (r, h, f) = (o.ramp, o.hold, o.peak_force);
         let (a0, a1) = (self.from_deg.to_radians(), self.to_deg.to_radians());
         let profile = move |t: f64| {
@@ -136,11 +126,10 @@ pub fn staircase_experiment(
     options.validate()?;
     let levels = &staircase.levels;
     if levels.is_empty() || levels.iter().any(|f| !f.is_finite()) {
-        return Err(PlantError::InvalidParameter {
-            name: "staircase levels",
-            value: levels.len() as f64,
-            reason: "need at least one finite force level",
-        });
+        bail!(
+            "invalid staircase: {} force levels, need at least one, all finite",
+            levels.len()
+        );
     }
     let setup = Setup::new(scenario, &options.joint.ik)?;
     let ramp = 0.5;
@@ -170,7 +159,7 @@ pub fn staircase_experiment(
             let d = tr.displacement[k];
             pts.push((
                 (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt(),
-                super::trace::rel_err(&d, &tr.ideal[k]),
+                rel_err(&d, &tr.ideal[k]),
             ));
         }
         out.push((tr.controller, pts));

@@ -1,6 +1,6 @@
 //! The recording of one closed-loop run under a wrench profile.
 
-use super::ControllerKind;
+use super::setup::ControllerKind;
 
 /// One push: samples of the force and of the tool's x-y displacement from `x_d`.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,7 +31,7 @@ pub struct PushTrace {
 
 impl PushTrace {
     /// A trace of `controller` with no samples yet.
-    pub(crate) fn empty(controller: ControllerKind) -> Self {
+    pub fn empty(controller: ControllerKind) -> Self {
         PushTrace {
             controller,
             direction_deg: 0.0,
@@ -63,35 +63,10 @@ impl PushTrace {
             .fold((0, -1.0), |a, b| if b.1 >= a.1 { b } else { a });
         i
     }
-
-    /// `(|d_ideal|, relative error)` for every sample of the ramp up with a force above 5 % of the peak: the
-    /// stiffness error versus the displacement magnitude.
-    pub fn error_versus_displacement(&self) -> Vec<(f64, f64)> {
-        let fmax = self
-            .force
-            .iter()
-            .map(|f| (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt())
-            .fold(0.0, f64::max);
-        let mut out = Vec::new();
-        let mut prev = 0.0;
-        for i in 0..self.force.len() {
-            let f = self.force[i];
-            let fm = (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt();
-            if fm < prev {
-                break; // ramp up only
-            }
-            prev = fm;
-            if fm > 0.05 * fmax {
-                let ideal = self.ideal[i];
-                let d = (ideal[0] * ideal[0] + ideal[1] * ideal[1] + ideal[2] * ideal[2]).sqrt();
-                out.push((d, rel_err(&self.displacement[i], &ideal)));
-            }
-        }
-        out
-    }
 }
 
-pub(crate) fn rel_err(d: &[f64; 3], ideal: &[f64; 3]) -> f64 {
+/// `|d - ideal| / |ideal|` (0 for a zero ideal).
+pub fn rel_err(d: &[f64; 3], ideal: &[f64; 3]) -> f64 {
     let e =
         ((d[0] - ideal[0]).powi(2) + (d[1] - ideal[1]).powi(2) + (d[2] - ideal[2]).powi(2)).sqrt();
     let n = (ideal[0].powi(2) + ideal[1].powi(2) + ideal[2].powi(2)).sqrt();

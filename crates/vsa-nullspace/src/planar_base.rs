@@ -5,12 +5,17 @@
 //! cannot (height and tilt of the tool).
 
 use nalgebra::{Rotation3, Vector3};
-use vsa_kinematics::{Chain, JointKind, KinematicsData, Pose, forward_kinematics};
+use vsa_kinematics::{Chain, KinematicsData, Pose, forward_kinematics};
 
 use crate::error::Result;
 
 /// Where the samples of the self-motion manifold start from.
+///
+/// Only [`SampleSpace::Joints`] is a supported option; the arm's space of a chain on a planar base is a
+/// measured alternative (docs/PERFORMANCE.md) that the reproduction and the benchmarks reach with the
+/// `bench-support` feature. New variants may appear (the enum is `non_exhaustive`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[non_exhaustive]
 pub enum SampleSpace {
     /// A uniform random posture in every joint (each range capped at +-pi), base joints included. The
     /// default.
@@ -19,26 +24,30 @@ pub enum SampleSpace {
     /// For a chain on a planar base (joints 1-3: prismatic along x, prismatic along y, rotation about z, with
     /// unrotated origins): a uniform random posture of the joints after the base, the base placed so that
     /// the tool's heading and horizontal position match the pose. Other chains are sampled as
-    /// [`SampleSpace::Joints`].
+    /// [`SampleSpace::Joints`]. Only with the `bench-support` feature (not part of the stable API).
+    #[cfg(feature = "bench-support")]
     Arm,
 }
 
-/// A detected planar base: the summed translation of the three base joints' origins.
+/// A detected planar base: the summed translation of the three base joints' origins. Only
+/// [`SampleSpace::Arm`] detects one (without the `bench-support` feature none is ever built).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(not(feature = "bench-support"), allow(dead_code))]
 pub(crate) struct PlanarBase {
     offset: Vector3<f64>,
 }
 
 impl PlanarBase {
     /// The planar base of `chain`, if its first three joints form one.
+    #[cfg(feature = "bench-support")]
     pub(crate) fn detect(chain: &Chain) -> Option<Self> {
         let j = chain.joints();
         if j.len() < 4 {
             return None;
         }
         let along = |i: usize, e: Vector3<f64>| (j[i].axis.into_inner() - e).norm() < 1e-12;
-        let kinds = j[0].kind == JointKind::Prismatic
-            && j[1].kind == JointKind::Prismatic
+        let kinds = j[0].kind == vsa_kinematics::JointKind::Prismatic
+            && j[1].kind == vsa_kinematics::JointKind::Prismatic
             && j[2].kind.is_rotational();
         let axes = along(0, Vector3::x()) && along(1, Vector3::y()) && along(2, Vector3::z());
         let unrotated = j[..3].iter().all(|x| x.origin.rotation.angle() < 1e-12);

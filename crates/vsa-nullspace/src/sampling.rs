@@ -91,6 +91,7 @@ impl<'c> Sampler<'c> {
     pub(crate) fn new(chain: &'c Chain, target: &Pose, seed: u64, space: SampleSpace) -> Self {
         let base = match space {
             SampleSpace::Joints => None,
+            #[cfg(feature = "bench-support")]
             SampleSpace::Arm => PlanarBase::detect(chain),
         };
         Sampler {

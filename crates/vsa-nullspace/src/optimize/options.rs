@@ -46,8 +46,7 @@ pub struct OptimizeOptions {
     /// [`Stopping::All`] and `2 batch` more per batch with [`Stopping::Stall`]. A fixed number makes the
     /// representatives of a smaller `N` a prefix of those of a larger one.
     pub samples: usize,
-    /// Where the samples start from (default [`SampleSpace::Joints`]; [`SampleSpace::Arm`] samples the arm's
-    /// space of a chain on a planar base).
+    /// Where the samples start from (default and only supported value [`SampleSpace::Joints`]).
     pub sample_space: SampleSpace,
     /// When to stop adding representatives (default [`Stopping::Stall`] with batches of 50, patience 2, 3
     /// hits).
@@ -105,7 +104,9 @@ impl OptimizeOptions {
     }
 
     /// The screened search of `N` representatives without a stopping rule (the default before the adaptive
-    /// search: 5 screening iterations, samples uniform in every joint).
+    /// search: 5 screening iterations, samples uniform in every joint). The benchmarks' and the
+    /// reproduction's reference; only with the `bench-support` feature (not part of the stable API).
+    #[cfg(feature = "bench-support")]
     pub fn screened(representatives: usize) -> Self {
         OptimizeOptions {
             representatives,

@@ -25,14 +25,21 @@ pub const NO_MESH_NOTE: &str =
 /// Collects the states of a scene for one chain and one task.
 ///
 /// ```
-/// use vsa_kinematics::Chain;
-/// use vsa_nullspace::StiffnessTask;
+/// use vsa_kinematics::{Chain, forward_kinematics};
+/// use vsa_nullspace::{StiffnessFrame, StiffnessTask};
+/// use vsa_stiffness::{CartesianStiffness, JointStiffnessBounds, WeightMatrix};
 /// use vsa_view::SceneBuilder;
 /// let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/robots/lwr4.urdf");
 /// let chain = Chain::from_urdf_file(urdf, None, "lwr_flange")?;
-/// let task: StiffnessTask = vsa_nullspace::bench_support::random_task(&chain, 3)?;
-/// let mut builder = SceneBuilder::new(&chain, &task)?;
 /// let q = vec![0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0];
+/// let task = StiffnessTask {
+///     pose: *forward_kinematics(&chain, &mut chain.new_data(), &q)?,
+///     stiffness: CartesianStiffness::diagonal(&[800.0, 800.0, 800.0, 40.0, 40.0, 40.0])?,
+///     frame: StiffnessFrame::Tool,
+///     weights: WeightMatrix::paper_eq17(),
+///     bounds: JointStiffnessBounds::uniform(7, 10.0, 1e4)?,
+/// };
+/// let mut builder = SceneBuilder::new(&chain, &task)?;
 /// let at = builder.add_state("a posture", &q, &[500.0; 7])?;
 /// let scene = builder.finish()?;
 /// assert_eq!(scene.states[at].q, q);

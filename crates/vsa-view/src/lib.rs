@@ -16,12 +16,20 @@
 //! `"true"` once its first frame is drawn.
 //!
 //! ```
-//! use vsa_kinematics::Chain;
-//! use vsa_nullspace::{StiffnessTask, Evaluator};
+//! use vsa_kinematics::{Chain, forward_kinematics};
+//! use vsa_nullspace::{Evaluator, StiffnessFrame, StiffnessTask};
+//! use vsa_stiffness::{CartesianStiffness, JointStiffnessBounds, WeightMatrix};
 //! let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../fixtures/robots/lwr4.urdf");
 //! let chain = Chain::from_urdf_file(urdf, None, "lwr_flange")?;
-//! let task: StiffnessTask = vsa_nullspace::bench_support::random_task(&chain, 1)?;
 //! let q = vec![0.1, 0.5, -0.2, -1.2, 0.3, 0.8, 0.0];
+//! // Hold the tool where q puts it, 800 N/m and 40 Nm/rad along the tool axes.
+//! let task = StiffnessTask {
+//!     pose: *forward_kinematics(&chain, &mut chain.new_data(), &q)?,
+//!     stiffness: CartesianStiffness::diagonal(&[800.0, 800.0, 800.0, 40.0, 40.0, 40.0])?,
+//!     frame: StiffnessFrame::Tool,
+//!     weights: WeightMatrix::paper_eq17(),
+//!     bounds: JointStiffnessBounds::uniform(7, 10.0, 1e4)?,
+//! };
 //! let best = Evaluator::new(&chain, &task)?.solve_full(&q)?; // best joint stiffness at q
 //! let scene = vsa_view::posture_scene(&chain, &task, &q, &best.k)?;
 //! assert!((scene.states[0].b - best.objective).abs() <= 1e-9 * best.objective);

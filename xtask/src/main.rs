@@ -10,7 +10,6 @@ use clap::{Parser, Subcommand};
 mod check;
 mod experiment;
 mod experiments;
-mod identify;
 mod plot;
 mod report_html;
 mod reproduce;
@@ -30,9 +29,6 @@ enum Command {
     Reproduce(reproduce::Options),
     /// Every test, Rust and Python: cargo test --workspace, then the Python package's pytest suite.
     Test(test_cmd::Options),
-    /// Search the plausible scenario space for the set-up of the paper's Table I (not part of `reproduce`;
-    /// writes fixtures/identify/table1_identify.json).
-    Identify(identify::Options),
 }
 
 fn project_root() -> Result<PathBuf> {
@@ -50,6 +46,5 @@ fn main() -> Result<()> {
     match cli.command {
         Command::Reproduce(opts) => reproduce::run(&root, &opts),
         Command::Test(opts) => test_cmd::run_all(&root, &opts),
-        Command::Identify(opts) => identify::run(&root, &opts),
     }
 }

@@ -21,7 +21,6 @@ mod identified;
 mod kinematics;
 mod methods;
 mod table1;
-mod table1_rows;
 mod views;
 
 /// The experiments, in the order they run (`conclusions` reads the others' numbers and runs last).

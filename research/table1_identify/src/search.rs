@@ -8,11 +8,19 @@ use argmin::core::{CostFunction, Error, Executor, State};
 use argmin::solver::neldermead::NelderMead;
 use rayon::prelude::*;
 
-use super::distance::search_distance;
+use super::distance::entry_errors;
 use super::evaluate::{Effort, Outcome, Systems, run};
 use super::maps::StiffnessMap;
 use super::space::{DIM, decode};
 use vsa_kinematics::random::SplitMix64;
+
+/// What the search minimises: the root mean square of `ln(1 + e)` over the normalised entry errors `e`.
+/// Near the paper (small `e`) it orders scenarios like [`super::distance::distance`]; far away it keeps one huge entry (a
+/// coupling of 300 against 0.58) from flattening the landscape of the other nine.
+pub fn search_distance(ours: &[[f64; 5]; 2]) -> f64 {
+    let e = entry_errors(ours);
+    (e.iter().map(|x| x.ln_1p().powi(2)).sum::<f64>() / e.len() as f64).sqrt()
+}
 
 /// Distance given to a scenario that cannot be evaluated (a pose out of reach, a singular posture).
 const FAILED: f64 = 1e9;
@@ -195,5 +203,15 @@ mod tests {
         let f = refine(&objective, x0, &opts).expect("runs");
         assert!(f.distance <= d0, "{} > {d0}", f.distance);
         assert!(f.evaluations > DIM as u64);
+    }
+}
+
+#[cfg(test)]
+mod distance_tests {
+    use super::*;
+
+    #[test]
+    fn the_paper_is_at_search_distance_zero() {
+        assert_eq!(search_distance(&crate::distance::PAPER), 0.0);
     }
 }

@@ -1,6 +1,7 @@
-//! "Which scenario gives Table I?": the result of `cargo xtask identify` (committed as
-//! `fixtures/identify/table1_identify.json`, not recomputed here: the search takes minutes), and our
-//! optimiser run on the identified scenario files beside the default scenario's and the paper's rows.
+//! "Which scenario gives Table I?": the result of the identification search in `research/table1_identify`
+//! (committed as `fixtures/identify/table1_identify.json`, not recomputed here: the search takes minutes),
+//! and our optimiser run on the identified scenario files the way Table I runs its scenarios, beside the
+//! default scenario's and the paper's rows.
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -8,12 +9,21 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context as _, Result};
 
 use crate::experiment::{Context, Experiment, Value, val};
-use crate::identify::distance::{PAPER, distance};
-use crate::identify::evaluate::{SystemResult, system};
-use crate::identify::maps::StiffnessMap;
-use crate::identify::output::{Candidate, Document};
-use crate::identify::{DOCUMENT, space};
+use crate::experiments::table1::distance::{PAPER, distance, entry_errors, verdict};
+use crate::experiments::table1::{self, row};
 use crate::scenario;
+
+pub mod document;
+
+use document::{Candidate, Document};
+
+/// Where the result is committed (relative to the repository root).
+pub const DOCUMENT: &str = "fixtures/identify/table1_identify.json";
+/// The map whose closest scenario becomes the identified scenario files: the paper's exact stiffness map
+/// (the one our optimiser minimises).
+const EXACT: &str = "exact";
+/// The command that regenerates the document.
+const REGENERATE: &str = "cargo run --release --manifest-path research/table1_identify/Cargo.toml";
 
 /// The experiment's name.
 pub const NAME: &str = "identify";
@@ -22,13 +32,22 @@ pub const NAME: &str = "identify";
 pub struct IdentifiedData {
     doc: Document,
     /// Our optimiser on `table1_identified_{7,10}dof.toml` (if the files exist).
-    rows: Option<[SystemResult; 2]>,
+    rows: Option<[IdentifiedRow; 2]>,
+}
+
+/// Our optimiser on one identified scenario file.
+#[derive(Debug, Clone, Copy)]
+struct IdentifiedRow {
+    /// Table I's five numbers at the best posture ([`row`]).
+    row: [f64; 5],
+    /// `B / ||K_CD||_G`.
+    relative_objective: f64,
 }
 
 /// The experiment.
 pub struct Identified;
 
-fn identified_rows(ctx: &Context<'_>) -> Result<Option<[SystemResult; 2]>> {
+fn identified_rows(ctx: &Context<'_>) -> Result<Option<[IdentifiedRow; 2]>> {
     let mut rows = Vec::new();
     for dof in [7, 10] {
         let file = format!("table1_identified_{dof}dof");
@@ -40,15 +59,13 @@ fn identified_rows(ctx: &Context<'_>) -> Result<Option<[SystemResult; 2]>> {
             return Ok(None);
         }
         let sc = scenario::load(ctx.root, &file, ctx.mode)?;
-        rows.push(system(
-            &sc.chain,
-            &sc.task,
-            StiffnessMap::Exact,
-            sc.representatives,
-            sc.seed,
-        )?);
+        let (ours, errors) = table1::search(&sc)?;
+        rows.push(IdentifiedRow {
+            row: row(&errors),
+            relative_objective: ours.best.objective / sc.scale()?,
+        });
     }
-    let [a, b]: [SystemResult; 2] = rows.try_into().map_err(|_| anyhow::anyhow!("two rows"))?;
+    let [a, b]: [IdentifiedRow; 2] = rows.try_into().map_err(|_| anyhow::anyhow!("two rows"))?;
     Ok(Some([a, b]))
 }
 
@@ -83,6 +100,7 @@ impl Experiment for Identified {
             .with_context(|| format!("reading {}", path.display()))?;
         let doc: Document =
             serde_json::from_str(&text).with_context(|| format!("parsing {}", path.display()))?;
+        check_document(&doc).with_context(|| format!("checking {}", path.display()))?;
         Ok(IdentifiedData {
             doc,
             rows: identified_rows(ctx)?,
@@ -132,19 +150,20 @@ fn prose(d: &IdentifiedData) -> String {
     let mut s = String::from("## Which scenario gives Table I?\n\n");
     let _ = writeln!(
         s,
-        "The paper gives neither the pose nor the desired stiffness of Table I. `cargo xtask identify` searched the \
-         plausible scenario space for the set-up whose optimised Table I is closest to the paper's ten numbers, \
+        "The paper gives neither the pose nor the desired stiffness of Table I. The search in `research/table1_identify` \
+         looked over the plausible scenario space for the set-up whose optimised Table I is closest to the paper's ten numbers, \
          with the same pose, `K_CD` (one principal frame and one eigenvalue triple for the translational and the \
          rotational part), G of eq. (17) and joint stiffness range for both systems. The space ({} coordinates, \
-         defined in `xtask/src/identify/space.rs`): the tool position over the arm's workspace and the tool \
+         defined in `research/table1_identify/src/space.rs`): the tool position over the arm's workspace and the tool \
          orientation; the principal frame; the eigenvalues over four decades; the joint stiffness range relative to \
          them; the platform's mount offset from its yaw axis (0 .. 0.3 m); and four stiffness maps the paper could \
          have optimised. Distance: each entry's error in units of 1 deg (axes) or 10 % of the paper's value \
          (eigenvalue errors, coupling), root mean square over the ten; *reproduced* means every entry within one \
          unit, *close* within three. Search: {} random scenarios per map, then Nelder-Mead (argmin) from the best \
          {} (at most {} iterations), posture searches with {} / {} representatives (7 / 10 DoF), the best three \
-         re-evaluated with {} / {}; {:.0} s on this machine. The result is `{DOCUMENT}`.\n",
-        space::DIM,
+         re-evaluated with {} / {}; {:.0} s on this machine. The result is `{DOCUMENT}` (seed {}; \
+         regenerate it with `{REGENERATE}`).\n",
+        COORDINATES.len(),
         doc.screen,
         doc.starts,
         doc.iterations,
@@ -152,7 +171,8 @@ fn prose(d: &IdentifiedData) -> String {
         doc.search_effort[1],
         doc.confirm_effort[0],
         doc.confirm_effort[1],
-        doc.elapsed_s
+        doc.elapsed_s,
+        doc.seed
     );
     s.push_str("| map | best distance | verdict | 2nd | 3rd | default scenario |\n|---|---|---|---|---|---|\n");
     for m in &doc.maps {
@@ -193,12 +213,7 @@ fn table(d: &IdentifiedData) -> String {
             "| {label} | paper (Table I) | {} |",
             row_cells(&PAPER[i].map(Some))
         );
-        if let Some(def) = d
-            .doc
-            .default_scenario
-            .iter()
-            .find(|r| r.map == StiffnessMap::Exact.name())
-        {
+        if let Some(def) = d.doc.default_scenario.iter().find(|r| r.map == EXACT) {
             let r = if i == 0 { &def.dof7 } else { &def.dof10 };
             let _ = writeln!(s, "| {label} | our default scenario | {} |", row_cells(r));
         }
@@ -231,8 +246,9 @@ fn table(d: &IdentifiedData) -> String {
     s
 }
 
-/// The coordinates of [`space`], for the sensitivity sentence (the table in `xtask/src/identify/space.rs`).
-const COORDINATES: [&str; space::DIM] = [
+/// The coordinates of the scenario space, for the sensitivity sentence (the table in
+/// `research/table1_identify/src/space.rs`); every candidate's box coordinates `x` have one per entry.
+const COORDINATES: [&str; 14] = [
     "the tool's distance from the shoulder",
     "the tool's elevation",
     "the tool's roll",
@@ -277,6 +293,56 @@ fn sensitivity(around: &[f64], at: f64) -> String {
     )
 }
 
+/// The committed document is self-consistent: it was made against the paper's Table I of [`PAPER`], every
+/// candidate's distance, entry errors and verdict follow from its ten numbers ([`distance`], [`entry_errors`],
+/// [`verdict`]: the same code as this report), candidates are sorted by distance, each has one box
+/// coordinate per entry of [`COORDINATES`] and a posture and stiffness per joint of its system.
+fn check_document(doc: &Document) -> Result<()> {
+    anyhow::ensure!(
+        doc.paper == PAPER,
+        "made against another Table I ({:?}); regenerate it with `{REGENERATE}` ({})",
+        doc.paper,
+        doc.generated_by
+    );
+    for m in &doc.maps {
+        anyhow::ensure!(!m.best.is_empty(), "map {}: no candidate", m.map);
+        anyhow::ensure!(
+            m.best.windows(2).all(|w| w[0].distance <= w[1].distance),
+            "map {}: candidates not sorted by distance",
+            m.map
+        );
+        for c in &m.best {
+            let rows = [
+                c.dof7.row.map(|v| v.unwrap_or(f64::NAN)),
+                c.dof10.row.map(|v| v.unwrap_or(f64::NAN)),
+            ];
+            let consistent = (distance(&rows) - c.distance).abs() <= 1e-9 * c.distance.max(1.0)
+                && entry_errors(&rows) == c.entry_errors
+                && verdict(&rows).name() == c.verdict;
+            anyhow::ensure!(
+                consistent,
+                "map {}: a candidate's distance {}, entry errors or verdict '{}' do not follow from its rows",
+                m.map,
+                c.distance,
+                c.verdict
+            );
+            let sizes = [
+                c.x.len(),
+                c.dof7.q.len(),
+                c.dof7.k.len(),
+                c.dof10.q.len(),
+                c.dof10.k.len(),
+            ];
+            anyhow::ensure!(
+                sizes == [COORDINATES.len(), 7, 7, 10, 10],
+                "map {}: a candidate has {sizes:?} coordinates, 7-DoF q and k, 10-DoF q and k",
+                m.map
+            );
+        }
+    }
+    Ok(())
+}
+
 fn conclusion(d: &IdentifiedData) -> String {
     let Some(b) = best(&d.doc) else {
         return "No scenario could be evaluated.\n\n".into();
@@ -304,11 +370,14 @@ fn conclusion(d: &IdentifiedData) -> String {
             .to_string(),
     };
     format!(
-        "**Conclusion: {}.** The closest scenario found (map `{}`) is at distance {:.2}, its worst entry {:.1} units \
+        "**Conclusion: {}.** The closest scenario found (map `{}`, after {} evaluations of its Nelder-Mead run; \
+         the arm mounted {:.3} m from the platform's yaw axis) is at distance {:.2}, its worst entry {:.1} units \
          off.{sens} {implication} The identified scenario (the closest of the exact map) is kept as `fixtures/scenarios/table1_identified_{{7,10}}dof.toml`, \
          labelled as identified; the report's Table I keeps our own default scenario.\n\n",
         b.verdict,
         map.map_or("?", |m| m.map.as_str()),
+        b.evaluations,
+        b.scenario.mount_offset,
         b.distance,
         worst
     )
@@ -317,11 +386,10 @@ fn conclusion(d: &IdentifiedData) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::identify::distance::entry_errors;
 
     #[test]
     fn the_sensitivity_sentence_names_the_extremes_and_claims_no_minimum_it_cannot_show() {
-        let mut around = vec![3.0; space::DIM];
+        let mut around = vec![3.0; COORDINATES.len()];
         around[8] = 2.5;
         around[13] = 4.5;
         let s = sensitivity(&around, 2.0);
@@ -337,32 +405,25 @@ mod tests {
         assert_eq!(sensitivity(&[], 1.0), "");
     }
 
-    /// The committed identification is self-consistent: every candidate's distance, entry errors and verdict
-    /// follow from its ten numbers, candidates are sorted, and the scenario decodes from its box coordinates.
+    /// The committed identification is self-consistent (see [`check_document`]), and the check refuses a
+    /// candidate whose verdict does not follow from its numbers, or a document made against other numbers.
     #[test]
     fn the_committed_identification_is_consistent_with_its_numbers() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
         let text = std::fs::read_to_string(root.join(DOCUMENT)).expect("committed document");
         let doc: Document = serde_json::from_str(&text).expect("parses");
-        assert_eq!(doc.maps.len(), StiffnessMap::ALL.len());
-        for m in &doc.maps {
-            assert!(!m.best.is_empty(), "{}: no candidate", m.map);
-            for w in m.best.windows(2) {
-                assert!(w[0].distance <= w[1].distance);
-            }
-            for c in &m.best {
-                let rows = [
-                    c.dof7.row.map(|v| v.unwrap_or(f64::NAN)),
-                    c.dof10.row.map(|v| v.unwrap_or(f64::NAN)),
-                ];
-                assert!((distance(&rows) - c.distance).abs() <= 1e-9 * c.distance.max(1.0));
-                assert_eq!(entry_errors(&rows), c.entry_errors);
-                assert_eq!(crate::identify::distance::verdict(&rows).name(), c.verdict);
-                let sc = crate::identify::output::ScenarioDoc::from(&space::decode(&c.x));
-                assert!((sc.mount_offset - c.scenario.mount_offset).abs() < 1e-12);
-                assert_eq!(c.dof7.q.len(), 7);
-                assert_eq!(c.dof10.k.len(), 10);
-            }
-        }
+        assert_eq!(doc.maps.len(), 4);
+        assert!(doc.maps.iter().any(|m| m.map == EXACT));
+        check_document(&doc).expect("consistent");
+        let mut bad = doc.clone();
+        bad.maps[0].best[0].verdict = "reproduced".into();
+        let e = check_document(&bad).expect_err("a verdict that does not follow");
+        assert!(e.to_string().contains("do not follow"), "{e}");
+        let mut bad = doc.clone();
+        bad.paper[1][2] = 0.06;
+        assert!(check_document(&bad).is_err());
+        let mut bad = doc;
+        bad.maps[1].best[0].x.pop();
+        assert!(check_document(&bad).is_err());
     }
 }

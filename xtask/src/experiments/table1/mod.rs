@@ -11,16 +11,28 @@ use nalgebra::Matrix3;
 use vsa_nullspace::{OptimizeOptions, OptimizeResult, StiffnessTask, optimize};
 use vsa_stiffness::{CartesianStiffness, ErrorVector, error_vector, principal_axes};
 
-use crate::experiment::{Context, Experiment, Mode, Value, bar, val};
+use crate::experiment::{Context, Experiment, Mode, Published, Value, bar, val};
 use crate::plot::{self, Aspect, Chart, Kind, Note, Series};
 use crate::scenario::{self, Scenario};
 
 /// The experiment's name.
 pub const NAME: &str = "table1";
 
-/// The paper's Table I rows, for the report.
-const PAPER_ROWS: &str = "| 7 DoF | paper (Table I) | 6.26 deg | 41.83 deg | 75.4 % | 55.37 % | 0.58 | | |\n\
-     | 10 DoF | paper (Table I) | 0.61 deg | 6.71 deg | 0.055 % | 9.95 % | 0.25 | | |\n";
+pub mod distance;
+mod rows;
+
+/// The paper's Table I rows ([`distance::PAPER`]), for the report.
+fn paper_rows() -> String {
+    let mut s = String::new();
+    for (label, r) in ["7 DoF", "10 DoF"].iter().zip(distance::PAPER) {
+        let _ = writeln!(
+            s,
+            "| {label} | paper (Table I) | {} deg | {} deg | {} % | {} % | {} | | |",
+            r[0], r[1], r[2], r[3], r[4]
+        );
+    }
+    s
+}
 
 /// One scenario searched by both methods.
 pub struct ScenarioRun {
@@ -44,9 +56,39 @@ pub struct Table1Data {
 /// The experiment.
 pub struct Table1;
 
-fn run_scenario(root: &Path, file: &str, mode: Mode) -> Result<ScenarioRun> {
-    let sc = scenario::load(root, file, mode)?;
-    let t = Instant::now();
+/// What Table I publishes for the conclusions, per system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evidence {
+    /// The 7-DoF scenario.
+    pub dof7: SystemEvidence,
+    /// The 10-DoF scenario.
+    pub dof10: SystemEvidence,
+}
+
+/// One system's numbers in [`Evidence`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SystemEvidence {
+    /// Our search's `B / ||K_CD||_G`.
+    pub relative_b: f64,
+    /// Wall time of our search in this run (s, all threads).
+    pub search_time: f64,
+    /// Its representatives.
+    pub representatives: usize,
+}
+
+impl ScenarioRun {
+    fn evidence(&self) -> SystemEvidence {
+        SystemEvidence {
+            relative_b: self.relative_b(),
+            search_time: self.ours_time,
+            representatives: self.sc.representatives,
+        }
+    }
+}
+
+/// Our search of a scenario (the default search with the scenario's representatives and seed), as Table I
+/// runs it, and the errors of eq. (11) at its best posture.
+pub fn search(sc: &Scenario) -> Result<(OptimizeResult, ErrorVector)> {
     let ours = optimize(
         &sc.chain,
         &sc.task,
@@ -56,6 +98,27 @@ fn run_scenario(root: &Path, file: &str, mode: Mode) -> Result<ScenarioRun> {
             ..OptimizeOptions::default()
         },
     )?;
+    let errors = errors_of(&ours, &sc.task)?;
+    Ok((ours, errors))
+}
+
+/// Table I's five numbers of `e`, as [`distance::PAPER`] has them: the axis errors (deg; NaN if undefined),
+/// the eigenvalue errors (%) and the coupling.
+pub fn row(e: &ErrorVector) -> [f64; 5] {
+    let deg = |a: &vsa_stiffness::AxisError| a.angle_deg.unwrap_or(f64::NAN);
+    [
+        deg(&e.axis_t),
+        deg(&e.axis_r),
+        100.0 * e.rel_t,
+        100.0 * e.rel_r,
+        e.coupling,
+    ]
+}
+
+fn run_scenario(root: &Path, file: &str, mode: Mode) -> Result<ScenarioRun> {
+    let sc = scenario::load(root, file, mode)?;
+    let t = Instant::now();
+    let (ours, ours_errors) = search(&sc)?;
     let ours_time = t.elapsed().as_secs_f64();
     let t = Instant::now();
     let paper = optimize(
@@ -68,7 +131,7 @@ fn run_scenario(root: &Path, file: &str, mode: Mode) -> Result<ScenarioRun> {
     )?;
     let paper_time = t.elapsed().as_secs_f64();
     Ok(ScenarioRun {
-        errors: [errors_of(&ours, &sc.task)?, errors_of(&paper, &sc.task)?],
+        errors: [ours_errors, errors_of(&paper, &sc.task)?],
         scale: sc.scale()?,
         sc,
         ours,
@@ -252,7 +315,7 @@ impl Experiment for Table1 {
         }
         let path = out.join("table1.csv");
         std::fs::write(&path, csv)?;
-        Ok(vec![path, super::table1_rows::write(&d.runs, out)?])
+        Ok(vec![path, rows::write(&d.runs, out)?])
     }
 
     fn plot(d: &Table1Data, out: &Path) -> Result<Vec<PathBuf>> {
@@ -284,6 +347,14 @@ impl Experiment for Table1 {
         )
     }
 
+    fn publish(d: &Table1Data, to: &mut Published) {
+        let [(_, r7), (_, r10)] = &d.runs;
+        to.put(Evidence {
+            dof7: r7.evidence(),
+            dof10: r10.evidence(),
+        });
+    }
+
     fn values(d: &Table1Data) -> Vec<Value> {
         let mut values = Vec::new();
         for (_, r) in &d.runs {
@@ -300,13 +371,6 @@ impl Experiment for Table1 {
                 r.ours.best.position_error,
                 "m",
             ));
-            // Wall time of our search in this run (all threads), for the conclusions section; not checked.
-            values.push(val(format!("{key}.search_time"), r.ours_time, "s"));
-            values.push(val(
-                format!("{key}.representatives"),
-                r.sc.representatives as f64,
-                "",
-            ));
         }
         values
     }
@@ -318,7 +382,7 @@ fn table(d: &Table1Data) -> String {
         "| | method | D_T^Rot | D_R^Rot | D_T^Rel | D_R^Rel | D_K | B / ||K_CD||_G | time |\n\
          |---|---|---|---|---|---|---|---|---|\n",
     );
-    table.push_str(PAPER_ROWS);
+    table.push_str(&paper_rows());
     for (label, r) in &d.runs {
         for (method, res, e, time) in r.methods() {
             let _ = writeln!(

@@ -1,4 +1,6 @@
-//! `cargo xtask identify`: which scenario gives the paper's Table I?
+//! Which scenario gives the paper's Table I? A research search, its own workspace (see README.md):
+//!
+//!     cargo run --release --manifest-path research/table1_identify/Cargo.toml
 //!
 //! The paper gives neither the pose nor the desired stiffness of Table I. This task searches the plausible
 //! scenario space ([`space`]) for the pose, `K_CD`, joint stiffness range and platform mount whose optimised
@@ -11,22 +13,29 @@ use std::path::Path;
 use std::time::Instant;
 
 use anyhow::Result;
-use clap::Args;
+use clap::Parser;
 
-pub mod boxqp;
-pub mod distance;
-pub mod evaluate;
-pub mod maps;
-pub mod output;
-pub mod search;
-pub mod space;
+mod boxqp;
+/// The distance to the paper's Table I: the reproduction's copy.
+#[path = "../../../xtask/src/experiments/table1/distance.rs"]
+mod distance;
+/// The result document: the reproduction's types.
+#[path = "../../../xtask/src/experiments/identified/document.rs"]
+mod document;
+mod evaluate;
+mod maps;
+mod output;
+mod search;
+mod space;
 
 use evaluate::{Effort, Systems};
 use maps::StiffnessMap;
 use search::SearchOptions;
 
-/// Options of `cargo xtask identify`.
-#[derive(Args, Debug, Clone)]
+/// Search the plausible scenario space for the set-up of the paper's Table I; writes
+/// fixtures/identify/table1_identify.json and the closest scenario's files.
+#[derive(Parser, Debug, Clone)]
+#[command(name = "table1-identify")]
 pub struct Options {
     /// Random scenarios screened per stiffness map.
     #[arg(long, default_value_t = 1200)]
@@ -64,8 +73,14 @@ const CONFIRM_EFFORT: Effort = Effort {
     seed: 1,
 };
 
+fn main() -> Result<()> {
+    let opts = Options::parse();
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    run(&root, &opts)
+}
+
 /// Runs the identification and writes its documents.
-pub fn run(root: &Path, opts: &Options) -> Result<()> {
+fn run(root: &Path, opts: &Options) -> Result<()> {
     let systems = Systems::load(root)?;
     let maps = selected_maps(&opts.maps)?;
     let t = Instant::now();
@@ -95,7 +110,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<()> {
         results.push(r);
     }
     let default = output::default_scenario(&systems, &CONFIRM_EFFORT)?;
-    let doc = output::Document::new(opts, &search, results, default, t.elapsed().as_secs_f64());
+    let doc = output::document(opts, &search, results, default, t.elapsed().as_secs_f64());
     let path = opts.out.clone().unwrap_or_else(|| root.join(DOCUMENT));
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;

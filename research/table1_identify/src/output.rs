@@ -6,10 +6,10 @@ use std::path::Path;
 
 use anyhow::Result;
 use nalgebra::Vector3;
-use serde::{Deserialize, Serialize};
 
 use super::Options;
 use super::distance::{PAPER, distance, entry_errors, verdict};
+use super::document::{Candidate, DefaultRow, Document, MapResult, ScenarioDoc, SystemDoc};
 use super::evaluate::{Effort, Outcome, SystemResult, Systems, run};
 use super::maps::StiffnessMap;
 use super::search::{Found, Objective, SearchOptions};
@@ -21,25 +21,9 @@ const KEEP: usize = 3;
 const SAME: f64 = 0.02;
 /// Box-coordinate perturbation of the sensitivity study.
 const PERTURB: f64 = 0.02;
-
-/// The physical scenario, in the units of the scenario files (degrees at the edge).
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct ScenarioDoc {
-    /// Tool position of the 7-DoF arm (m, base frame).
-    pub position: [f64; 3],
-    /// Tool orientation (roll-pitch-yaw, deg).
-    pub tool_rpy_deg: [f64; 3],
-    /// Principal frame of `K_CD` in the tool frame (roll-pitch-yaw, deg).
-    pub axes_rpy_deg: [f64; 3],
-    /// Eigenvalues of both parts (N/m, Nm/rad).
-    pub eigenvalues: [f64; 3],
-    /// Joint stiffness bounds.
-    pub k_min: f64,
-    /// Joint stiffness bounds.
-    pub k_max: f64,
-    /// Arm mount distance from the platform's yaw axis (m).
-    pub mount_offset: f64,
-}
+/// The command that writes the document (its `generated_by`).
+const GENERATED_BY: &str =
+    "cargo run --release --manifest-path research/table1_identify/Cargo.toml";
 
 impl From<&Scenario> for ScenarioDoc {
     fn from(s: &Scenario) -> Self {
@@ -56,19 +40,6 @@ impl From<&Scenario> for ScenarioDoc {
     }
 }
 
-/// One system's confirmed result.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct SystemDoc {
-    /// Table I's row: axis errors (deg, null if undefined), eigenvalue errors (%), coupling.
-    pub row: [Option<f64>; 5],
-    /// The map's objective relative to `||K_CD||_G`.
-    pub relative_objective: f64,
-    /// Posture (rad; m for prismatic joints).
-    pub q: Vec<f64>,
-    /// Joint stiffness.
-    pub k: Vec<f64>,
-}
-
 impl From<&SystemResult> for SystemDoc {
     fn from(r: &SystemResult) -> Self {
         SystemDoc {
@@ -78,43 +49,6 @@ impl From<&SystemResult> for SystemDoc {
             k: r.k.clone(),
         }
     }
-}
-
-/// A confirmed scenario.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Candidate {
-    /// Distance to the paper's Table I (RMS of the normalised entry errors), at the confirming effort.
-    pub distance: f64,
-    /// Search distance (see `distance::search_distance`) the search saw at its lower effort.
-    pub search_distance: f64,
-    /// Distance evaluations of the Nelder-Mead run that found it.
-    pub evaluations: u64,
-    /// Verdict: "reproduced", "close" or "not reproduced".
-    pub verdict: String,
-    /// The ten normalised entry errors (7 DoF row first).
-    pub entry_errors: [f64; 10],
-    /// Box coordinates.
-    pub x: Vec<f64>,
-    /// The scenario.
-    pub scenario: ScenarioDoc,
-    /// 7-DoF result.
-    pub dof7: SystemDoc,
-    /// 10-DoF result.
-    pub dof10: SystemDoc,
-}
-
-/// One map's result.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct MapResult {
-    /// Map name.
-    pub map: String,
-    /// What it is.
-    pub description: String,
-    /// The best distinct scenarios, by distance.
-    pub best: Vec<Candidate>,
-    /// Around the best: per coordinate, the largest search distance after moving it by +-0.02 of its range
-    /// (the best's own search distance is `best[0].search_distance`).
-    pub sensitivity: Vec<f64>,
 }
 
 fn candidate(f: &Found, o: &Outcome) -> Candidate {
@@ -186,19 +120,6 @@ pub fn confirm(
     })
 }
 
-/// Our default scenario (fixtures/scenarios/lwr4_7dof.toml and lwr4_on_base_10dof.toml) for every map.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct DefaultRow {
-    /// Map name.
-    pub map: String,
-    /// Distance to the paper's Table I.
-    pub distance: f64,
-    /// 7-DoF row.
-    pub dof7: [Option<f64>; 5],
-    /// 10-DoF row.
-    pub dof10: [Option<f64>; 5],
-}
-
 /// Our default scenario through every map.
 pub fn default_scenario(systems: &Systems, effort: &Effort) -> Result<Vec<DefaultRow>> {
     let sc = Scenario {
@@ -228,55 +149,26 @@ pub fn default_scenario(systems: &Systems, effort: &Effort) -> Result<Vec<Defaul
     Ok(rows)
 }
 
-/// The whole document.
-#[derive(Debug, Clone, Serialize, Deserialize)]
-pub struct Document {
-    /// What made it.
-    pub generated_by: String,
-    /// The paper's Table I (rows 7, 10 DoF).
-    pub paper: [[f64; 5]; 2],
-    /// Search settings.
-    pub screen: usize,
-    /// Search settings.
-    pub starts: usize,
-    /// Search settings.
-    pub iterations: u64,
-    /// Search settings.
-    pub seed: u64,
-    /// Representatives (exact map) or samples (other maps) in the search, 7 and 10 DoF.
-    pub search_effort: [usize; 2],
-    /// The same when confirming.
-    pub confirm_effort: [usize; 2],
-    /// Wall time of the whole identification (s).
-    pub elapsed_s: f64,
-    /// Per map.
-    pub maps: Vec<MapResult>,
-    /// Our default scenario through every map.
-    pub default_scenario: Vec<DefaultRow>,
-}
-
-impl Document {
-    /// Collects the parts.
-    pub fn new(
-        opts: &Options,
-        search: &SearchOptions,
-        maps: Vec<MapResult>,
-        default_scenario: Vec<DefaultRow>,
-        elapsed_s: f64,
-    ) -> Self {
-        Document {
-            generated_by: "cargo xtask identify".to_string(),
-            paper: PAPER,
-            screen: opts.screen,
-            starts: opts.starts,
-            iterations: opts.iterations,
-            seed: opts.seed,
-            search_effort: [search.effort.dof7, search.effort.dof10],
-            confirm_effort: [super::CONFIRM_EFFORT.dof7, super::CONFIRM_EFFORT.dof10],
-            elapsed_s,
-            maps,
-            default_scenario,
-        }
+/// Collects the parts of the document.
+pub fn document(
+    opts: &Options,
+    search: &SearchOptions,
+    maps: Vec<MapResult>,
+    default_scenario: Vec<DefaultRow>,
+    elapsed_s: f64,
+) -> Document {
+    Document {
+        generated_by: GENERATED_BY.to_string(),
+        paper: PAPER,
+        screen: opts.screen,
+        starts: opts.starts,
+        iterations: opts.iterations,
+        seed: opts.seed,
+        search_effort: [search.effort.dof7, search.effort.dof10],
+        confirm_effort: [super::CONFIRM_EFFORT.dof7, super::CONFIRM_EFFORT.dof10],
+        elapsed_s,
+        maps,
+        default_scenario,
     }
 }
 
@@ -294,7 +186,7 @@ pub fn write_scenarios(root: &Path, systems: &Systems, doc: &Document) -> Result
     let s = &best.scenario;
     let urdf = "fixtures/robots/lwr4_on_base_identified.urdf";
     let header = format!(
-        "<!-- Written by `cargo xtask identify`: fixtures/robots/lwr4_on_base.urdf with the arm mounted {:.4} m \
+        "<!-- Written by research/table1_identify: fixtures/robots/lwr4_on_base.urdf with the arm mounted {:.4} m \
          from the yaw axis (the mount offset of the scenario closest to the paper's Table I). -->\n",
         s.mount_offset
     );
@@ -321,8 +213,8 @@ pub fn write_scenarios(root: &Path, systems: &Systems, doc: &Document) -> Result
         let mut t = String::new();
         let _ = writeln!(
             t,
-            "# IDENTIFIED, not given by the paper: the scenario closest to the paper's Table I that `cargo xtask \
-             identify` found\n# (distance {:.3}, verdict: {}; see fixtures/identify/table1_identify.json).",
+            "# IDENTIFIED, not given by the paper: the scenario closest to the paper's Table I that \
+             research/table1_identify found\n# (distance {:.3}, verdict: {}; see fixtures/identify/table1_identify.json).",
             best.distance, best.verdict
         );
         let _ = writeln!(t, "name = \"{dof} DoF, identified scenario\"");
@@ -354,4 +246,27 @@ pub fn write_scenarios(root: &Path, systems: &Systems, doc: &Document) -> Result
         )?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every committed candidate's scenario is what its box coordinates decode to.
+    #[test]
+    fn the_committed_scenarios_decode_from_their_box_coordinates() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let text = std::fs::read_to_string(root.join(super::super::DOCUMENT)).expect("committed");
+        let doc: Document = serde_json::from_str(&text).expect("parses");
+        for m in &doc.maps {
+            for c in &m.best {
+                assert_eq!(c.x.len(), DIM);
+                let sc = ScenarioDoc::from(&decode(&c.x));
+                assert!((sc.mount_offset - c.scenario.mount_offset).abs() < 1e-12);
+                assert!((sc.k_max - c.scenario.k_max).abs() <= 1e-12 * sc.k_max);
+                assert_eq!(c.dof7.q.len(), 7);
+                assert_eq!(c.dof10.k.len(), 10);
+            }
+        }
+    }
 }

@@ -10,7 +10,7 @@ use serde::Serialize;
 use vsa_io::ErrorsDocument;
 use vsa_nullspace::StiffnessFrame;
 
-use super::table1::ScenarioRun;
+use super::ScenarioRun;
 
 /// One row of Table I.
 #[derive(Debug, Serialize)]

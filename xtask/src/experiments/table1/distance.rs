@@ -1,4 +1,5 @@
-//! The distance between our Table I and the paper's.
+//! The distance between our Table I and the paper's (one copy: the reproduction's report and the search in
+//! `research/table1_identify`, which includes this file, use it).
 //!
 //! Each of the ten entries gets a normalised error: axis angles `|ours - paper| / 1 deg`, eigenvalue errors
 //! and the coupling `|ours - paper| / (0.1 paper)` (relative, in units of 10 % of the paper's value). An
@@ -62,14 +63,6 @@ pub fn distance(ours: &[[f64; 5]; 2]) -> f64 {
     (e.iter().map(|x| x * x).sum::<f64>() / e.len() as f64).sqrt()
 }
 
-/// What the search minimises: the root mean square of `ln(1 + e)` over the normalised entry errors `e`.
-/// Near the paper (small `e`) it orders scenarios like [`distance`]; far away it keeps one huge entry (a
-/// coupling of 300 against 0.58) from flattening the landscape of the other nine.
-pub fn search_distance(ours: &[[f64; 5]; 2]) -> f64 {
-    let e = entry_errors(ours);
-    (e.iter().map(|x| x.ln_1p().powi(2)).sum::<f64>() / e.len() as f64).sqrt()
-}
-
 /// The verdict for a Table I.
 pub fn verdict(ours: &[[f64; 5]; 2]) -> Verdict {
     let worst = entry_errors(ours).iter().fold(0.0f64, |m, &x| m.max(x));
@@ -89,7 +82,6 @@ mod tests {
     #[test]
     fn the_paper_is_at_distance_zero() {
         assert_eq!(distance(&PAPER), 0.0);
-        assert_eq!(search_distance(&PAPER), 0.0);
         assert_eq!(verdict(&PAPER), Verdict::Reproduced);
     }
 

@@ -2,6 +2,7 @@
 //! plot, write prose, report values), the [`Context`] it runs in, the reported [`Value`] and the
 //! [`Outcome`] the report is assembled from.
 
+use std::any::Any;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
@@ -54,13 +55,44 @@ pub fn val(name: impl Into<String>, value: f64, unit: &str) -> Value {
     }
 }
 
-/// The values of an experiment that ran earlier in the same reproduction.
-#[derive(Debug, Clone)]
-pub struct Earlier {
-    /// The experiment's name.
-    pub name: &'static str,
-    /// Its values.
-    pub values: Vec<Value>,
+/// What the experiments that ran earlier in the same reproduction published for later ones: typed values
+/// (each producing experiment defines its type, for example `table1::Evidence`), at most one of each type.
+#[derive(Default)]
+pub struct Published {
+    items: Vec<Box<dyn Any>>,
+}
+
+impl std::fmt::Debug for Published {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "Published({} values)", self.items.len())
+    }
+}
+
+impl Published {
+    /// Nothing published.
+    pub fn new() -> Self {
+        Published::default()
+    }
+
+    /// Publishes `value` (replacing an earlier value of its type).
+    pub fn put<T: Any>(&mut self, value: T) {
+        self.items.retain(|b| !b.is::<T>());
+        self.items.push(Box::new(value));
+    }
+
+    /// The published value of type `T`, if the experiment that produces it ran.
+    pub fn get<T: Any>(&self) -> Option<&T> {
+        self.items.iter().find_map(|b| b.downcast_ref::<T>())
+    }
+
+    /// Adds everything of `other`.
+    pub fn extend(&mut self, other: Published) {
+        for item in other.items {
+            self.items
+                .retain(|b| b.as_ref().type_id() != item.as_ref().type_id());
+            self.items.push(item);
+        }
+    }
 }
 
 /// Where and how an experiment runs.
@@ -71,19 +103,8 @@ pub struct Context<'a> {
     pub out: &'a Path,
     /// Sample counts.
     pub mode: Mode,
-    /// The values of the experiments that ran before this one.
-    pub earlier: &'a [Earlier],
-}
-
-impl Context<'_> {
-    /// The value `name` of the earlier experiment `experiment`, if it ran.
-    pub fn earlier_value(&self, experiment: &str, name: &str) -> Option<f64> {
-        self.earlier
-            .iter()
-            .find(|e| e.name == experiment)
-            .and_then(|e| e.values.iter().find(|v| v.name == name))
-            .map(|v| v.value)
-    }
+    /// What the experiments that ran before this one published.
+    pub earlier: &'a Published,
 }
 
 /// What one experiment produced: its report section, its numbers and the files it wrote.
@@ -95,6 +116,8 @@ pub struct Outcome {
     pub values: Vec<Value>,
     /// The data and figure files written.
     pub files: Vec<PathBuf>,
+    /// What it published for the experiments after it.
+    pub published: Published,
 }
 
 /// One experiment of the reproduction, in four steps that pass data in memory: `compute` (all the numerical
@@ -113,6 +136,8 @@ pub trait Experiment {
     fn prose(data: &Self::Data) -> String;
     /// The reported numbers.
     fn values(data: &Self::Data) -> Vec<Value>;
+    /// Typed values for the experiments that run after this one (default: none).
+    fn publish(_data: &Self::Data, _to: &mut Published) {}
 }
 
 /// Runs the four steps of `E` in order.
@@ -120,10 +145,13 @@ pub fn run<E: Experiment>(ctx: &Context<'_>) -> Result<Outcome> {
     let data = E::compute(ctx)?;
     let mut files = E::write_data(&data, ctx.out)?;
     files.extend(E::plot(&data, ctx.out)?);
+    let mut published = Published::new();
+    E::publish(&data, &mut published);
     Ok(Outcome {
         prose: E::prose(&data),
         values: E::values(&data),
         files,
+        published,
     })
 }
 
@@ -147,4 +175,26 @@ pub fn upper_median(v: &[f64]) -> f64 {
     }
     v.sort_by(f64::total_cmp);
     v[v.len() / 2]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn published_values_are_found_by_type_and_a_later_one_replaces_an_earlier() {
+        let mut all = Published::new();
+        assert!(all.get::<f64>().is_none());
+        let mut one = Published::new();
+        one.put(1.5f64);
+        one.put("text");
+        all.extend(one);
+        let mut two = Published::new();
+        two.put(2.5f64);
+        all.extend(two);
+        assert_eq!(all.get::<f64>(), Some(&2.5));
+        assert_eq!(all.get::<&str>(), Some(&"text"));
+        assert!(all.get::<u32>().is_none());
+        assert_eq!(format!("{all:?}"), "Published(2 values)");
+    }
 }

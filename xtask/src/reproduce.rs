@@ -10,7 +10,7 @@ use anyhow::{Context as _, Result, bail};
 use clap::Args;
 
 use crate::check::check;
-use crate::experiment::{Context, Earlier, Mode};
+use crate::experiment::{Context, Mode, Published};
 use crate::experiments::ExperimentId;
 
 /// Options of `cargo xtask reproduce`.
@@ -75,7 +75,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<()> {
         .unwrap_or_else(|| root.join("fixtures/expected"));
     let mut report = report_header(mode);
     let mut failures = Vec::new();
-    let mut earlier: Vec<Earlier> = Vec::new();
+    let mut earlier = Published::new();
     let mut files: Vec<PathBuf> = vec![out.join("report.md"), out.join("report.html")];
     let total = Instant::now();
     let selected = ExperimentId::ALL
@@ -111,10 +111,7 @@ pub fn run(root: &Path, opts: &Options) -> Result<()> {
             "{name:<12} {status:<10} {secs:>7.2} s  ({} values)",
             outcome.values.len()
         );
-        earlier.push(Earlier {
-            name,
-            values: outcome.values,
-        });
+        earlier.extend(outcome.published);
     }
     finish(out, mode, &report, &files, total)?;
     if !failures.is_empty() {

@@ -1,4 +1,4 @@
-//! The scenario space that `cargo xtask identify` searches: everything the paper leaves open about the set-up
+//! The scenario space that the identification searches: everything the paper leaves open about the set-up
 //! of Table I, as 14 coordinates in the unit box `[0, 1]^14` (a search works on the box; [`decode`] gives the
 //! physical scenario).
 //!

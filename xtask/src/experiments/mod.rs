@@ -44,7 +44,7 @@ pub enum ExperimentId {
     Table1,
     /// Fig. 7, 8 as live 3-D views (HTML).
     Views,
-    /// Which scenario gives Table I (the committed result of `cargo xtask identify`).
+    /// Which scenario gives Table I (the committed result of the search in research/table1_identify).
     Identify,
     /// Comparison of methods on random tasks.
     Methods,

@@ -12,7 +12,7 @@ use anyhow::Result;
 use vsa_atlas::{AtlasOptions, Grid, GridAxis, atlas};
 use vsa_nullspace::OptimizeOptions;
 
-use crate::experiment::{Context, Experiment, Mode, Value, upper_median, val};
+use crate::experiment::{Context, Experiment, Mode, Published, Value, upper_median, val};
 use crate::plot::{self, Heatmap};
 use crate::scenario::{self, Scenario};
 use place::PlaceStudy;
@@ -47,6 +47,16 @@ pub struct AtlasData {
     representatives: usize,
     maps: Vec<Map>,
     places: Vec<PlaceStudy>,
+}
+
+/// What the atlas publishes for the conclusions: the median relative `B` over the reachable grid, per system
+/// (`None`: that system's map was not computed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Evidence {
+    /// The 7-DoF arm.
+    pub dof7_median_relative_b: Option<f64>,
+    /// The 10-DoF system.
+    pub dof10_median_relative_b: Option<f64>,
 }
 
 /// The experiment.
@@ -340,6 +350,19 @@ impl Experiment for Atlas {
             summary.join("; "),
             places.join("; ")
         )
+    }
+
+    fn publish(d: &AtlasData, to: &mut Published) {
+        let median = |dof: usize| {
+            d.maps
+                .iter()
+                .find(|m| m.dof == dof)
+                .map(|m| upper_median(&m.reachable()))
+        };
+        to.put(Evidence {
+            dof7_median_relative_b: median(7),
+            dof10_median_relative_b: median(10),
+        });
     }
 
     fn values(d: &AtlasData) -> Vec<Value> {

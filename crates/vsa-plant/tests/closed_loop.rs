@@ -116,10 +116,11 @@ fn the_controller_is_updated_at_its_period_and_the_observer_at_the_sample_interv
     }
 }
 
-/// Eq. (13) is a potential field: under a push that returns to zero the wrench's work all comes back but
-/// what the link damping dissipated.
+/// The energy balance of a run: the work of the wrench on the tool is what the link damping dissipated plus
+/// what the plant stored (`Plant::energy`: kinetic and spring energy; gravity off, and eq. 13 holds the motors
+/// still, so they do no work).
 #[test]
-fn the_work_of_a_push_on_eq13_is_the_damping_loss() {
+fn the_work_of_a_push_is_the_damping_loss_plus_the_energy_stored() {
     let (chain, x_d, k, bounds) = setup();
     let opts = JointStiffnessOptions::default();
     let mut c = JointStiffnessController::new(&chain, &x_d, &k, bounds, &Q0, &opts).unwrap();
@@ -136,6 +137,7 @@ fn the_work_of_a_push_on_eq13_is_the_damping_loss() {
     let k0 = cmd.stiffness.clone();
     let mut plant = Plant::new(&chain, params, Integrator::Rk4, &Q0, &k0).unwrap();
     plant.set_gravity(nalgebra::Vector3::zeros());
+    let e0 = plant.energy().unwrap();
     let p = push(10.0);
     let options = ClosedLoopOptions {
         duration: p.end() + 0.3,
@@ -146,11 +148,12 @@ fn the_work_of_a_push_on_eq13_is_the_damping_loss() {
         largest = largest.max((s.tool.translation.vector - x_d.translation.vector).norm());
     })
     .unwrap();
+    let stored = plant.energy().unwrap() - e0;
     assert!(largest > 1e-3, "the push moved the tool {largest} m");
     assert!(r.peak_work > 0.0 && r.dissipated > 0.0, "{r:?}");
     assert!(
-        (r.net_work - r.dissipated).abs() < 0.05 * r.peak_work,
-        "{r:?}"
+        (r.net_work - r.dissipated - stored).abs() < 0.01 * r.peak_work,
+        "{r:?}, stored {stored}"
     );
 }
 

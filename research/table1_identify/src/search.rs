@@ -174,7 +174,7 @@ mod tests {
     /// Nelder-Mead run never ends above its start, and the same inputs give the same distance.
     #[test]
     fn a_small_search_improves_on_its_start_and_is_deterministic() {
-        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
         let systems = Systems::load(&root).expect("fixtures load");
         let effort = Effort {
             dof7: 4,

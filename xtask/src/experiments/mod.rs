@@ -21,7 +21,6 @@ mod identified;
 mod kinematics;
 mod methods;
 mod table1;
-mod table1_rows;
 mod views;
 
 /// The experiments, in the order they run (`conclusions` reads the others' numbers and runs last).
@@ -45,7 +44,7 @@ pub enum ExperimentId {
     Table1,
     /// Fig. 7, 8 as live 3-D views (HTML).
     Views,
-    /// Which scenario gives Table I (the committed result of `cargo xtask identify`).
+    /// Which scenario gives Table I (the committed result of the search in research/table1_identify).
     Identify,
     /// Comparison of methods on random tasks.
     Methods,

@@ -16,7 +16,8 @@
 //! Both implement [`Controller`]: they consume a [`Measurement`] and return an [`ActuatorCommand`] (spring
 //! equilibrium, joint stiffness, extra torque, software stiffness) that the actuators execute. This crate
 //! does not depend on the simulator: the simulated robot of `vsa-plant` executes the same command a driver
-//! for real joints would, and `vsa_plant::closed_loop` runs the closed loop (the experiments of Fig. 6).
+//! for real joints would, and `vsa_plant::closed_loop::simulate` runs a controller on it in closed loop (the
+//! reproduction's Fig. 6 experiments are built on it).
 //! Stiffness commands outside the bounds are clamped and counted ([`CommandReport`]), never NaN.
 //!
 //! Conventions: the desired stiffness is given in base axes at the tool point (world-aligned), translation

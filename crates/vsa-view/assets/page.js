@@ -340,7 +340,7 @@
     panel.appendChild(el("div", { class: "note", text: "Joint axes are arrows coloured by their stiffness (Nm/rad or N/m); grey: rigid." }));
     if (scene.notes.length) {
       panel.appendChild(el("h2", { text: "Notes" }));
-      for (const n of scene.notes) panel.appendChild(el("div", { class: "note", text: n }));
+      for (const n of scene.notes) panel.appendChild(el("div", { class: "note", text: n.text }));
     }
   }
 

@@ -11,8 +11,8 @@ use vsa_stiffness::{CartesianStiffness, cartesian_stiffness, error_vector, princ
 
 use crate::error::{Result, ViewError};
 use crate::scene::{
-    ErrorsView, JointKindView, JointView, Principal, RobotInfo, SCENE_FORMAT, Scene, Slider,
-    SliderKind, State, StiffnessView, TaskFrame, ToolFrame,
+    ErrorsView, JointKindView, JointView, Note, NoteKind, Principal, RobotInfo, SCENE_FORMAT,
+    Scene, Slider, SliderKind, State, StiffnessView, TaskFrame, ToolFrame,
 };
 
 /// The note every page carries while link meshes are not drawn.
@@ -90,7 +90,7 @@ impl<'a> SceneBuilder<'a> {
             states: Vec::new(),
             initial: 0,
             sliders: Vec::new(),
-            notes: vec![SKELETON_NOTE.to_string()],
+            notes: vec![Note::new(NoteKind::Skeleton, SKELETON_NOTE)],
             meshes: Vec::new(),
         };
         Ok(SceneBuilder {
@@ -205,8 +205,8 @@ impl<'a> SceneBuilder<'a> {
     }
 
     /// Adds a remark shown under the numbers.
-    pub fn add_note(&mut self, note: impl Into<String>) {
-        self.scene.notes.push(note.into());
+    pub fn add_note(&mut self, note: Note) {
+        self.scene.notes.push(note);
     }
 
     /// Chooses the state drawn first (default: the first added).

@@ -45,8 +45,8 @@ pub use error::{Result, ViewError};
 pub use html::render_html;
 pub use meshes::{MeshOptions, MeshView, attach_meshes, load_meshes, resolve_mesh};
 pub use scene::{
-    ErrorsView, JointKindView, JointView, Principal, RobotInfo, SCENE_FORMAT, Scene, Slider,
-    SliderKind, State, StiffnessView, TaskFrame, ToolFrame,
+    ErrorsView, JointKindView, JointView, Note, NoteKind, Principal, RobotInfo, SCENE_FORMAT,
+    Scene, Slider, SliderKind, State, StiffnessView, TaskFrame, ToolFrame,
 };
 pub use sources::{OptimizeSceneOptions, SelfMotion, optimize_scene, posture_scene};
 pub use vendor::{

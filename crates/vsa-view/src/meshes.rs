@@ -13,7 +13,7 @@ use vsa_kinematics::{
 };
 
 use crate::error::{Result, ViewError};
-use crate::scene::{Scene, ToolFrame};
+use crate::scene::{Note, NoteKind, Scene, ToolFrame};
 
 /// Where mesh files are looked for and how much the page may carry.
 #[derive(Debug, Clone, PartialEq)]
@@ -326,11 +326,17 @@ pub fn attach_meshes(
             .map(|p| frame_of(&p))
             .collect();
     }
-    scene.notes.retain(|n| n != crate::SKELETON_NOTE);
+    scene.notes.retain(|n| n.kind != NoteKind::Skeleton);
     if meshes.is_empty() {
-        scene.notes.push(crate::NO_MESH_NOTE.into());
+        scene
+            .notes
+            .push(Note::new(NoteKind::NoMesh, crate::NO_MESH_NOTE));
     }
-    scene.notes.extend(notes);
+    scene.notes.extend(
+        notes
+            .into_iter()
+            .map(|n| Note::new(NoteKind::MeshNotDrawn, n)),
+    );
     scene.meshes = meshes;
     Ok(())
 }

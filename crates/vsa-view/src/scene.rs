@@ -7,7 +7,7 @@
 use serde::{Deserialize, Serialize};
 
 /// Version of the scene format (bumped when a field changes meaning).
-pub const SCENE_FORMAT: u32 = 1;
+pub const SCENE_FORMAT: u32 = 2;
 
 /// Everything the page shows.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -32,7 +32,7 @@ pub struct Scene {
     /// Sliders over subsets of the states (none for a single posture).
     pub sliders: Vec<Slider>,
     /// Remarks shown under the numbers (what is not drawn, and why).
-    pub notes: Vec<String>,
+    pub notes: Vec<Note>,
     /// The URDF's visual meshes ([`crate::attach_meshes`]; empty: the skeleton only).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub meshes: Vec<crate::MeshView>,
@@ -184,5 +184,65 @@ impl Scene {
     /// Reads a scene back from its JSON.
     pub fn from_json(text: &str) -> crate::Result<Scene> {
         serde_json::from_str(text).map_err(|e| crate::ViewError::Json(e.to_string()))
+    }
+}
+
+/// What a [`Note`] is about, so that a front end can choose which notes to tell its user without reading
+/// their text.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum NoteKind {
+    /// Link meshes are not drawn: the robot is its kinematic skeleton ([`crate::SKELETON_NOTE`]).
+    Skeleton,
+    /// Meshes were asked for and none could be drawn ([`crate::NO_MESH_NOTE`]).
+    NoMesh,
+    /// One mesh file was not drawn, and why.
+    MeshNotDrawn,
+    /// The self-motion slider asked for is not drawn, and why.
+    NoSelfMotion,
+}
+
+/// A remark shown under the numbers of the page: its kind and its text. It reads as its text (`Deref` to
+/// `str`).
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Note {
+    /// What it is about.
+    pub kind: NoteKind,
+    /// The sentence shown.
+    pub text: String,
+}
+
+impl Note {
+    /// A note of `kind` saying `text`.
+    pub fn new(kind: NoteKind, text: impl Into<String>) -> Self {
+        Note {
+            kind,
+            text: text.into(),
+        }
+    }
+
+    /// Whether the note reports what became of the meshes asked for (a mesh not drawn, or none drawn): the
+    /// notes a front end tells its user after drawing meshes.
+    pub fn reports_meshes(&self) -> bool {
+        matches!(self.kind, NoteKind::NoMesh | NoteKind::MeshNotDrawn)
+    }
+}
+
+impl std::ops::Deref for Note {
+    type Target = str;
+    fn deref(&self) -> &str {
+        &self.text
+    }
+}
+
+impl PartialEq<str> for Note {
+    fn eq(&self, other: &str) -> bool {
+        self.text == other
+    }
+}
+
+impl std::fmt::Display for Note {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.text)
     }
 }

@@ -8,7 +8,7 @@ use vsa_nullspace::{
 
 use crate::assemble::SceneBuilder;
 use crate::error::{Result, ViewError};
-use crate::scene::{Scene, SliderKind};
+use crate::scene::{Note, NoteKind, Scene, SliderKind};
 
 /// Whether and how finely a scene samples the self-motion of a 7-DoF arm through the best posture.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -108,9 +108,12 @@ pub fn optimize_scene(
     }
     match options.self_motion {
         SelfMotion::Skip => {}
-        SelfMotion::Sweep { .. } if chain.dof() != 7 => b.add_note(format!(
-            "No self-motion slider: the 1-D sweep needs a 7-joint arm, this chain has {} joints.",
-            chain.dof()
+        SelfMotion::Sweep { .. } if chain.dof() != 7 => b.add_note(Note::new(
+            NoteKind::NoSelfMotion,
+            format!(
+                "No self-motion slider: the 1-D sweep needs a 7-joint arm, this chain has {} joints.",
+                chain.dof()
+            ),
         )),
         SelfMotion::Sweep {
             step,

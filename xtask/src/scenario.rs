@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use anyhow::{Result, anyhow};
-use vsa_io::ScenarioFile;
+use anyhow::Result;
+use vsa_io::{ScenarioFile, SpatialCommand};
 use vsa_kinematics::Chain;
 use vsa_nullspace::StiffnessTask;
 
@@ -48,26 +48,16 @@ pub fn load(root: &Path, file: &str, mode: Mode) -> Result<Scenario> {
     let path = root.join("fixtures/scenarios").join(format!("{file}.toml"));
     let s = ScenarioFile::load(&path)?;
     let chain = Chain::from_urdf_file(root.join(&s.robot), None, &s.tip)?;
-    let task_file = s.task();
-    let task = task_file.resolve(&chain)?;
-    if task.space.dim() != 6 {
-        return Err(anyhow!(
-            "{}: a scenario needs a spatial task",
-            path.display()
-        ));
-    }
+    let task = s
+        .task()
+        .resolve(&chain)?
+        .spatial(SpatialCommand::Scenario)?;
     Ok(Scenario {
         name: s.name.clone(),
         file: format!("fixtures/scenarios/{file}.toml"),
         robot: s.robot.clone(),
         tip: s.tip.clone(),
-        task: StiffnessTask {
-            pose: task_file.pose()?,
-            stiffness: task.desired,
-            frame: task.frame.stiffness_frame(),
-            weights: task.weights,
-            bounds: task.bounds,
-        },
+        task,
         chain,
         representatives: mode.pick(s.search.representatives, s.search.quick_representatives),
         seed: s.search.seed,

@@ -1,7 +1,6 @@
-//! Arguments shared by the commands: the chain, joint vectors, and the checks of values that are probably a
-//! mistake.
+//! Arguments shared by the commands: the chain, joint vectors and the limit policy.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use vsa_io::LimitPolicy;
 use vsa_kinematics::Chain;
@@ -23,24 +22,14 @@ pub struct ChainArgs {
 }
 
 impl ChainArgs {
-    /// Loads the chain.
+    /// Loads the chain; every error names the URDF file.
     pub fn load(&self) -> CliResult<Chain> {
-        load_urdf(&self.urdf, self.base.as_deref(), &self.tip)
+        Ok(vsa_io::load_chain(
+            &self.urdf,
+            self.base.as_deref(),
+            &self.tip,
+        )?)
     }
-}
-
-/// Loads the chain; every error names the URDF file (the parser's messages already do, the chain errors
-/// such as an unknown link get it prefixed).
-pub fn load_urdf(path: &Path, base: Option<&str>, tip: &str) -> CliResult<Chain> {
-    Chain::from_urdf_file(path, base, tip).map_err(|e| {
-        let msg = e.to_string();
-        let file = path.display().to_string();
-        if msg.contains(&file) {
-            CliError::Input(msg)
-        } else {
-            CliError::Input(format!("{file}: {msg}"))
-        }
-    })
 }
 
 /// A comma-separated list of finite numbers given as `--{what}`.
@@ -73,33 +62,8 @@ pub struct LimitArgs {
 }
 
 impl LimitArgs {
-    fn policy(self) -> LimitPolicy {
-        if self.allow_outside_limits {
-            LimitPolicy::Allow
-        } else {
-            LimitPolicy::Refuse
-        }
+    /// The policy of the requests.
+    pub fn policy(self) -> LimitPolicy {
+        self.allow_outside_limits.into()
     }
-}
-
-/// The joint vector of `--{flag}`: parsed, one value per joint, plausible (see
-/// [`vsa_io::check_joint_values`]) and inside the limits unless `--allow-outside-limits`; warnings go to
-/// stderr.
-pub fn joint_values(chain: &Chain, s: &str, flag: &str, limits: LimitArgs) -> CliResult<Vec<f64>> {
-    let q = parse_list(flag, s)?;
-    let warnings = vsa_io::check_joint_values(chain, &q, &format!("--{flag}"), limits.policy())?;
-    for w in warnings {
-        eprintln!("vsa: warning: {w}");
-    }
-    Ok(q)
-}
-
-/// [`joint_values`] for the start posture of a search (`--q0`): outside the limits (with
-/// `--allow-outside-limits`) it is clamped into them, with a warning, since the searches run inside them.
-pub fn start_values(chain: &Chain, s: &str, limits: LimitArgs) -> CliResult<Vec<f64>> {
-    let mut q = joint_values(chain, s, "q0", limits)?;
-    if let Some(w) = vsa_io::clamp_start(chain, &mut q, "--q0") {
-        eprintln!("vsa: warning: {w}");
-    }
-    Ok(q)
 }

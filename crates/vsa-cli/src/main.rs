@@ -5,11 +5,13 @@
 //! `--json` (the documents of `vsa-io`). Bad input exits with code 2 and one line on stderr naming the file,
 //! field or value; internal failures exit with 1. See `docs/CLI.md`.
 //!
-//! One module per subcommand in `cmd/`: `fk`, `stiffness`, `optimize`, `analyze`, `finger`, `batch`, `atlas`,
-//! `place`.
+//! One module per subcommand in `cmd/`: `fk`, `stiffness`, `optimize`, `analyze`, `finger`, `info`, `view`,
+//! `atlas`, `place` and `batch`. Each parses its options into the request of its command and presents the
+//! document that `vsa_io::commands` returns; `vsa batch` parses each line into the same requests.
 
 mod args;
 mod cmd;
+mod common;
 mod error;
 mod progress;
 mod text;

@@ -4,8 +4,7 @@
 
 use std::path::{Path, PathBuf};
 
-mod common;
-use common::{fixture, vsa};
+use crate::common::{fixture, vsa};
 
 /// A fresh directory for one test's files.
 fn scratch(name: &str) -> PathBuf {
@@ -217,7 +216,7 @@ fn atlas_bad_input_exits_2_and_leaves_no_file() {
     bad(&x, "unknown table format");
 }
 
-const WAYPOINTS: &str = r#"
+pub(crate) const WAYPOINTS: &str = r#"
 [stiffness]
 frame = "tool"
 axes_rpy_deg = [0.0, 0.0, 30.0]

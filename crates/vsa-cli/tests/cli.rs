@@ -2,8 +2,7 @@
 //! one line on stderr, nothing on stdout, no panic).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-use common::{assert_bad_input, fixture, json, vsa};
+use crate::common::{assert_bad_input, fixture, json, vsa};
 
 #[test]
 fn fk_matches_the_library() {

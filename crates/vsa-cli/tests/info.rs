@@ -1,8 +1,7 @@
 //! `vsa info` end to end on a small fixture with unbounded joints, a mimic joint and two tips.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-use common::vsa;
+use crate::common::vsa;
 
 fn fixture() -> String {
     format!(

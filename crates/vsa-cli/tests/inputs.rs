@@ -3,11 +3,7 @@
 //! messages that say which one fits.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::io::Write;
-use std::process::Stdio;
-
-mod common;
-use common::{fixture, stderr, vsa};
+use crate::common::{batch, fixture, stderr, vsa};
 
 fn refused(args: &[&str], needles: &[&str]) -> String {
     let out = vsa(args);
@@ -33,24 +29,6 @@ fn ok_json(args: &[&str]) -> (serde_json::Value, String) {
 }
 
 const PANDA_TIP: &str = "panda_flange";
-
-/// `vsa batch` with `input` on stdin.
-fn batch(input: &str) -> std::process::Output {
-    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("vsa"))
-        .arg("batch")
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    child
-        .stdin
-        .take()
-        .unwrap()
-        .write_all(input.as_bytes())
-        .unwrap();
-    child.wait_with_output().unwrap()
-}
 
 #[test]
 fn joint_values_in_degrees_are_refused_and_say_so() {

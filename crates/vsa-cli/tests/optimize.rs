@@ -2,8 +2,7 @@
 //! bad input (exit 2, a named cause); batch order and bad lines.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-use common::{assert_bad_input, fixture, json, vsa};
+use crate::common::{assert_bad_input, fixture, json, vsa};
 
 fn write_temp(name: &str, text: &str) -> String {
     let dir = std::env::temp_dir().join(format!("vsa-cli-test-{}", std::process::id()));

@@ -4,8 +4,7 @@
 use std::io::{BufRead, BufReader, Write};
 use std::process::Stdio;
 
-mod common;
-use common::fixture;
+use crate::common::fixture;
 
 /// A command that prints with the standard library's `println!` (`vsa info`), into a pipe closed before it
 /// writes: status 0, nothing on stderr (the panic hook of `main.rs`).

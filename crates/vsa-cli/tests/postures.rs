@@ -1,8 +1,7 @@
 //! Postures at or next to a singularity, and the pose of a task file, as every command checks them.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-use common::{fixture, stderr, vsa};
+use crate::common::{fixture, stderr, vsa};
 
 /// `vsa stiffness` at `q`: with needles, a refusal in one line naming every needle; without, a success and
 /// its objective.

@@ -2,8 +2,7 @@
 //! `vsa optimize --json` (the search), the page is self-contained, and bad input exits 2.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-use common::{fixture, json, vsa};
+use crate::common::{fixture, json, vsa};
 
 /// Writes the page and returns its HTML and scene.
 fn view(args: &[&str], name: &str) -> (String, serde_json::Value) {

@@ -51,11 +51,12 @@ impl AnalyzeDocument {
     /// Analyses `chain` at `q` with joint stiffness `k` (for the local rank) in task space `space`
     /// (Jacobian in the tool frame).
     pub fn compute(chain: &Chain, q: &[f64], k: &[f64], space: &TaskSpace) -> Result<Self> {
-        check_q(chain, q, "q")?;
+        check_q(chain, q, crate::Input::Q)?;
         let n = chain.dof();
         if k.len() != n || k.iter().any(|x| !(*x > 0.0 && x.is_finite())) {
-            return Err(IoError::Input {
-                message: format!("k needs {n} positive values, got {k:?}"),
+            return Err(IoError::Argument {
+                input: crate::Input::K,
+                message: format!(" needs {n} positive values, got {k:?}"),
             });
         }
         let m = space.dim();

@@ -8,52 +8,48 @@ use vsa_atlas::{AtlasEntry, Grid, GridAxis, Origin, PointOutcome, ToolPoint};
 use vsa_kinematics::rotation_from_rpy;
 
 use crate::error::{IoError, Result};
+use crate::input::Input;
 
 fn input(message: String) -> IoError {
     IoError::Input { message }
 }
 
-/// One axis `start:end:count` (or a single value) of `flag`'s specification; `scale` converts the edges'
+/// One axis `start:end:count` (or a single value) of `input`'s specification; `scale` converts the edges'
 /// unit (degrees) to radians where needed.
 pub(crate) fn parse_axis(
-    flag: &str,
+    input: Input,
     axis: &'static str,
     text: &str,
     scale: f64,
 ) -> Result<GridAxis> {
+    let bad = |why: String| IoError::Argument {
+        input,
+        message: format!(": axis {axis} '{text}': {why}"),
+    };
     let parts: Vec<&str> = text.split(':').map(str::trim).collect();
     let number = |s: &str| -> Result<f64> {
-        let v: f64 = s.parse().map_err(|_| {
-            input(format!(
-                "{flag}: axis {axis} '{text}': '{s}' is not a number"
-            ))
-        })?;
+        let v: f64 = s
+            .parse()
+            .map_err(|_| bad(format!("'{s}' is not a number")))?;
         if !v.is_finite() {
-            return Err(input(format!(
-                "{flag}: axis {axis} '{text}': {s} is not finite"
-            )));
+            return Err(bad(format!("{s} is not finite")));
         }
         Ok(v * scale)
     };
     match parts.as_slice() {
         [v] => Ok(GridAxis::fixed(number(v)?)),
         [a, b, n] => {
-            let count: usize = n.parse().map_err(|_| {
-                input(format!(
-                    "{flag}: axis {axis} '{text}': the count '{n}' is not a whole number"
-                ))
-            })?;
+            let count: usize = n
+                .parse()
+                .map_err(|_| bad(format!("the count '{n}' is not a whole number")))?;
             if count == 0 {
-                return Err(input(format!(
-                    "{flag}: axis {axis} '{text}': the count n{axis} = 0 gives no point (at least 1)"
+                return Err(bad(format!(
+                    "the count n{axis} = 0 gives no point (at least 1)"
                 )));
             }
-            Ok(GridAxis::new(axis, number(a)?, number(b)?, count)
-                .map_err(|e| input(e.to_string()))?)
+            Ok(GridAxis::new(axis, number(a)?, number(b)?, count)?)
         }
-        _ => Err(input(format!(
-            "{flag}: axis {axis} '{text}' is neither start:end:count nor one value"
-        ))),
+        _ => Err(bad("is neither start:end:count nor one value".into())),
     }
 }
 
@@ -61,15 +57,18 @@ pub(crate) fn parse_axis(
 pub fn parse_grid(text: &str) -> Result<Grid> {
     let axes: Vec<&str> = text.split(',').collect();
     let [x, y, z] = axes.as_slice() else {
-        return Err(input(format!(
-            "--grid '{text}': give three axes x0:x1:nx,y0:y1:ny,z0:z1:nz (got {})",
-            axes.len()
-        )));
+        return Err(IoError::Argument {
+            input: Input::Grid,
+            message: format!(
+                " '{text}': give three axes x0:x1:nx,y0:y1:ny,z0:z1:nz (got {})",
+                axes.len()
+            ),
+        });
     };
     Ok(Grid {
-        x: parse_axis("--grid", "x", x, 1.0)?,
-        y: parse_axis("--grid", "y", y, 1.0)?,
-        z: parse_axis("--grid", "z", z, 1.0)?,
+        x: parse_axis(Input::Grid, "x", x, 1.0)?,
+        y: parse_axis(Input::Grid, "y", y, 1.0)?,
+        z: parse_axis(Input::Grid, "z", z, 1.0)?,
     })
 }
 
@@ -278,9 +277,14 @@ pub struct AtlasRun {
 }
 
 impl AtlasRun {
-    /// Checks the representatives per point: at most [`crate::MAX_REPRESENTATIVES`] (the callers refuse 0
-    /// themselves, naming their own option).
+    /// Checks the representatives per point: at least 1 and at most [`crate::MAX_REPRESENTATIVES`].
     pub fn check(&self) -> Result<()> {
+        if self.representatives == 0 {
+            return Err(IoError::Argument {
+                input: Input::Representatives,
+                message: " must be at least 1".into(),
+            });
+        }
         crate::optimize::check_representatives(self.representatives)
     }
 

@@ -1,7 +1,8 @@
 //! The one error type of the crate: every variant names the file (or source) and, where there is one, the
 //! key and the value that is wrong.
 
-/// A task file that cannot be read, parsed or turned into a problem.
+/// Why a command cannot run: a file that cannot be read or parsed, a key or an input that cannot be used,
+/// a task that does not fit the robot or the command, or the libraries' own refusals.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum IoError {
@@ -13,12 +14,23 @@ pub enum IoError {
         /// The operating system's reason.
         source: std::io::Error,
     },
-    /// TOML syntax or schema error (unknown key, wrong type); the message carries the line and the key.
+    /// TOML syntax or schema error (unknown key, wrong type), with its place in the text: the line and
+    /// column (from 1), and the key and value written on that line when it is a `key = value` line.
     #[error("{file}: {message}")]
     Parse {
         /// The file (or `task_toml` for inline text).
         file: String,
-        /// The TOML parser's message, on one line.
+        /// What is wrong, in the parser's words, on one line (without the place).
+        what: String,
+        /// The line of the fault (from 1), when the parser gives a place.
+        line: Option<usize>,
+        /// The column of the fault (from 1, in characters), when the parser gives a place.
+        column: Option<usize>,
+        /// The key of the faulty line (`colour` of `colour = 1`), when it is a `key = value` line.
+        key: Option<String>,
+        /// The value of the faulty line as written (`1` of `colour = 1`), when it is a `key = value` line.
+        value: Option<String>,
+        /// The whole message as displayed after the file: `line L, column C: what (in `the line`)`.
         message: String,
     },
     /// A key has a value that cannot be used.
@@ -57,6 +69,46 @@ pub enum IoError {
         /// What is wrong, naming the value.
         message: String,
     },
+    /// An input of a request that cannot be used: which input ([`crate::Input`], spelled by each front end
+    /// its own way) and what is wrong, after its name.
+    #[error("{input}{message}")]
+    Argument {
+        /// The input.
+        input: crate::Input,
+        /// What is wrong, after the input's name and starting with its separator (` = 0: must be at least
+        /// 1`, ` entry 2 (joint a3) is 1e300: not a plausible joint value ...`).
+        message: String,
+    },
+    /// A joint value outside its joint's limits, refused because the request does not allow such values
+    /// (each front end names its own way to allow them).
+    #[error(
+        "{input}{message}; allow values outside the limits (allow_outside_limits) to use it anyway"
+    )]
+    OutsideLimits {
+        /// The joint vector.
+        input: crate::Input,
+        /// What is outside, after the input's name (` entry 0 (joint a1) is 3 rad, outside its limits ...`).
+        message: String,
+    },
+    /// A command that works on the whole tool pose was given a task of fewer than six directions.
+    #[error("{file}: {command} needs a spatial (6 x 6) task; task_space has dimension {dim}")]
+    NotSpatial {
+        /// The task file.
+        file: String,
+        /// The command.
+        command: crate::SpatialCommand,
+        /// The task space's dimension.
+        dim: usize,
+    },
+    /// The chain cannot be read from a URDF file ([`crate::load_chain`]): the kinematics error, naming the
+    /// file.
+    #[error("{}", crate::robot::chain_message(file, source))]
+    Chain {
+        /// The URDF file.
+        file: String,
+        /// What the kinematics library says.
+        source: vsa_kinematics::KinematicsError,
+    },
     /// The kinematics library refused the input.
     #[error(transparent)]
     Kinematics(#[from] vsa_kinematics::KinematicsError),
@@ -66,6 +118,21 @@ pub enum IoError {
     /// The posture search refused the input.
     #[error(transparent)]
     Nullspace(#[from] vsa_nullspace::NullspaceError),
+    /// The atlas or the placement refused the input.
+    #[error(transparent)]
+    Atlas(#[from] vsa_atlas::AtlasError),
+    /// The 3-D view refused the input (only with the `view` feature).
+    #[cfg(feature = "view")]
+    #[error(transparent)]
+    View(#[from] vsa_view::ViewError),
+    /// The worker threads cannot be started (the system refused them).
+    #[error("cannot start {threads} threads: {reason}")]
+    Threads {
+        /// How many were asked for.
+        threads: usize,
+        /// The system's reason.
+        reason: String,
+    },
     /// A document cannot be written as JSON.
     #[error("cannot write JSON: {0}")]
     Json(#[from] serde_json::Error),

@@ -25,7 +25,7 @@ pub struct FkDocument {
 impl FkDocument {
     /// Forward kinematics and the Jacobian of `chain` at `q` in `frame`.
     pub fn compute(chain: &Chain, q: &[f64], frame: FkFrame) -> Result<Self> {
-        check_q(chain, q, "q")?;
+        check_q(chain, q, crate::Input::Q)?;
         let mut data = chain.new_data();
         let j = compute_jacobian(chain, &mut data, q, frame.into())?;
         let jacobian = matrix_rows(j.nrows(), j.ncols(), |r, c| j[(r, c)]);

@@ -31,21 +31,26 @@ pub mod analysis;
 mod analyze;
 mod atlas;
 pub mod auto_space;
+pub mod commands;
 mod error;
 mod exact;
 mod finger;
 mod fk;
 mod info;
+mod input;
 mod joint_values;
 mod json;
 pub mod names;
 mod optimize;
 mod place;
 mod resolve;
+mod robot;
 mod scenario;
+mod spatial;
 mod stiffness;
 mod task;
 pub mod task_space;
+mod threads;
 
 pub use analyze::{AnalyzeDocument, RANK_TOLERANCE};
 pub use atlas::{
@@ -56,33 +61,35 @@ pub use error::{IoError, Result};
 pub use finger::FingerDocument;
 pub use fk::FkDocument;
 pub use info::{ChainInfo, InfoDocument, JointInfo, LinkInfo, MimicInfo};
-pub use joint_values::{
-    LimitPolicy, MAX_JOINT_MAGNITUDE, check_joint_values, check_joint_values_hinted, clamp_start,
-};
+pub use input::{Input, InputWarning};
+pub use joint_values::{LimitPolicy, MAX_JOINT_MAGNITUDE, check_joint_values, clamp_start};
 pub use json::from_json;
 pub use optimize::{
-    ConfidenceDocument, DEFAULT_REPRESENTATIVES, MAX_REPRESENTATIVES, MAX_THREADS,
-    OptimizeDocument, OptimizeRun, PoseErrorDocument, check_representatives, check_threads,
-    search_error,
+    ConfidenceDocument, DEFAULT_REPRESENTATIVES, MAX_REPRESENTATIVES, OptimizeDocument,
+    OptimizeRun, PoseErrorDocument, check_representatives, search_error,
 };
 pub use place::{
     CandidateDocument, PlaceDocument, WaypointDocument, WaypointSpec, WaypointsFile, parse_region,
     place_csv,
 };
 pub use resolve::{QUATERNION_TOLERANCE, Task};
+pub use robot::load_chain;
 pub use scenario::{ScenarioFile, SearchSpec};
+pub use spatial::SpatialCommand;
 pub use stiffness::{ErrorsDocument, MAX_STARTS, StiffnessDocument, StiffnessRun, check_starts};
 pub use task::{JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightPreset, WeightsSpec};
 pub use task_space::TaskSpaceSpec;
+pub use threads::{MAX_THREADS, check_threads, with_threads};
 
 use vsa_kinematics::Chain;
 
-/// Checks that `q` has one value per joint of `chain`; `what` names the vector in the message (`--q`).
-pub fn check_q(chain: &Chain, q: &[f64], what: &str) -> Result<()> {
+/// Checks that `q`, given as `input`, has one value per joint of `chain`.
+pub fn check_q(chain: &Chain, q: &[f64], input: Input) -> Result<()> {
     if q.len() != chain.dof() {
-        return Err(IoError::Input {
+        return Err(IoError::Argument {
+            input,
             message: format!(
-                "{what} has {} values but the chain has {} joints ({})",
+                " has {} values but the chain has {} joints ({})",
                 q.len(),
                 chain.dof(),
                 chain.joint_names().join(", ")

@@ -2,15 +2,14 @@
 
 use serde::{Deserialize, Serialize};
 use vsa_kinematics::{Chain, Pose};
-use vsa_nullspace::{
-    OptimizeOptions, OptimizeResult, ProgressHook, StiffnessTask, Stopping, optimize,
-};
+use vsa_nullspace::{OptimizeOptions, OptimizeResult, Stopping};
 
 use crate::error::{IoError, Result};
+use crate::input::Input;
 use crate::names::{JointBound, SearchEndName, SearchMethodName, SearchStopName, TaskFrame};
 use crate::resolve::Task;
 use crate::stiffness::ErrorsDocument;
-use crate::{check_q, matrix_rows, names_of};
+use crate::{matrix_rows, names_of};
 
 /// Representatives N of a posture search when none are given (`vsa optimize`, `vsa view`, batch lines and
 /// Python's `optimize` and `view`): the cap of the analytic search, which usually stops earlier.
@@ -20,29 +19,14 @@ pub const DEFAULT_REPRESENTATIVES: usize = 400;
 /// 1e8 takes hours and gigabytes).
 pub const MAX_REPRESENTATIVES: usize = 1_000_000;
 
-/// Most worker threads a command accepts (`--threads`, `threads=`): beyond it the number is probably a
-/// mistake (starting ten thousand threads alone takes seconds).
-pub const MAX_THREADS: usize = 1024;
-
-/// Checks that a thread count given by a user is at most [`MAX_THREADS`] (the callers refuse 0 themselves).
-pub fn check_threads(threads: usize) -> Result<()> {
-    if threads > MAX_THREADS {
-        return Err(IoError::Input {
-            message: format!(
-                "threads = {threads}: more than {MAX_THREADS} worker threads is probably a mistake"
-            ),
-        });
-    }
-    Ok(())
-}
-
 /// Checks that a number of representatives given by a user is at most [`MAX_REPRESENTATIVES`] (the callers
 /// refuse 0 themselves, naming their own option).
 pub fn check_representatives(representatives: usize) -> Result<()> {
     if representatives > MAX_REPRESENTATIVES {
-        return Err(IoError::Input {
+        return Err(IoError::Argument {
+            input: Input::Representatives,
             message: format!(
-                "representatives = {representatives}: more than {MAX_REPRESENTATIVES} local searches is \
+                " = {representatives}: more than {MAX_REPRESENTATIVES} local searches is \
                  probably a mistake (the exhaustive search of 1000 takes seconds)"
             ),
         });
@@ -50,7 +34,7 @@ pub fn check_representatives(representatives: usize) -> Result<()> {
     Ok(())
 }
 
-/// Options of [`OptimizeDocument::compute`] (the options of `vsa optimize`).
+/// The search options of an optimize run (the options of `vsa optimize`).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct OptimizeRun {
     /// A posture to start from as well (projected onto the pose).
@@ -74,10 +58,10 @@ impl OptimizeRun {
     pub fn check(&self) -> Result<()> {
         check_representatives(self.representatives)?;
         match (self.patience, self.method) {
-            (Some(0), _) => Err(IoError::Input {
-                message:
-                    "patience = 0: must be at least 1 (batches without improvement before stopping)"
-                        .into(),
+            (Some(0), _) => Err(IoError::Argument {
+                input: Input::Patience,
+                message: " = 0: must be at least 1 (batches without improvement before stopping)"
+                    .into(),
             }),
             (Some(p), SearchMethodName::Paper | SearchMethodName::Exhaustive) => {
                 let which = match self.method {
@@ -86,9 +70,10 @@ impl OptimizeRun {
                         "the paper's search runs"
                     }
                 };
-                Err(IoError::Input {
+                Err(IoError::Argument {
+                    input: Input::Patience,
                     message: format!(
-                        "patience = {p}: applies to the analytic search only ({which} all N \
+                        " = {p}: applies to the analytic search only ({which} all N \
                          representatives)"
                     ),
                 })
@@ -263,56 +248,6 @@ impl OptimizeDocument {
             q0: run.q0.clone(),
             ..base
         })
-    }
-
-    /// Optimises posture and stiffness of `chain` for `task` at `pose` and builds the document.
-    pub fn compute(chain: &Chain, task: &Task, pose: Pose, run: &OptimizeRun) -> Result<Self> {
-        Self::compute_with_progress(chain, task, pose, run, ProgressHook::default())
-    }
-
-    /// [`OptimizeDocument::compute`] telling `progress` how many local searches are done (the result is
-    /// the same with any hook).
-    pub fn compute_with_progress(
-        chain: &Chain,
-        task: &Task,
-        pose: Pose,
-        run: &OptimizeRun,
-        progress: ProgressHook,
-    ) -> Result<Self> {
-        if task.space.dim() != 6 {
-            return Err(IoError::Robot {
-                file: task.source.clone(),
-                message: format!(
-                    "optimize needs a spatial (6 x 6) task; task_space has dimension {}",
-                    task.space.dim()
-                ),
-            });
-        }
-        let options = Self::options(run)?;
-        if let Some(q0) = &run.q0 {
-            check_q(chain, q0, "q0")?;
-        }
-        let ns_task = StiffnessTask {
-            pose,
-            stiffness: task.desired.clone(),
-            frame: task.frame.stiffness_frame(),
-            weights: task.weights.clone(),
-            bounds: task.bounds.clone(),
-        };
-        let start = std::time::Instant::now();
-        let options = OptimizeOptions {
-            progress,
-            ..options
-        };
-        let result =
-            optimize(chain, &ns_task, &options).map_err(|e| search_error(e, task, &pose))?;
-        Ok(Self::new(
-            chain,
-            task,
-            run,
-            &result,
-            start.elapsed().as_secs_f64(),
-        ))
     }
 }
 

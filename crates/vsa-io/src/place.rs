@@ -11,6 +11,8 @@ use vsa_nullspace::StiffnessTask;
 
 use crate::atlas::parse_axis;
 use crate::error::{IoError, Result};
+use crate::input::Input;
+use crate::spatial::SpatialCommand;
 use crate::stiffness::ErrorsDocument;
 use crate::task::{
     JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightsSpec, parse_toml, read_text,
@@ -110,23 +112,7 @@ impl WaypointsFile {
             joints: self.joints.clone(),
             source: source.clone(),
         };
-        let task = file.resolve(chain)?;
-        if task.space.dim() != 6 {
-            return Err(IoError::Robot {
-                file: source,
-                message: format!(
-                    "placement needs a spatial (6 x 6) task; task_space has dimension {}",
-                    task.space.dim()
-                ),
-            });
-        }
-        Ok(StiffnessTask {
-            pose: file.pose()?,
-            stiffness: task.desired,
-            frame: task.frame.stiffness_frame(),
-            weights: task.weights,
-            bounds: task.bounds,
-        })
+        file.resolve(chain)?.spatial(SpatialCommand::Place)
     }
 }
 
@@ -138,23 +124,22 @@ pub fn parse_region(text: &str) -> Result<Vec<BasePlacement>> {
         [x, y] => (*x, *y, None),
         [x, y, yaw] => (*x, *y, Some(*yaw)),
         _ => {
-            return Err(IoError::Input {
+            return Err(IoError::Argument {
+                input: Input::Region,
                 message: format!(
-                    "--region '{text}': give x0:x1:nx,y0:y1:ny or x0:x1:nx,y0:y1:ny,yaw0:yaw1:nyaw (got {} axes)",
+                    " '{text}': give x0:x1:nx,y0:y1:ny or x0:x1:nx,y0:y1:ny,yaw0:yaw1:nyaw (got {} axes)",
                     axes.len()
                 ),
             });
         }
     };
     let yaw = match yaw {
-        Some(t) => parse_axis("--region", "yaw", t, 1f64.to_radians())?,
+        Some(t) => parse_axis(Input::Region, "yaw", t, 1f64.to_radians())?,
         None => GridAxis::fixed(0.0),
     };
-    let x = parse_axis("--region", "x", x, 1.0)?;
-    let y = parse_axis("--region", "y", y, 1.0)?;
-    BasePlacement::grid(x, y, yaw).map_err(|e| IoError::Input {
-        message: e.to_string(),
-    })
+    let x = parse_axis(Input::Region, "x", x, 1.0)?;
+    let y = parse_axis(Input::Region, "y", y, 1.0)?;
+    Ok(BasePlacement::grid(x, y, yaw)?)
 }
 
 /// What one waypoint gets at a placement.

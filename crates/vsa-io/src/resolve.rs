@@ -13,11 +13,14 @@ use crate::task::{TaskFile, WeightPreset};
 /// A quaternion whose norm is off 1 by at most this is normalised (with a warning); beyond, it is an error.
 pub const QUATERNION_TOLERANCE: f64 = 1e-6;
 
-/// A task file resolved against a chain: everything a solve needs.
+/// A task file resolved against a chain: everything a solve needs, and the pose a search needs
+/// ([`Task::spatial`] turns it into the search's task).
 #[derive(Debug, Clone)]
 pub struct Task {
     /// The file (or `task_toml`) it came from.
     pub source: String,
+    /// The desired tool pose of `[pose]`, if the file has one.
+    pub pose: Option<Pose>,
     /// The desired stiffness (m x m) in the task frame.
     pub desired: CartesianStiffness,
     /// The task space (m directions).
@@ -50,12 +53,10 @@ impl TaskFile {
     /// `quaternion_wxyz` (normalised when its norm is within [`QUATERNION_TOLERANCE`] of 1, else an error
     /// that prints the norm). Errors if `[pose]` is missing.
     pub fn pose(&self) -> Result<Pose> {
-        let p = self.pose.as_ref().ok_or_else(|| {
-            self.missing(
-                "[pose]",
-                "[pose] is missing (the posture search needs the desired tool pose)",
-            )
-        })?;
+        let p = self
+            .pose
+            .as_ref()
+            .ok_or_else(|| crate::spatial::missing_pose(&self.source))?;
         if p.position.iter().any(|x| !x.is_finite()) {
             return Err(self.invalid("[pose] position", p.position, "not finite"));
         }
@@ -361,15 +362,13 @@ impl TaskFile {
         }
     }
 
-    /// Everything a solve on `chain` needs (the pose is separate: only the searches need it, but a `[pose]`
-    /// that is given is checked here too, so that no command accepts a broken one). Without
+    /// Everything a solve on `chain` needs, with the pose of `[pose]` if it is given (checked here, so
+    /// that no command accepts a broken one; only the searches need it). Without
     /// `[stiffness] task_space`, a chain that controls fewer than six twist directions gets the task space it
     /// spans ([`auto_space::generic_fit`]) and the file's 6 x 6 desired stiffness and weights restricted to
     /// it; [`Task::task_space_note`] says so.
     pub fn resolve(&self, chain: &Chain) -> Result<Task> {
-        if self.pose.is_some() {
-            self.pose()?;
-        }
+        let pose = self.pose.as_ref().map(|_| self.pose()).transpose()?;
         let bounds = self.bounds(&chain.joint_names())?;
         let frame = self.stiffness.frame;
         if self.stiffness.task_space.is_none() {
@@ -386,6 +385,7 @@ impl TaskFile {
                 };
                 return Ok(Task {
                     source: self.source.clone(),
+                    pose,
                     desired: CartesianStiffness::new(k)
                         .map_err(|e| self.invalid("[stiffness]", "restricted", e.to_string()))?,
                     weights: WeightMatrix::new(g)
@@ -401,6 +401,7 @@ impl TaskFile {
         let space = self.task_space()?;
         Ok(Task {
             source: self.source.clone(),
+            pose,
             weights: self.weights(space.dim())?,
             bounds,
             desired,

@@ -53,9 +53,10 @@ pub const MAX_STARTS: usize = 1_000_000;
 /// Checks that a number of starts given by a user is at most [`MAX_STARTS`].
 pub fn check_starts(starts: usize) -> Result<()> {
     if starts > MAX_STARTS {
-        return Err(IoError::Input {
+        return Err(IoError::Argument {
+            input: crate::Input::Starts,
             message: format!(
-                "starts = {starts}: more than {MAX_STARTS} starts of the stiffness solve is probably a mistake \
+                " = {starts}: more than {MAX_STARTS} starts of the stiffness solve is probably a mistake \
                  (10 000 take about 0.4 s)"
             ),
         });
@@ -133,7 +134,7 @@ impl StiffnessDocument {
 
     /// Solves `task` at `q` (the Jacobian in the task's frame, its task-space rows) and builds the document.
     pub fn compute(chain: &Chain, q: &[f64], task: &Task, run: StiffnessRun) -> Result<Self> {
-        check_q(chain, q, "q")?;
+        check_q(chain, q, crate::Input::Q)?;
         check_starts(run.starts)?;
         let mut data = chain.new_data();
         let j6 = compute_jacobian(chain, &mut data, q, task.frame.jacobian_frame())?;

@@ -126,21 +126,27 @@ fn default_k_max() -> f64 {
     1e5
 }
 
-/// Parses TOML `text` into `T`; a syntax or schema error names `source` and carries the parser's message on
-/// one line (with its line and key). Shared by task, waypoints and scenario files.
+/// Parses TOML `text` into `T`; a syntax or schema error is [`IoError::Parse`] naming `source`, with the
+/// line, column, key and value of the fault. Shared by task, waypoints and scenario files.
 pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &str) -> Result<T> {
-    toml::from_str(text).map_err(|e: toml::de::Error| IoError::Parse {
-        file: source.to_string(),
-        message: toml_message(text, &e),
-    })
+    toml::from_str(text).map_err(|e: toml::de::Error| toml_error(text, &e, source))
 }
 
-/// The parser's message on one line: `line L, column C: what is wrong (in `the line's text`)`, or the
-/// message alone when the parser gives no place.
-fn toml_message(text: &str, e: &toml::de::Error) -> String {
+/// The parser's error as [`IoError::Parse`]: what is wrong on one line, and where, when the parser gives a
+/// place: line and column (from 1), and the key and value of that line when it reads `key = value`.
+fn toml_error(text: &str, e: &toml::de::Error, source: &str) -> IoError {
     let what = e.message().trim().replace('\n', " ");
+    let file = source.to_string();
     let Some(span) = e.span() else {
-        return what;
+        return IoError::Parse {
+            file,
+            message: what.clone(),
+            what,
+            line: None,
+            column: None,
+            key: None,
+            value: None,
+        };
     };
     let at = span.start.min(text.len());
     let before = &text[..at];
@@ -148,10 +154,25 @@ fn toml_message(text: &str, e: &toml::de::Error) -> String {
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);
     let column = before[line_start..].chars().count() + 1;
     let line_text = text[line_start..].lines().next().unwrap_or("").trim();
-    if line_text.is_empty() {
+    let (key, value) = match line_text.split_once('=') {
+        Some((k, v)) if !line_text.starts_with('[') => {
+            (Some(k.trim().to_string()), Some(v.trim().to_string()))
+        }
+        _ => (None, None),
+    };
+    let message = if line_text.is_empty() {
         format!("line {line}, column {column}: {what}")
     } else {
         format!("line {line}, column {column}: {what} (in `{line_text}`)")
+    };
+    IoError::Parse {
+        file,
+        what,
+        line: Some(line),
+        column: Some(column),
+        key,
+        value,
+        message,
     }
 }
 

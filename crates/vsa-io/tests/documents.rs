@@ -142,7 +142,7 @@ fn documents_read_back_from_their_json_are_identical() {
         representatives: 8,
         ..OptimizeRun::default()
     };
-    let o = OptimizeDocument::compute(&chain, &task, pose, &run).unwrap();
+    let o = optimize(&chain, &task, pose, run).unwrap();
     let line = vsa_io::to_json_line(&o).unwrap();
     let back: OptimizeDocument = from_json(&line).unwrap();
     assert_eq!(back, o);
@@ -252,5 +252,23 @@ fn optimize_run_patience_reaches_the_stopping_rule_and_bad_values_are_refused() 
     // The document computes nothing for a refused run.
     let chain = lwr();
     let (task, pose) = with_rigid_wrist(&chain);
-    assert!(OptimizeDocument::compute(&chain, &task, pose, &run(analytic, Some(0))).is_err());
+    assert!(optimize(&chain, &task, pose, run(analytic, Some(0))).is_err());
+}
+
+/// The optimize run of `vsa_io::commands` for `task` at `pose` (which is the task's own).
+fn optimize(
+    chain: &vsa_kinematics::Chain,
+    task: &vsa_io::Task,
+    pose: vsa_kinematics::Pose,
+    run: vsa_io::OptimizeRun,
+) -> vsa_io::Result<vsa_io::OptimizeDocument> {
+    assert_eq!(task.pose, Some(pose), "the resolved task carries its pose");
+    let request = vsa_io::commands::OptimizeRequest {
+        task: task.clone(),
+        run,
+        limits: vsa_io::LimitPolicy::Refuse,
+        threads: None,
+        progress: Default::default(),
+    };
+    Ok(vsa_io::commands::optimize(chain, &request)?.document)
 }

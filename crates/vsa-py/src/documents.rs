@@ -255,10 +255,20 @@ pub(crate) fn joint_vector(
     let f = floats(v, what, 1)?;
     let q = f.slice()?.to_vec();
     let allow = "pass allow_outside_limits=True to stiffness or optimize";
+    let input = if what == "q0" {
+        vsa_io::Input::Q0
+    } else {
+        vsa_io::Input::Q
+    };
     let warnings =
-        vsa_io::check_joint_values_hinted(&robot.chain, &q, what, policy, allow).map_err(to_py)?;
+        vsa_io::check_joint_values(&robot.chain, &q, input, policy).map_err(|e| match e {
+            vsa_io::IoError::OutsideLimits { input, message } => {
+                crate::error::vsa_err(format!("{input}{message}; {allow} to use it anyway"))
+            }
+            e => to_py(e),
+        })?;
     for w in warnings {
-        warn(v.py(), &w)?;
+        warn(v.py(), &w.to_string())?;
     }
     Ok(q)
 }
@@ -271,8 +281,8 @@ pub(crate) fn start_vector(
     policy: vsa_io::LimitPolicy,
 ) -> PyResult<Vec<f64>> {
     let mut q0 = joint_vector(robot, v, "q0", policy)?;
-    if let Some(w) = vsa_io::clamp_start(&robot.chain, &mut q0, "q0") {
-        warn(v.py(), &w)?;
+    if let Some(w) = vsa_io::clamp_start(&robot.chain, &mut q0) {
+        warn(v.py(), &w.to_string())?;
     }
     Ok(q0)
 }

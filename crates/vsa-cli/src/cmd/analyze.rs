@@ -1,10 +1,10 @@
 //! `vsa analyze`: DoF, stiffness DoF, local rank of the stiffness map, singular values, limits, warnings.
 
-use vsa_io::AnalyzeDocument;
+use vsa_io::commands::{AnalyzeRequest, analyze};
 use vsa_io::task_space::{TaskSpaceSpec, preset_names};
 
-use crate::args::{ChainArgs, LimitArgs, joint_values, parse_list};
-use crate::error::{CliError, CliResult};
+use crate::args::{ChainArgs, LimitArgs, parse_list};
+use crate::error::{CliError, CliResult, print_warnings};
 use crate::text::{fmt_row, print_json};
 
 /// Arguments of `vsa analyze`.
@@ -39,21 +39,18 @@ fn task_space_help() -> String {
 pub fn run(a: &AnalyzeArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
     let n = chain.dof();
-    let q = match &a.q {
-        Some(s) => joint_values(&chain, s, "q", a.limits)?,
-        None => chain.neutral_configuration(),
-    };
-    let k = match &a.k {
-        Some(s) => parse_list("k", s)?,
-        None => vec![100.0; n],
-    };
-    if k.len() != n || k.iter().any(|x| *x <= 0.0) {
-        return Err(CliError::Input(format!("--k needs {n} positive values")));
-    }
     let space = TaskSpaceSpec::from_arg(&a.task_space)
         .task_space()
         .map_err(|e| CliError::Input(format!("--task-space {}: {e}", a.task_space)))?;
-    let doc = AnalyzeDocument::compute(&chain, &q, &k, &space)?;
+    let request = AnalyzeRequest {
+        q: a.q.as_deref().map(|s| parse_list("q", s)).transpose()?,
+        limits: a.limits.policy(),
+        k: a.k.as_deref().map(|s| parse_list("k", s)).transpose()?,
+        space,
+    };
+    let done = analyze(&chain, &request)?;
+    print_warnings(&done.warnings);
+    let doc = done.document;
     if a.json {
         return print_json(&doc);
     }

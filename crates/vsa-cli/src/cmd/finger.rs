@@ -1,8 +1,8 @@
 //! `vsa finger`: the planar 2-DoF finger of the paper's section III.A.
 
-use vsa_io::FingerDocument;
+use vsa_io::commands::{FingerRequest, finger};
 
-use crate::error::{CliResult, input};
+use crate::error::CliResult;
 use crate::text::{fmt_row, print_json};
 
 /// Arguments of `vsa finger`.
@@ -31,10 +31,23 @@ pub struct FingerArgs {
     json: bool,
 }
 
+impl FingerArgs {
+    /// The request of these arguments.
+    pub fn request(&self) -> FingerRequest {
+        FingerRequest {
+            l1: self.l1,
+            l2: self.l2,
+            q1: self.q1,
+            q2: self.q2,
+            k1: self.k1,
+            k2: self.k2,
+        }
+    }
+}
+
 /// Runs `vsa finger`.
 pub fn run(a: &FingerArgs) -> CliResult<()> {
-    let f = vsa_stiffness::finger_stiffness(a.l1, a.l2, a.q1, a.q2, a.k1, a.k2).map_err(input)?;
-    let doc = FingerDocument::from(&f);
+    let doc = finger(&a.request())?;
     if a.json {
         return print_json(&doc);
     }

@@ -1,10 +1,10 @@
 //! `vsa fk`: tool pose and 6 x n Jacobian at a configuration.
 
-use vsa_io::FkDocument;
+use vsa_io::commands::{FkRequest, fk};
 use vsa_io::names::{FkFrame, wire_name};
 
-use crate::args::{ChainArgs, LimitArgs, joint_values};
-use crate::error::CliResult;
+use crate::args::{ChainArgs, LimitArgs, parse_list};
+use crate::error::{CliResult, print_warnings};
 use crate::text::{fmt_row, print_json, print_rows};
 
 /// Arguments of `vsa fk`.
@@ -28,8 +28,14 @@ pub struct FkArgs {
 /// Runs `vsa fk`.
 pub fn run(a: &FkArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
-    let q = joint_values(&chain, &a.q, "q", a.limits)?;
-    let doc = FkDocument::compute(&chain, &q, a.frame)?;
+    let request = FkRequest {
+        q: parse_list("q", &a.q)?,
+        limits: a.limits.policy(),
+        frame: a.frame,
+    };
+    let done = fk(&chain, &request)?;
+    print_warnings(&done.warnings);
+    let doc = done.document;
     if a.json {
         return print_json(&doc);
     }

@@ -3,7 +3,7 @@
 
 use std::path::PathBuf;
 
-use vsa_io::InfoDocument;
+use vsa_io::commands::{InfoRequest, info};
 use vsa_kinematics::UrdfModel;
 
 use crate::error::{CliResult, input};
@@ -36,7 +36,11 @@ fn limits(lower: Option<f64>, upper: Option<f64>) -> String {
 /// Runs `vsa info`.
 pub fn run(a: &InfoArgs) -> CliResult<()> {
     let model = UrdfModel::from_urdf_file(&a.urdf).map_err(input)?;
-    let doc = InfoDocument::new(&model, a.base.as_deref(), a.tip.as_deref())?;
+    let request = InfoRequest {
+        base: a.base.clone(),
+        tip: a.tip.clone(),
+    };
+    let doc = info(&model, &request)?;
     if a.json {
         return print_json(&doc);
     }

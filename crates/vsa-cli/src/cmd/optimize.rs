@@ -2,13 +2,14 @@
 
 use std::path::PathBuf;
 
+use vsa_io::OptimizeRun;
+use vsa_io::commands::{OptimizeRequest, Optimized, optimize};
 use vsa_io::names::{SearchMethodName, wire_name};
-use vsa_io::{OptimizeDocument, OptimizeRun, Task};
-use vsa_kinematics::{Chain, Pose};
+use vsa_kinematics::Chain;
+use vsa_nullspace::ProgressHook;
 
-use crate::args::{ChainArgs, LimitArgs, start_values};
-use crate::cmd::stiffness::{load_task, resolve_task};
-use crate::error::{CliError, CliResult};
+use crate::args::{ChainArgs, LimitArgs, parse_list};
+use crate::error::{CliResult, print_warnings};
 use crate::progress::Progress;
 use crate::text::{count, print_errors, print_joint_table, print_json};
 
@@ -52,70 +53,63 @@ pub struct OptimizeArgs {
     json: bool,
 }
 
-/// Optimises, reporting progress on stderr as `progress` says.
-pub fn optimize_document(
+impl OptimizeArgs {
+    /// The request of these arguments (the task read and resolved against `chain`).
+    pub fn request(&self, chain: &Chain) -> CliResult<OptimizeRequest> {
+        Ok(OptimizeRequest {
+            task: crate::common::task(&self.task, chain)?,
+            run: OptimizeRun {
+                q0: self
+                    .q0
+                    .as_deref()
+                    .map(|s| parse_list("q0", s))
+                    .transpose()?,
+                representatives: self.representatives,
+                method: self.method,
+                seed: self.seed,
+                patience: self.patience,
+            },
+            limits: self.limits.policy(),
+            threads: self.threads,
+            progress: ProgressHook::default(),
+        })
+    }
+}
+
+/// Runs the optimize run of `request`, reporting progress on stderr as `progress` says.
+pub fn optimize_with(
     chain: &Chain,
-    resolved: &Task,
-    pose: Pose,
-    run: &OptimizeRun,
+    mut request: OptimizeRequest,
     progress: Progress,
-) -> CliResult<OptimizeDocument> {
+) -> CliResult<Optimized> {
     let what = format!(
         "optimize ({}, {} search)",
-        count(run.representatives, "representative", "representatives"),
-        wire_name(&run.method)
+        count(
+            request.run.representatives,
+            "representative",
+            "representatives"
+        ),
+        wire_name(&request.run.method)
     );
     let (hook, bar) = progress.hook(what);
-    let doc = OptimizeDocument::compute_with_progress(chain, resolved, pose, run, hook);
+    request.progress = hook;
+    let done = optimize(chain, &request);
     if let Some(pb) = bar {
         pb.finish_and_clear();
     }
-    Ok(doc?)
-}
-
-/// Runs `f` in a rayon pool of `threads` threads (default: rayon's global pool).
-pub fn with_threads<T: Send>(
-    threads: Option<usize>,
-    f: impl FnOnce() -> CliResult<T> + Send,
-) -> CliResult<T> {
-    match threads {
-        None => f(),
-        Some(0) => Err(CliError::Input("--threads must be at least 1".into())),
-        Some(t) => {
-            vsa_io::check_threads(t)?;
-            rayon::ThreadPoolBuilder::new()
-                .num_threads(t)
-                .build()
-                .map_err(|e| CliError::Internal(format!("cannot start {t} threads: {e}")))?
-                .install(f)
-        }
+    let done = done?;
+    print_warnings(&done.warnings);
+    for w in &done.document.warnings {
+        eprintln!("vsa: warning: {w}");
     }
+    Ok(done)
 }
 
 /// Runs `vsa optimize`.
 pub fn run(a: &OptimizeArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
-    let file = load_task(&a.task)?;
-    let task = resolve_task(&file, &chain)?;
-    let pose = file.pose()?;
-    let q0 =
-        a.q0.as_deref()
-            .map(|s| start_values(&chain, s, a.limits))
-            .transpose()?;
-    let run = OptimizeRun {
-        q0,
-        representatives: a.representatives,
-        method: a.method,
-        seed: a.seed,
-        patience: a.patience,
-    };
-    let progress = Progress::choose(a.progress);
-    let doc = with_threads(a.threads, || {
-        optimize_document(&chain, &task, pose, &run, progress)
-    })?;
-    for w in &doc.warnings {
-        eprintln!("vsa: warning: {w}");
-    }
+    let request = a.request(&chain)?;
+    let doc = optimize_with(&chain, request, Progress::choose(a.progress))?.document;
     if a.json {
         return print_json(&doc);
     }

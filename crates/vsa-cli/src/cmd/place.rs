@@ -1,16 +1,15 @@
 //! `vsa place`: mount placement, the base placement of a region that gives a path of waypoints its
 //! stiffness best.
 
-use std::path::PathBuf;
-use std::time::Instant;
+use std::path::{Path, PathBuf};
 
-use vsa_atlas::{Placement, Progress, place_with_progress};
-use vsa_io::{AtlasRun, PlaceDocument, WaypointsFile, parse_region, place_csv};
+use vsa_io::commands::{PlaceRequest, place};
+use vsa_io::{AtlasRun, PlaceDocument, WaypointsFile, parse_region};
+use vsa_kinematics::Chain;
 
 use crate::args::ChainArgs;
-use crate::cmd::atlas::{Bar, write_whole};
-use crate::cmd::optimize::with_threads;
-use crate::error::{CliError, CliResult, input};
+use crate::common::{Bar, check_format, with_bar, write_whole};
+use crate::error::{CliResult, Spelling};
 use crate::text::{count, print_json};
 
 /// Arguments of `vsa place`.
@@ -70,42 +69,54 @@ fn print_text(doc: &PlaceDocument) {
     }
 }
 
+impl PlaceArgs {
+    /// The request of these arguments (the waypoints read and resolved against `chain`).
+    pub fn request(&self, chain: &Chain) -> CliResult<PlaceRequest> {
+        if let Some(out) = &self.out {
+            check_format(out)?;
+        }
+        let run = AtlasRun {
+            representatives: self.representatives,
+            seed: self.seed,
+        };
+        run.check()?;
+        Ok(PlaceRequest {
+            waypoints: WaypointsFile::load(&self.tasks)?.resolve(chain)?,
+            region: parse_region(&self.region)?,
+            run,
+            threads: self.threads,
+        })
+    }
+}
+
+/// Runs the placement of `request` (with a progress bar on a terminal) and writes its table to `out` if
+/// given.
+pub fn write_place(
+    chain: &Chain,
+    request: &PlaceRequest,
+    out: Option<&Path>,
+    spelling: Spelling,
+) -> CliResult<PlaceDocument> {
+    let points = request.waypoints.len() * request.region.len();
+    let done = with_bar(Bar::on_terminal(points, "placement"), |progress| {
+        place(chain, request, progress)
+    })
+    .map_err(|e| spelling.error(e))?;
+    if let Some(out) = out {
+        write_whole(out, done.table.as_bytes())?;
+    }
+    Ok(done.document)
+}
+
 /// Runs `vsa place`.
 pub fn run(a: &PlaceArgs) -> CliResult<()> {
-    if let Some(out) = &a.out {
-        crate::cmd::atlas::check_format(out)?;
-    }
-    if a.representatives == 0 {
-        return Err(CliError::Input(
-            "--representatives must be at least 1".into(),
-        ));
-    }
     let chain = a.chain.load()?;
-    let waypoints = WaypointsFile::load(&a.tasks)?.resolve(&chain)?;
-    let region = parse_region(&a.region)?;
-    let run = AtlasRun {
-        representatives: a.representatives,
-        seed: a.seed,
-    };
-    run.check()?;
-    let options = run.options();
-    let bar = Bar::on_terminal(waypoints.len() * region.len(), "placement", false);
-    let start = Instant::now();
-    let result: CliResult<Placement> = with_threads(a.threads, || {
-        let progress: &dyn Progress = match &bar {
-            Some(b) => b,
-            None => &(),
-        };
-        place_with_progress(&chain, &waypoints, &region, &options, progress).map_err(input)
-    });
-    if let Some(b) = &bar {
-        b.0.finish_and_clear();
-    }
-    let placement = result?;
-    let doc = PlaceDocument::new(&chain, &placement, &run, start.elapsed().as_secs_f64());
-    if let Some(out) = &a.out {
-        write_whole(out, place_csv(&placement).as_bytes())?;
-    }
+    let doc = write_place(
+        &chain,
+        &a.request(&chain)?,
+        a.out.as_deref(),
+        Spelling::Flags,
+    )?;
     if a.json {
         return print_json(&doc);
     }

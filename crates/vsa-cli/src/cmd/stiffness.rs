@@ -2,11 +2,12 @@
 
 use std::path::PathBuf;
 
+use vsa_io::StiffnessRun;
+use vsa_io::commands::{StiffnessRequest, stiffness};
 use vsa_io::names::wire_name;
-use vsa_io::{StiffnessDocument, StiffnessRun, Task, TaskFile};
 
-use crate::args::{ChainArgs, LimitArgs, joint_values};
-use crate::error::CliResult;
+use crate::args::{ChainArgs, LimitArgs, parse_list};
+use crate::error::{CliResult, print_warnings};
 use crate::text::{count, print_errors, print_joint_table, print_json, print_rows};
 
 /// Arguments of `vsa stiffness`.
@@ -33,35 +34,22 @@ pub struct StiffnessArgs {
     json: bool,
 }
 
-/// Loads a task file and prints its warnings on stderr.
-pub fn load_task(path: &std::path::Path) -> CliResult<TaskFile> {
-    let task = TaskFile::load(path)?;
-    for w in task.warnings() {
-        eprintln!("vsa: warning: {w}");
-    }
-    Ok(task)
-}
-
-/// Resolves a task file against the chain and prints, on stderr, which task space was chosen when the file
-/// names none and the chain spans fewer than six directions.
-pub fn resolve_task(file: &TaskFile, chain: &vsa_kinematics::Chain) -> CliResult<Task> {
-    let task = file.resolve(chain)?;
-    if let Some(note) = &task.task_space_note {
-        eprintln!("vsa: note: {note}");
-    }
-    Ok(task)
-}
-
 /// Runs `vsa stiffness`.
 pub fn run(a: &StiffnessArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
-    let q = joint_values(&chain, &a.q, "q", a.limits)?;
-    let task = resolve_task(&load_task(&a.task)?, &chain)?;
-    let run = StiffnessRun {
-        starts: a.starts,
-        seed: a.seed,
+    let q = parse_list("q", &a.q)?;
+    let request = StiffnessRequest {
+        task: crate::common::task(&a.task, &chain)?,
+        q,
+        limits: a.limits.policy(),
+        run: StiffnessRun {
+            starts: a.starts,
+            seed: a.seed,
+        },
     };
-    let doc = StiffnessDocument::compute(&chain, &q, &task, run)?;
+    let done = stiffness(&chain, &request)?;
+    print_warnings(&done.warnings);
+    let doc = done.document;
     if a.json {
         return print_json(&doc);
     }

@@ -2,19 +2,20 @@
 //! given posture (`--q`) or at the best posture of the nullspace search (the options of `vsa optimize`), with
 //! sliders over the searches' local optima and, for 7-joint arms, along the self-motion.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
+use vsa_io::commands::{
+    MeshRequest, OptimizeRequest, StiffnessRequest, ViewDocument, ViewOf, ViewRequest, view,
+};
 use vsa_io::names::SearchMethodName;
-use vsa_io::{OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun, Task, TaskFile};
-use vsa_kinematics::{Chain, Pose, forward_kinematics};
-use vsa_nullspace::StiffnessTask;
-use vsa_view::{MeshOptions, OptimizeSceneOptions, Scene, SelfMotion, ViewError};
+use vsa_io::{OptimizeRun, StiffnessRun};
+use vsa_kinematics::Chain;
+use vsa_nullspace::ProgressHook;
+use vsa_view::{MeshOptions, SelfMotion};
 
-use crate::args::{ChainArgs, LimitArgs, joint_values, start_values};
-use crate::cmd::optimize::with_threads;
-use crate::cmd::stiffness::{load_task, resolve_task};
-use crate::error::{CliError, CliResult};
-use crate::text::count;
+use crate::args::{ChainArgs, LimitArgs, parse_list};
+use crate::error::{CliError, CliResult, Spelling};
+use crate::text::{count, print_json};
 
 /// Arguments of `vsa view`.
 #[derive(clap::Args, Debug)]
@@ -66,134 +67,128 @@ pub struct ViewArgs {
     /// The page to write.
     #[arg(long, default_value = "view.html")]
     out: PathBuf,
+    /// Print the summary as JSON.
+    #[arg(long)]
+    json: bool,
 }
 
 /// `--meshes`: the mesh options from `--package-dir` and `$ROS_PACKAGE_PATH`.
-fn mesh_options(a: &ViewArgs) -> MeshOptions {
-    MeshOptions::from_front_end(
-        a.package_dir.clone(),
-        std::env::var_os("ROS_PACKAGE_PATH"),
-        "--package-dir",
-    )
-}
-
-fn view_error(e: ViewError) -> CliError {
-    match e {
-        ViewError::Json(_) | ViewError::Vendor { .. } => CliError::Internal(e.to_string()),
-        // Everything else is traceable to the input (posture, task, options).
-        _ => CliError::Input(e.to_string()),
-    }
-}
-
-/// The library's task for `vsa-view` (the pose is the task's, or the tool pose at `--q`).
-fn stiffness_task(task: &Task, pose: Pose) -> StiffnessTask {
-    StiffnessTask {
-        pose,
-        stiffness: task.desired.clone(),
-        frame: task.frame.stiffness_frame(),
-        weights: task.weights.clone(),
-        bounds: task.bounds.clone(),
-    }
-}
-
-/// The scene of `--q`: the posture with the joint stiffness of `vsa stiffness`.
-fn posture(a: &ViewArgs, chain: &Chain, task: &Task, q: &str) -> CliResult<Scene> {
-    let q = joint_values(chain, q, "q", a.limits)?;
-    let run = StiffnessRun {
-        starts: a.starts,
-        seed: a.seed,
-    };
-    let doc = StiffnessDocument::compute(chain, &q, task, run)?;
-    let mut data = chain.new_data();
-    let pose = *forward_kinematics(chain, &mut data, &q).map_err(crate::error::input)?;
-    vsa_view::posture_scene(chain, &stiffness_task(task, pose), &q, &doc.k).map_err(view_error)
-}
-
-/// The scene of the search: the result of `vsa optimize` with the same options.
-fn search(a: &ViewArgs, chain: &Chain, file: &TaskFile, task: &Task) -> CliResult<Scene> {
-    let q0 =
-        a.q0.as_deref()
-            .map(|s| start_values(chain, s, a.limits))
-            .transpose()?;
-    let run = OptimizeRun {
-        q0,
-        representatives: a.representatives,
-        method: a.method,
-        seed: a.seed,
-        patience: a.patience,
-    };
-    let options = OptimizeDocument::options(&run)?;
-    let pose = file.pose()?;
-    let ns_task = stiffness_task(task, pose);
-    let self_motion = match a.sweep_samples {
-        0 => SelfMotion::Skip,
-        n => SelfMotion::Sweep {
-            step: a.sweep_step,
-            max_samples_per_side: n,
-        },
-    };
-    with_threads(a.threads, || {
-        let result = vsa_nullspace::optimize(chain, &ns_task, &options)
-            .map_err(|e| vsa_io::search_error(e, task, &pose))?;
-        if let Some(w) = result.start.warning("--q0") {
-            eprintln!("vsa: warning: {w}");
-        }
-        vsa_view::optimize_scene(
-            chain,
-            &ns_task,
-            &result,
-            &OptimizeSceneOptions { self_motion },
-        )
-        .map_err(view_error)
+fn meshes(a: &ViewArgs) -> Option<MeshRequest> {
+    a.meshes.then(|| MeshRequest {
+        urdf: a.chain.urdf.clone(),
+        options: MeshOptions::from_front_end(
+            a.package_dir.clone(),
+            std::env::var_os("ROS_PACKAGE_PATH"),
+            "--package-dir",
+        ),
     })
+}
+
+impl ViewArgs {
+    /// The request of these arguments (the task read and resolved against `chain`).
+    pub fn request(&self, chain: &Chain) -> CliResult<ViewRequest> {
+        let task = crate::common::task(&self.task, chain)?;
+        let limits = self.limits.policy();
+        let of = match &self.q {
+            Some(q) => ViewOf::Posture(StiffnessRequest {
+                task,
+                q: parse_list("q", q)?,
+                limits,
+                run: StiffnessRun {
+                    starts: self.starts,
+                    seed: self.seed,
+                },
+            }),
+            None => {
+                let search = OptimizeRequest {
+                    task,
+                    run: OptimizeRun {
+                        q0: self
+                            .q0
+                            .as_deref()
+                            .map(|s| parse_list("q0", s))
+                            .transpose()?,
+                        representatives: self.representatives,
+                        method: self.method,
+                        seed: self.seed,
+                        patience: self.patience,
+                    },
+                    limits,
+                    threads: self.threads,
+                    progress: ProgressHook::default(),
+                };
+                let self_motion = match self.sweep_samples {
+                    0 => SelfMotion::Skip,
+                    n => SelfMotion::Sweep {
+                        step: self.sweep_step,
+                        max_samples_per_side: n,
+                    },
+                };
+                ViewOf::Search(search, self_motion)
+            }
+        };
+        Ok(ViewRequest {
+            of,
+            meshes: meshes(self),
+        })
+    }
+}
+
+/// Runs the view of `request` and writes its page to `out`: the summary and the warnings (in `spelling`'s
+/// words).
+pub fn write_view(
+    chain: &Chain,
+    request: &ViewRequest,
+    out: &Path,
+    spelling: Spelling,
+) -> CliResult<(ViewDocument, Vec<String>)> {
+    let viewed = view(chain, request).map_err(|e| spelling.error(e))?;
+    let mut warnings: Vec<String> = viewed
+        .warnings
+        .iter()
+        .map(|w| spelling.warning(w))
+        .collect();
+    if let Some(o) = &viewed.optimized {
+        warnings.extend(o.document.warnings.iter().cloned());
+    }
+    let doc = ViewDocument::new(&viewed.scene, out.display().to_string());
+    let html = vsa_view::render_html(&viewed.scene).map_err(|e| spelling.error(e.into()))?;
+    std::fs::write(out, html)
+        .map_err(|e| CliError::Input(format!("cannot write {}: {e}", out.display())))?;
+    Ok((doc, warnings))
 }
 
 /// Runs `vsa view`.
 pub fn run(a: &ViewArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
-    let file = load_task(&a.task)?;
-    let task = resolve_task(&file, &chain)?;
-    if task.space.dim() != 6 {
-        return Err(CliError::Input(format!(
-            "{}: view needs a spatial (6 x 6) task; task_space has dimension {}",
-            task.source,
-            task.space.dim()
-        )));
+    let (doc, warnings) = write_view(&chain, &a.request(&chain)?, &a.out, Spelling::Flags)?;
+    for w in &warnings {
+        eprintln!("vsa: warning: {w}");
     }
-    let mut scene = match &a.q {
-        Some(q) => posture(a, &chain, &task, q)?,
-        None => search(a, &chain, &file, &task)?,
-    };
-    if a.meshes {
-        vsa_view::attach_meshes(&mut scene, &chain, &a.chain.urdf, &mesh_options(a))
-            .map_err(view_error)?;
-        let said = |n: &str| n.contains("not drawn") || n == vsa_view::NO_MESH_NOTE;
-        for note in scene.notes.iter().filter(|n| said(n)) {
-            eprintln!("vsa: note: {note}");
-        }
+    for note in &doc.notes {
+        eprintln!("vsa: note: {note}");
     }
-    let html = vsa_view::render_html(&scene).map_err(view_error)?;
-    std::fs::write(&a.out, html)
-        .map_err(|e| CliError::Input(format!("cannot write {}: {e}", a.out.display())))?;
-    let best = &scene.states[scene.initial];
-    let sliders: Vec<String> = scene
+    if a.json {
+        return print_json(&doc);
+    }
+    let sliders: Vec<String> = doc
         .sliders
         .iter()
         .map(|s| {
-            let n = count(s.states.len(), "position", "positions");
+            let n = count(s.positions, "position", "positions");
             format!("{} ({n})", s.label)
         })
         .collect();
-    let meshes = match scene.meshes.len() {
+    let meshes = match doc.meshes {
         0 => String::new(),
         n => format!(", {}", count(n, "mesh", "meshes")),
     };
     println!(
         "wrote {}: B = {:.6} (B / ||K_CD||_G = {:.4}), {}{meshes}{}",
-        a.out.display(),
-        best.b,
-        best.b_relative,
-        count(scene.states.len(), "posture", "postures"),
+        doc.out,
+        doc.objective,
+        doc.relative_objective,
+        count(doc.postures, "posture", "postures"),
         if sliders.is_empty() {
             String::new()
         } else {

@@ -1,7 +1,8 @@
 //! Helpers shared by the end-to-end tests of the `vsa` binary (each test file uses some of them).
 #![allow(dead_code, clippy::unwrap_used)]
 
-use std::process::Output;
+use std::io::Write;
+use std::process::{Output, Stdio};
 
 /// Runs the `vsa` binary built for this test (assert_cmd finds it).
 pub fn vsa(args: &[&str]) -> Output {
@@ -46,4 +47,22 @@ pub fn assert_bad_input(args: &[&str], needle: &str) {
         err.to_lowercase().contains(&needle.to_lowercase()),
         "vsa {args:?}: '{err}' does not mention '{needle}'"
     );
+}
+
+/// `vsa batch` with `input` on stdin.
+pub fn batch(input: &str) -> Output {
+    let mut child = std::process::Command::new(assert_cmd::cargo::cargo_bin("vsa"))
+        .arg("batch")
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(input.as_bytes())
+        .unwrap();
+    child.wait_with_output().unwrap()
 }

@@ -1,0 +1,15 @@
+//! The integration tests of the `vsa` command, in one test binary: each module is one area, and
+//! `common` has the helpers that run the command.
+
+mod atlas;
+mod cli;
+mod common;
+mod docs_examples;
+mod fronts;
+mod info;
+mod inputs;
+mod messages;
+mod optimize;
+mod pipes;
+mod postures;
+mod view;

@@ -67,3 +67,20 @@ impl LimitArgs {
         self.allow_outside_limits.into()
     }
 }
+
+/// `--q Q [--allow-outside-limits]`: the posture of `vsa fk` and `vsa stiffness`.
+#[derive(clap::Args, Debug, Clone)]
+pub struct PostureArgs {
+    /// Joint values, comma-separated, rad or m, in the chain's joint order.
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: String,
+    #[command(flatten)]
+    pub limits: LimitArgs,
+}
+
+impl PostureArgs {
+    /// The joint values and the limit policy.
+    pub fn parse(&self) -> CliResult<(Vec<f64>, LimitPolicy)> {
+        Ok((parse_list("q", &self.q)?, self.limits.policy()))
+    }
+}

@@ -27,6 +27,20 @@ pub fn print_json<T: serde::Serialize>(doc: &T) -> CliResult<()> {
     Ok(())
 }
 
+/// Prints the warnings of a command's outcome on stderr, and its document as JSON with `--json`: `None`
+/// then, else the document, for the command to print as text.
+pub fn present<D: serde::Serialize>(
+    done: vsa_io::commands::Outcome<D>,
+    json: bool,
+) -> CliResult<Option<D>> {
+    crate::error::print_warnings(&done.warnings);
+    if json {
+        print_json(&done.document)?;
+        return Ok(None);
+    }
+    Ok(Some(done.document))
+}
+
 /// The error vector of eq. (11) on one line.
 pub fn print_errors(e: Option<&ErrorsDocument>) {
     let Some(e) = e else { return };

@@ -1,7 +1,7 @@
 //! Every example in docs/CLI.md (a code block that starts with `$ vsa ...`) prints what the document shows.
 //! Timings (`in 0.009 s`, `"elapsed_s": ...`) are compared as placeholders, and a line `...` in a block stands
 //! for output left out (the lines before it must start the output, those after it end it). After a deliberate change of
-//! output, `VSA_BLESS_DOCS=1 cargo test -p vsa-cli --test docs_examples` rewrites the blocks.
+//! output, `VSA_BLESS_DOCS=1 cargo test -p vsa-cli --test main docs_examples` rewrites the blocks.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::path::{Path, PathBuf};

@@ -52,13 +52,20 @@ fn same(args: &[&str], batch_line: Value) {
 }
 
 const TIP: &str = "lwr_flange";
+
+/// The LWR's URDF and its task file.
+fn lwr() -> (String, String) {
+    (
+        fixture("robots/lwr4.urdf"),
+        fixture("tasks/lwr4_paper_like.toml"),
+    )
+}
 const Q: &str = "0.3,0.8,-0.4,-1.3,0.5,0.9,-0.2";
 const QV: [f64; 7] = [0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2];
 
 #[test]
 fn fk_stiffness_analyze_finger_and_info_give_the_same_documents() {
-    let urdf = fixture("robots/lwr4.urdf");
-    let task = fixture("tasks/lwr4_paper_like.toml");
+    let (urdf, task) = lwr();
     let robot = ["--urdf", &urdf, "--tip", TIP];
     let fk = [&["fk"][..], &robot, &["--q", Q, "--frame", "tool"]].concat();
     same(
@@ -96,26 +103,21 @@ fn fk_stiffness_analyze_finger_and_info_give_the_same_documents() {
 
 #[test]
 fn optimize_gives_the_same_document() {
-    let urdf = fixture("robots/lwr4.urdf");
-    let task = fixture("tasks/lwr4_paper_like.toml");
-    let args = [
-        "optimize",
-        "--urdf",
-        &urdf,
-        "--tip",
-        TIP,
+    let (urdf, task) = lwr();
+    let options = [
         "--task",
         &task,
         "--representatives",
-        "12",
+        "10",
         "--seed",
-        "3",
+        "4",
         "--q0",
         Q,
     ];
+    let args = [&["optimize", "--urdf", &urdf, "--tip", TIP][..], &options].concat();
     same(
         &args,
-        json!({"urdf": urdf, "tip": TIP, "task": task, "representatives": 12, "seed": 3, "q0": QV}),
+        json!({"urdf": urdf, "tip": TIP, "task": task, "representatives": 10, "seed": 4, "q0": QV}),
     );
 }
 
@@ -123,8 +125,7 @@ fn optimize_gives_the_same_document() {
 #[test]
 fn atlas_and_place_give_the_same_documents_and_tables() {
     let dir = scratch("atlas");
-    let urdf = fixture("robots/lwr4.urdf");
-    let task = fixture("tasks/lwr4_paper_like.toml");
+    let (urdf, task) = lwr();
     let csv = dir.join("atlas.csv").display().to_string();
     let grid = "0.35:0.55:2,0.0:0.2:2,0.55";
     let robot = ["--urdf", &urdf, "--tip", TIP];
@@ -175,8 +176,7 @@ fn atlas_and_place_give_the_same_documents_and_tables() {
 #[test]
 fn view_gives_the_same_summary_and_page() {
     let dir = scratch("view");
-    let urdf = fixture("robots/lwr4.urdf");
-    let task = fixture("tasks/lwr4_paper_like.toml");
+    let (urdf, task) = lwr();
     let page = dir.join("v.html").display().to_string();
     let robot = [
         "--urdf", &urdf, "--tip", TIP, "--task", &task, "--out", &page,

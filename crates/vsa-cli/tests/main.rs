@@ -1,5 +1,6 @@
 //! The integration tests of the `vsa` command, in one test binary: each module is one area, and
 //! `common` has the helpers that run the command.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod atlas;
 mod cli;

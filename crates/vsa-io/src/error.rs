@@ -14,24 +14,15 @@ pub enum IoError {
         /// The operating system's reason.
         source: std::io::Error,
     },
-    /// TOML syntax or schema error (unknown key, wrong type), with its place in the text: the line and
-    /// column (from 1), and the key and value written on that line when it is a `key = value` line.
+    /// TOML syntax or schema error (unknown key, wrong type), with its place in the text ([`TomlFault`]).
     #[error("{file}: {message}")]
     Parse {
         /// The file (or `task_toml` for inline text).
         file: String,
-        /// What is wrong, in the parser's words, on one line (without the place).
-        what: String,
-        /// The line of the fault (from 1), when the parser gives a place.
-        line: Option<usize>,
-        /// The column of the fault (from 1, in characters), when the parser gives a place.
-        column: Option<usize>,
-        /// The key of the faulty line (`colour` of `colour = 1`), when it is a `key = value` line.
-        key: Option<String>,
-        /// The value of the faulty line as written (`1` of `colour = 1`), when it is a `key = value` line.
-        value: Option<String>,
         /// The whole message as displayed after the file: `line L, column C: what (in `the line`)`.
         message: String,
+        /// What is wrong and where, as fields.
+        fault: Box<TomlFault>,
     },
     /// A key has a value that cannot be used.
     #[error("{file}: {key} = {value}: {reason}")]
@@ -102,7 +93,7 @@ pub enum IoError {
     },
     /// The chain cannot be read from a URDF file ([`crate::load_chain`]): the kinematics error, naming the
     /// file.
-    #[error("{}", crate::robot::chain_message(file, source))]
+    #[error("{}", chain_message(file, source))]
     Chain {
         /// The URDF file.
         file: String,
@@ -148,3 +139,29 @@ pub enum IoError {
 
 /// `Result` with [`IoError`].
 pub type Result<T> = std::result::Result<T, IoError>;
+
+/// What is wrong in a TOML text and where ([`IoError::Parse`]): the parser's words, the line and column
+/// (from 1), and the key and value written on that line when it is a `key = value` line.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TomlFault {
+    /// What is wrong, in the parser's words, on one line (without the place).
+    pub what: String,
+    /// The line of the fault (from 1), when the parser gives a place.
+    pub line: Option<usize>,
+    /// The column of the fault (from 1, in characters), when the parser gives a place.
+    pub column: Option<usize>,
+    /// The key of the faulty line (`colour` of `colour = 1`), when it is a `key = value` line.
+    pub key: Option<String>,
+    /// The value of the faulty line as written (`1` of `colour = 1`), when it is a `key = value` line.
+    pub value: Option<String>,
+}
+/// The message of [`IoError::Chain`]: the kinematics error, after the file's name unless the error names
+/// the file itself (the URDF reader's errors do).
+fn chain_message(file: &str, source: &vsa_kinematics::KinematicsError) -> String {
+    match source {
+        vsa_kinematics::KinematicsError::Urdf { .. }
+        | vsa_kinematics::KinematicsError::NotUrdf { .. }
+        | vsa_kinematics::KinematicsError::UrdfElement { .. } => source.to_string(),
+        _ => format!("{file}: {source}"),
+    }
+}

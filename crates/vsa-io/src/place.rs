@@ -2,8 +2,6 @@
 //! their desired stiffness), the region specification (`x0:x1:nx,y0:y1:ny[,yaw0:yaw1:nyaw]`, yaw in
 //! degrees) and the document of `vsa place`.
 
-use std::path::Path;
-
 use serde::{Deserialize, Serialize};
 use vsa_atlas::{BasePlacement, GridAxis, Placement, PlacementCandidate};
 use vsa_kinematics::Chain;
@@ -14,9 +12,7 @@ use crate::error::{IoError, Result};
 use crate::input::Input;
 use crate::spatial::SpatialCommand;
 use crate::stiffness::ErrorsDocument;
-use crate::task::{
-    JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightsSpec, parse_toml, read_text,
-};
+use crate::task::{JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightsSpec};
 
 /// One `[[waypoint]]`: a tool pose in world coordinates, optionally with its own desired stiffness.
 #[derive(Debug, Clone, Deserialize)]
@@ -56,20 +52,9 @@ pub struct WaypointsFile {
     pub source: String,
 }
 
+crate::task::toml_file!(WaypointsFile, "waypoints file");
+
 impl WaypointsFile {
-    /// Parses TOML text; `source` names the file in every later message.
-    pub fn parse(text: &str, source: &str) -> Result<Self> {
-        let mut w: WaypointsFile = parse_toml(text, source)?;
-        w.source = source.to_string();
-        Ok(w)
-    }
-
-    /// Reads and parses a waypoints file.
-    pub fn load(path: &Path) -> Result<Self> {
-        let (text, file) = read_text(path)?;
-        Self::parse(&text, &file)
-    }
-
     /// The waypoints as the library's tasks on `chain` (world coordinates), each parsed by the task-file
     /// parser as `<file> [[waypoint]] i` (from 1). Errors for no waypoint, a waypoint without a desired
     /// stiffness, or a task space other than spatial.

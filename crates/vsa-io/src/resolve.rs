@@ -56,7 +56,7 @@ impl TaskFile {
         let p = self
             .pose
             .as_ref()
-            .ok_or_else(|| crate::spatial::missing_pose(&self.source))?;
+            .ok_or_else(|| missing_pose(&self.source))?;
         if p.position.iter().any(|x| !x.is_finite()) {
             return Err(self.invalid("[pose] position", p.position, "not finite"));
         }
@@ -414,4 +414,13 @@ impl TaskFile {
 
 fn restricted(axes: &Matrix3<f64>, idx: &[usize]) -> DMatrix<f64> {
     DMatrix::from_fn(idx.len(), idx.len(), |a, b| axes[(idx[a], idx[b])])
+}
+
+/// The error of a task file without `[pose]` where a search needs one.
+pub(crate) fn missing_pose(file: &str) -> IoError {
+    IoError::Missing {
+        file: file.to_string(),
+        key: "[pose]".into(),
+        reason: "[pose] is missing (the posture search needs the desired tool pose)".into(),
+    }
 }

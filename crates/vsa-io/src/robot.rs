@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use vsa_kinematics::{Chain, KinematicsError};
+use vsa_kinematics::Chain;
 
 use crate::error::{IoError, Result};
 
@@ -13,15 +13,4 @@ pub fn load_chain(path: &Path, base: Option<&str>, tip: &str) -> Result<Chain> {
         file: path.display().to_string(),
         source,
     })
-}
-
-/// The message of [`IoError::Chain`]: the kinematics error, after the file's name unless the error names
-/// the file itself (the URDF reader's errors do).
-pub(crate) fn chain_message(file: &str, source: &KinematicsError) -> String {
-    match source {
-        KinematicsError::Urdf { .. }
-        | KinematicsError::NotUrdf { .. }
-        | KinematicsError::UrdfElement { .. } => source.to_string(),
-        _ => format!("{file}: {source}"),
-    }
 }

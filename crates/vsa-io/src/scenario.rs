@@ -1,14 +1,9 @@
 //! A scenario file of the reproduction suite (`fixtures/scenarios/*.toml`): a task file with the robot, its
 //! tip, a name and the search settings. The task part is parsed by the same code as every task file.
 
-use std::path::Path;
-
 use serde::Deserialize;
 
-use crate::error::Result;
-use crate::task::{
-    JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightsSpec, parse_toml, read_text,
-};
+use crate::task::{JointsSpec, PoseSpec, StiffnessSpec, TaskFile, WeightsSpec};
 
 /// `[search]` of a scenario.
 #[derive(Debug, Clone, Deserialize)]
@@ -49,15 +44,9 @@ pub struct ScenarioFile {
     pub source: String,
 }
 
-impl ScenarioFile {
-    /// Reads and parses a scenario file.
-    pub fn load(path: &Path) -> Result<Self> {
-        let (text, file) = read_text(path)?;
-        let mut s: ScenarioFile = parse_toml(&text, &file)?;
-        s.source = file;
-        Ok(s)
-    }
+crate::task::toml_file!(ScenarioFile, "scenario file");
 
+impl ScenarioFile {
     /// The task part, to resolve with [`TaskFile::resolve`] and [`TaskFile::pose`].
     pub fn task(&self) -> TaskFile {
         TaskFile {

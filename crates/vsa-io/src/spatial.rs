@@ -5,7 +5,7 @@ use vsa_kinematics::Pose;
 use vsa_nullspace::StiffnessTask;
 
 use crate::error::{IoError, Result};
-use crate::resolve::Task;
+use crate::resolve::{Task, missing_pose};
 
 /// The commands that need a spatial (6 x 6) task, as [`IoError::NotSpatial`] names them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -67,14 +67,5 @@ impl Task {
             weights: self.weights.clone(),
             bounds: self.bounds.clone(),
         })
-    }
-}
-
-/// The error of a task file without `[pose]` where a search needs one.
-pub(crate) fn missing_pose(file: &str) -> IoError {
-    IoError::Missing {
-        file: file.to_string(),
-        key: "[pose]".into(),
-        reason: "[pose] is missing (the posture search needs the desired tool pose)".into(),
     }
 }

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::error::{IoError, Result};
+use crate::error::{IoError, Result, TomlFault};
 use crate::names::TaskFrame;
 use crate::task_space::TaskSpaceSpec;
 
@@ -138,14 +138,17 @@ fn toml_error(text: &str, e: &toml::de::Error, source: &str) -> IoError {
     let what = e.message().trim().replace('\n', " ");
     let file = source.to_string();
     let Some(span) = e.span() else {
-        return IoError::Parse {
-            file,
-            message: what.clone(),
-            what,
+        let fault = TomlFault {
+            what: what.clone(),
             line: None,
             column: None,
             key: None,
             value: None,
+        };
+        return IoError::Parse {
+            file,
+            message: what,
+            fault: Box::new(fault),
         };
     };
     let at = span.start.min(text.len());
@@ -165,14 +168,17 @@ fn toml_error(text: &str, e: &toml::de::Error, source: &str) -> IoError {
     } else {
         format!("line {line}, column {column}: {what} (in `{line_text}`)")
     };
-    IoError::Parse {
-        file,
+    let fault = TomlFault {
         what,
         line: Some(line),
         column: Some(column),
         key,
         value,
+    };
+    IoError::Parse {
+        file,
         message,
+        fault: Box::new(fault),
     }
 }
 
@@ -185,20 +191,52 @@ pub(crate) fn read_text(path: &Path) -> Result<(String, String)> {
     }
 }
 
+/// A TOML file of the crate (task, waypoints, scenario), named by its source in every later message.
+pub(crate) trait TomlFile: serde::de::DeserializeOwned {
+    /// Sets the name of the file for messages.
+    fn set_source(&mut self, source: &str);
+}
+
+/// Parses the TOML text of a file named `source`.
+pub(crate) fn parse_file<T: TomlFile>(text: &str, source: &str) -> Result<T> {
+    let mut t: T = parse_toml(text, source)?;
+    t.set_source(source);
+    Ok(t)
+}
+
+/// Reads and parses the file at `path`.
+pub(crate) fn load_file<T: TomlFile>(path: &Path) -> Result<T> {
+    let (text, file) = read_text(path)?;
+    parse_file(&text, &file)
+}
+
+/// `parse` and `load` of a [`TomlFile`] type: `$what` names the file in their docs.
+macro_rules! toml_file {
+    ($type:ty, $what:literal) => {
+        impl $crate::task::TomlFile for $type {
+            fn set_source(&mut self, source: &str) {
+                self.source = source.to_string();
+            }
+        }
+
+        impl $type {
+            #[doc = concat!("Parses the TOML text of a ", $what, "; `source` names the file in every later message.")]
+            pub fn parse(text: &str, source: &str) -> $crate::error::Result<Self> {
+                $crate::task::parse_file(text, source)
+            }
+
+            #[doc = concat!("Reads and parses a ", $what, ".")]
+            pub fn load(path: &std::path::Path) -> $crate::error::Result<Self> {
+                $crate::task::load_file(path)
+            }
+        }
+    };
+}
+pub(crate) use toml_file;
+
+toml_file!(TaskFile, "task file");
+
 impl TaskFile {
-    /// Parses TOML text; `source` names the file in every later message.
-    pub fn parse(text: &str, source: &str) -> Result<Self> {
-        let mut t: TaskFile = parse_toml(text, source)?;
-        t.source = source.to_string();
-        Ok(t)
-    }
-
-    /// Reads and parses a task file.
-    pub fn load(path: &Path) -> Result<Self> {
-        let (text, file) = read_text(path)?;
-        Self::parse(&text, &file)
-    }
-
     pub(crate) fn invalid(
         &self,
         key: &str,

@@ -131,18 +131,16 @@ fn the_optimize_run_names_its_inputs_by_their_kind() {
 #[test]
 fn the_toml_error_has_its_file_line_column_and_key() {
     let e = TaskFile::parse("[stiffness]\ncolour = 1\n", "bad.toml").unwrap_err();
-    let IoError::Parse {
-        file,
+    let IoError::Parse { file, fault, .. } = &e else {
+        panic!("not a parse error: {e}");
+    };
+    let vsa_io::TomlFault {
+        what,
         line,
         column,
         key,
         value,
-        what,
-        ..
-    } = &e
-    else {
-        panic!("not a parse error: {e}");
-    };
+    } = fault.as_ref();
     assert_eq!(file, "bad.toml");
     assert_eq!((*line, *column), (Some(2), Some(1)));
     assert_eq!(
@@ -158,15 +156,7 @@ fn the_toml_error_has_its_file_line_column_and_key() {
     // A table header is no `key = value` line.
     let e = TaskFile::parse("[stifness]\n", "bad.toml").unwrap_err();
     assert!(
-        matches!(
-            &e,
-            IoError::Parse {
-                line: Some(1),
-                key: None,
-                value: None,
-                ..
-            }
-        ),
+        matches!(&e, IoError::Parse { fault, .. } if fault.line == Some(1) && fault.key.is_none()),
         "{e}"
     );
 }

@@ -1,4 +1,5 @@
 //! The integration tests of vsa-io, in one test binary: the documents and the task file.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 mod commands;
 mod documents;

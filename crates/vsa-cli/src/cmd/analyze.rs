@@ -4,8 +4,8 @@ use vsa_io::commands::{AnalyzeRequest, analyze};
 use vsa_io::task_space::{TaskSpaceSpec, preset_names};
 
 use crate::args::{ChainArgs, LimitArgs, parse_list};
-use crate::error::{CliError, CliResult, print_warnings};
-use crate::text::{fmt_row, print_json};
+use crate::error::{CliError, CliResult};
+use crate::text::{fmt_row, present};
 
 /// Arguments of `vsa analyze`.
 #[derive(clap::Args, Debug)]
@@ -48,12 +48,9 @@ pub fn run(a: &AnalyzeArgs) -> CliResult<()> {
         k: a.k.as_deref().map(|s| parse_list("k", s)).transpose()?,
         space,
     };
-    let done = analyze(&chain, &request)?;
-    print_warnings(&done.warnings);
-    let doc = done.document;
-    if a.json {
-        return print_json(&doc);
-    }
+    let Some(doc) = present(analyze(&chain, &request)?, a.json)? else {
+        return Ok(());
+    };
     println!(
         "{}: {n} joints, task dimension {} ({})",
         chain.name(),

@@ -3,20 +3,17 @@
 use vsa_io::commands::{FkRequest, fk};
 use vsa_io::names::{FkFrame, wire_name};
 
-use crate::args::{ChainArgs, LimitArgs, parse_list};
-use crate::error::{CliResult, print_warnings};
-use crate::text::{fmt_row, print_json, print_rows};
+use crate::args::{ChainArgs, PostureArgs};
+use crate::error::CliResult;
+use crate::text::{fmt_row, present, print_rows};
 
 /// Arguments of `vsa fk`.
 #[derive(clap::Args, Debug)]
 pub struct FkArgs {
     #[command(flatten)]
     chain: ChainArgs,
-    /// Joint values, comma-separated, rad or m, in the chain's joint order.
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
     #[command(flatten)]
-    limits: LimitArgs,
+    posture: PostureArgs,
     /// Jacobian frame.
     #[arg(long, value_enum, default_value_t = FkFrame::WorldAligned)]
     frame: FkFrame,
@@ -28,17 +25,15 @@ pub struct FkArgs {
 /// Runs `vsa fk`.
 pub fn run(a: &FkArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
+    let (q, limits) = a.posture.parse()?;
     let request = FkRequest {
-        q: parse_list("q", &a.q)?,
-        limits: a.limits.policy(),
+        q,
+        limits,
         frame: a.frame,
     };
-    let done = fk(&chain, &request)?;
-    print_warnings(&done.warnings);
-    let doc = done.document;
-    if a.json {
-        return print_json(&doc);
-    }
+    let Some(doc) = present(fk(&chain, &request)?, a.json)? else {
+        return Ok(());
+    };
     println!(
         "chain {} ({} joints): {}",
         chain.name(),

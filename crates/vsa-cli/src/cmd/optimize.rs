@@ -6,7 +6,6 @@ use vsa_io::OptimizeRun;
 use vsa_io::commands::{OptimizeRequest, Optimized, optimize};
 use vsa_io::names::{SearchMethodName, wire_name};
 use vsa_kinematics::Chain;
-use vsa_nullspace::ProgressHook;
 
 use crate::args::{ChainArgs, LimitArgs, parse_list};
 use crate::error::{CliResult, print_warnings};
@@ -56,24 +55,39 @@ pub struct OptimizeArgs {
 impl OptimizeArgs {
     /// The request of these arguments (the task read and resolved against `chain`).
     pub fn request(&self, chain: &Chain) -> CliResult<OptimizeRequest> {
-        Ok(OptimizeRequest {
-            task: crate::common::task(&self.task, chain)?,
-            run: OptimizeRun {
-                q0: self
-                    .q0
-                    .as_deref()
-                    .map(|s| parse_list("q0", s))
-                    .transpose()?,
-                representatives: self.representatives,
-                method: self.method,
-                seed: self.seed,
-                patience: self.patience,
-            },
-            limits: self.limits.policy(),
-            threads: self.threads,
-            progress: ProgressHook::default(),
-        })
+        let run = search_run(
+            self.q0.as_deref(),
+            self.representatives,
+            self.method,
+            self.seed,
+            self.patience,
+        )?;
+        let task = crate::common::task(&self.task, chain)?;
+        Ok(OptimizeRequest::new(
+            task,
+            run,
+            self.limits.policy(),
+            self.threads,
+        ))
     }
+}
+
+/// The search of `--q0`, `--representatives`, `--method`, `--seed` and `--patience` (of `vsa optimize` and
+/// `vsa view`).
+pub fn search_run(
+    q0: Option<&str>,
+    representatives: usize,
+    method: SearchMethodName,
+    seed: u64,
+    patience: Option<usize>,
+) -> CliResult<OptimizeRun> {
+    Ok(OptimizeRun {
+        q0: q0.map(|s| parse_list("q0", s)).transpose()?,
+        representatives,
+        method,
+        seed,
+        patience,
+    })
 }
 
 /// Runs the optimize run of `request`, reporting progress on stderr as `progress` says.

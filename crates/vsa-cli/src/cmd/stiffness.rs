@@ -6,20 +6,17 @@ use vsa_io::StiffnessRun;
 use vsa_io::commands::{StiffnessRequest, stiffness};
 use vsa_io::names::wire_name;
 
-use crate::args::{ChainArgs, LimitArgs, parse_list};
-use crate::error::{CliResult, print_warnings};
-use crate::text::{count, print_errors, print_joint_table, print_json, print_rows};
+use crate::args::{ChainArgs, PostureArgs};
+use crate::error::CliResult;
+use crate::text::{count, present, print_errors, print_joint_table, print_rows};
 
 /// Arguments of `vsa stiffness`.
 #[derive(clap::Args, Debug)]
 pub struct StiffnessArgs {
     #[command(flatten)]
     chain: ChainArgs,
-    /// Joint values, comma-separated.
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
     #[command(flatten)]
-    limits: LimitArgs,
+    posture: PostureArgs,
     /// Task file (TOML, see docs/TASKS.md).
     #[arg(long)]
     task: PathBuf,
@@ -37,22 +34,19 @@ pub struct StiffnessArgs {
 /// Runs `vsa stiffness`.
 pub fn run(a: &StiffnessArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
-    let q = parse_list("q", &a.q)?;
+    let (q, limits) = a.posture.parse()?;
     let request = StiffnessRequest {
         task: crate::common::task(&a.task, &chain)?,
         q,
-        limits: a.limits.policy(),
+        limits,
         run: StiffnessRun {
             starts: a.starts,
             seed: a.seed,
         },
     };
-    let done = stiffness(&chain, &request)?;
-    print_warnings(&done.warnings);
-    let doc = done.document;
-    if a.json {
-        return print_json(&doc);
-    }
+    let Some(doc) = present(stiffness(&chain, &request)?, a.json)? else {
+        return Ok(());
+    };
     println!(
         "method {} ({}, {}, stopped: {})",
         wire_name(&doc.method),

@@ -4,16 +4,16 @@
 
 use std::path::{Path, PathBuf};
 
+use vsa_io::StiffnessRun;
 use vsa_io::commands::{
     MeshRequest, OptimizeRequest, StiffnessRequest, ViewDocument, ViewOf, ViewRequest, view,
 };
 use vsa_io::names::SearchMethodName;
-use vsa_io::{OptimizeRun, StiffnessRun};
 use vsa_kinematics::Chain;
-use vsa_nullspace::ProgressHook;
 use vsa_view::{MeshOptions, SelfMotion};
 
 use crate::args::{ChainArgs, LimitArgs, parse_list};
+use crate::cmd::optimize::search_run;
 use crate::error::{CliError, CliResult, Spelling};
 use crate::text::{count, print_json};
 
@@ -100,23 +100,14 @@ impl ViewArgs {
                 },
             }),
             None => {
-                let search = OptimizeRequest {
-                    task,
-                    run: OptimizeRun {
-                        q0: self
-                            .q0
-                            .as_deref()
-                            .map(|s| parse_list("q0", s))
-                            .transpose()?,
-                        representatives: self.representatives,
-                        method: self.method,
-                        seed: self.seed,
-                        patience: self.patience,
-                    },
-                    limits,
-                    threads: self.threads,
-                    progress: ProgressHook::default(),
-                };
+                let run = search_run(
+                    self.q0.as_deref(),
+                    self.representatives,
+                    self.method,
+                    self.seed,
+                    self.patience,
+                )?;
+                let search = OptimizeRequest::new(task, run, limits, self.threads);
                 let self_motion = match self.sweep_samples {
                     0 => SelfMotion::Skip,
                     n => SelfMotion::Sweep {

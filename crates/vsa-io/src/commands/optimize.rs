@@ -29,6 +29,19 @@ pub struct OptimizeRequest {
     pub progress: ProgressHook,
 }
 
+impl OptimizeRequest {
+    /// The request of `run` on `task` without a progress hook.
+    pub fn new(task: Task, run: OptimizeRun, limits: LimitPolicy, threads: Option<usize>) -> Self {
+        OptimizeRequest {
+            task,
+            run,
+            limits,
+            threads,
+            progress: ProgressHook::default(),
+        }
+    }
+}
+
 /// The result of an optimize run: the document, and the search and the task it ran on (for a scene).
 #[derive(Debug, Clone)]
 pub struct Optimized {

@@ -85,19 +85,14 @@ impl BatchLine {
     }
 
     fn optimize_request(&self, task: Task, representatives: usize) -> OptimizeRequest {
-        OptimizeRequest {
-            task,
-            run: OptimizeRun {
-                q0: self.q0.clone(),
-                representatives,
-                method: self.method,
-                seed: self.seed,
-                patience: self.patience,
-            },
-            limits: self.allow_outside_limits.into(),
-            threads: None,
-            progress: Default::default(),
-        }
+        let run = OptimizeRun {
+            q0: self.q0.clone(),
+            representatives,
+            method: self.method,
+            seed: self.seed,
+            patience: self.patience,
+        };
+        OptimizeRequest::new(task, run, self.allow_outside_limits.into(), None)
     }
 
     fn stiffness_request(&self, task: Task) -> CliResult<StiffnessRequest> {

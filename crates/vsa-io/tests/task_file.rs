@@ -153,18 +153,13 @@ fn every_key_changes_the_problem() {
         changed("frame = \"tool\"", "frame = \"world\"").frame,
         base.frame
     );
-    assert_ne!(
-        changed("[0.0, 0.0, 30.0]", "[0.0, 0.0, 40.0]").desired,
-        base.desired
-    );
-    assert_ne!(
-        changed("[500.0, 1500.0, 3000.0]", "[600.0, 1500.0, 3000.0]").desired,
-        base.desired
-    );
-    assert_ne!(
-        changed("[20.0, 60.0, 150.0]", "[25.0, 60.0, 150.0]").desired,
-        base.desired
-    );
+    for (from, to) in [
+        ("[0.0, 0.0, 30.0]", "[0.0, 0.0, 40.0]"),
+        ("[500.0, 1500.0, 3000.0]", "[600.0, 1500.0, 3000.0]"),
+        ("[20.0, 60.0, 150.0]", "[25.0, 60.0, 150.0]"),
+    ] {
+        assert_ne!(changed(from, to).desired, base.desired, "{from} -> {to}");
+    }
     assert_ne!(
         changed("preset = \"paper\"", "preset = \"uniform\"").weights,
         base.weights

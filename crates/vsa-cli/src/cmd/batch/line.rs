@@ -70,60 +70,45 @@ impl BatchCommand {
 
     /// The keys the command reads beyond [`COMMON_KEYS`].
     pub fn keys(self) -> Vec<&'static str> {
-        let own: &[&str] = match self {
-            BatchCommand::Optimize => &[
-                "allow_outside_limits",
-                "task",
-                "task_toml",
-                "q0",
-                "representatives",
-                "method",
-                "seed",
-                "patience",
-            ],
-            BatchCommand::Stiffness => &[
-                "allow_outside_limits",
-                "task",
-                "task_toml",
-                "q",
-                "starts",
-                "seed",
-            ],
-            BatchCommand::Fk => &["allow_outside_limits", "q", "frame"],
-            BatchCommand::Analyze => &["allow_outside_limits", "q", "k", "task_space"],
+        // The keys of a command on a task file with joint values.
+        const TASKED: [&str; 3] = ["allow_outside_limits", "task", "task_toml"];
+        const SEARCH: [&str; 5] = ["q0", "representatives", "method", "seed", "patience"];
+        let own: Vec<&str> = match self {
+            BatchCommand::Optimize => [&TASKED[..], &SEARCH].concat(),
+            BatchCommand::Stiffness => [&TASKED[..], &["q", "starts", "seed"]].concat(),
+            BatchCommand::Fk => vec!["allow_outside_limits", "q", "frame"],
+            BatchCommand::Analyze => vec!["allow_outside_limits", "q", "k", "task_space"],
             BatchCommand::Finger => return vec!["l1", "l2", "q1", "q2", "k1", "k2"],
-            BatchCommand::Info => &[],
-            BatchCommand::Atlas => &[
-                "task",
-                "task_toml",
-                "grid",
-                "positions",
-                "representatives",
-                "seed",
-                "block",
-                "shard",
-                "out",
-            ],
-            BatchCommand::Place => &["tasks", "region", "representatives", "seed", "out"],
-            BatchCommand::View => &[
-                "allow_outside_limits",
-                "task",
-                "task_toml",
-                "q",
-                "starts",
-                "q0",
-                "representatives",
-                "method",
-                "patience",
-                "seed",
-                "sweep_samples",
-                "sweep_step",
-                "meshes",
-                "package_dir",
-                "out",
-            ],
+            BatchCommand::Info => Vec::new(),
+            BatchCommand::Atlas => [
+                &TASKED[1..],
+                &[
+                    "grid",
+                    "positions",
+                    "representatives",
+                    "seed",
+                    "block",
+                    "shard",
+                    "out",
+                ],
+            ]
+            .concat(),
+            BatchCommand::Place => vec!["tasks", "region", "representatives", "seed", "out"],
+            BatchCommand::View => [
+                &TASKED[..],
+                &["q", "starts"],
+                &SEARCH,
+                &[
+                    "sweep_samples",
+                    "sweep_step",
+                    "meshes",
+                    "package_dir",
+                    "out",
+                ],
+            ]
+            .concat(),
         };
-        ROBOT.iter().chain(own).copied().collect()
+        ROBOT.iter().copied().chain(own).collect()
     }
 }
 

@@ -140,21 +140,27 @@ pub enum IoError {
 /// `Result` with [`IoError`].
 pub type Result<T> = std::result::Result<T, IoError>;
 
-/// What is wrong in a TOML text and where ([`IoError::Parse`]): the parser's words, the line and column
-/// (from 1), and the key and value written on that line when it is a `key = value` line.
+/// What is wrong in a TOML text and where ([`IoError::Parse`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct TomlFault {
     /// What is wrong, in the parser's words, on one line (without the place).
     pub what: String,
-    /// The line of the fault (from 1), when the parser gives a place.
-    pub line: Option<usize>,
-    /// The column of the fault (from 1, in characters), when the parser gives a place.
-    pub column: Option<usize>,
-    /// The key of the faulty line (`colour` of `colour = 1`), when it is a `key = value` line.
-    pub key: Option<String>,
-    /// The value of the faulty line as written (`1` of `colour = 1`), when it is a `key = value` line.
-    pub value: Option<String>,
+    /// Where, when the parser gives a place.
+    pub place: Option<TomlPlace>,
 }
+
+/// The place of a [`TomlFault`]: line and column (from 1; the column in characters), and the `key = value`
+/// written on that line, if it is such a line.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TomlPlace {
+    /// The line.
+    pub line: usize,
+    /// The column.
+    pub column: usize,
+    /// The key and the value as written (`("colour", "1")` of `colour = 1`).
+    pub entry: Option<(String, String)>,
+}
+
 /// The message of [`IoError::Chain`]: the kinematics error, after the file's name unless the error names
 /// the file itself (the URDF reader's errors do).
 fn chain_message(file: &str, source: &vsa_kinematics::KinematicsError) -> String {

@@ -57,7 +57,7 @@ pub use atlas::{
     AtlasDocument, AtlasRun, Header, ShardDocument, atlas_csv, atlas_csv_header, atlas_csv_row,
     parse_grid, parse_positions,
 };
-pub use error::{IoError, Result, TomlFault};
+pub use error::{IoError, Result, TomlFault, TomlPlace};
 pub use finger::FingerDocument;
 pub use fk::FkDocument;
 pub use info::{ChainInfo, InfoDocument, JointInfo, LinkInfo, MimicInfo};

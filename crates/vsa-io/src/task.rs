@@ -7,7 +7,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::error::{IoError, Result, TomlFault};
+use crate::error::{IoError, Result, TomlFault, TomlPlace};
 use crate::names::TaskFrame;
 use crate::task_space::TaskSpaceSpec;
 
@@ -136,19 +136,11 @@ pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &st
 /// place: line and column (from 1), and the key and value of that line when it reads `key = value`.
 fn toml_error(text: &str, e: &toml::de::Error, source: &str) -> IoError {
     let what = e.message().trim().replace('\n', " ");
-    let file = source.to_string();
     let Some(span) = e.span() else {
-        let fault = TomlFault {
-            what: what.clone(),
-            line: None,
-            column: None,
-            key: None,
-            value: None,
-        };
         return IoError::Parse {
-            file,
-            message: what,
-            fault: Box::new(fault),
+            file: source.to_string(),
+            message: what.clone(),
+            fault: Box::new(TomlFault { what, place: None }),
         };
     };
     let at = span.start.min(text.len());
@@ -157,28 +149,27 @@ fn toml_error(text: &str, e: &toml::de::Error, source: &str) -> IoError {
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);
     let column = before[line_start..].chars().count() + 1;
     let line_text = text[line_start..].lines().next().unwrap_or("").trim();
-    let (key, value) = match line_text.split_once('=') {
-        Some((k, v)) if !line_text.starts_with('[') => {
-            (Some(k.trim().to_string()), Some(v.trim().to_string()))
-        }
-        _ => (None, None),
-    };
+    let entry = line_text
+        .split_once('=')
+        .filter(|_| !line_text.starts_with('['))
+        .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()));
     let message = if line_text.is_empty() {
         format!("line {line}, column {column}: {what}")
     } else {
         format!("line {line}, column {column}: {what} (in `{line_text}`)")
     };
-    let fault = TomlFault {
-        what,
-        line: Some(line),
-        column: Some(column),
-        key,
-        value,
+    let place = TomlPlace {
+        line,
+        column,
+        entry,
     };
     IoError::Parse {
-        file,
+        file: source.to_string(),
         message,
-        fault: Box::new(fault),
+        fault: Box::new(TomlFault {
+            what,
+            place: Some(place),
+        }),
     }
 }
 

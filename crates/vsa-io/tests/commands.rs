@@ -134,19 +134,11 @@ fn the_toml_error_has_its_file_line_column_and_key() {
     let IoError::Parse { file, fault, .. } = &e else {
         panic!("not a parse error: {e}");
     };
-    let vsa_io::TomlFault {
-        what,
-        line,
-        column,
-        key,
-        value,
-    } = fault.as_ref();
+    let what = &fault.what;
+    let place = fault.place.as_ref().unwrap();
     assert_eq!(file, "bad.toml");
-    assert_eq!((*line, *column), (Some(2), Some(1)));
-    assert_eq!(
-        (key.as_deref(), value.as_deref()),
-        (Some("colour"), Some("1"))
-    );
+    assert_eq!((place.line, place.column), (2, 1));
+    assert_eq!(place.entry, Some(("colour".into(), "1".into())));
     assert!(what.contains("unknown field `colour`"), "{what}");
     assert!(
         e.to_string()
@@ -156,7 +148,7 @@ fn the_toml_error_has_its_file_line_column_and_key() {
     // A table header is no `key = value` line.
     let e = TaskFile::parse("[stifness]\n", "bad.toml").unwrap_err();
     assert!(
-        matches!(&e, IoError::Parse { fault, .. } if fault.line == Some(1) && fault.key.is_none()),
+        matches!(&e, IoError::Parse { fault, .. } if fault.place.as_ref().is_some_and(|p| p.line == 1 && p.entry.is_none())),
         "{e}"
     );
 }

@@ -34,9 +34,10 @@ pub struct StiffnessArgs {
 /// Runs `vsa stiffness`.
 pub fn run(a: &StiffnessArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
+    let task = crate::common::task(&a.task, &chain)?;
     let (q, limits) = a.posture.parse()?;
     let request = StiffnessRequest {
-        task: crate::common::task(&a.task, &chain)?,
+        task,
         q,
         limits,
         run: StiffnessRun {

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use crate::error::{IoError, Result};
+use crate::error::{IoError, Result, TomlFault, TomlPlace};
 use crate::names::TaskFrame;
 use crate::task_space::TaskSpaceSpec;
 
@@ -126,21 +126,22 @@ fn default_k_max() -> f64 {
     1e5
 }
 
-/// Parses TOML `text` into `T`; a syntax or schema error names `source` and carries the parser's message on
-/// one line (with its line and key). Shared by task and waypoints files.
+/// Parses TOML `text` into `T`; a syntax or schema error is [`IoError::Parse`] naming `source`, with the
+/// line, column, key and value of the fault. Shared by task and waypoints files.
 pub(crate) fn parse_toml<T: serde::de::DeserializeOwned>(text: &str, source: &str) -> Result<T> {
-    toml::from_str(text).map_err(|e: toml::de::Error| IoError::Parse {
-        file: source.to_string(),
-        message: toml_message(text, &e),
-    })
+    toml::from_str(text).map_err(|e: toml::de::Error| toml_error(text, &e, source))
 }
 
-/// The parser's message on one line: `line L, column C: what is wrong (in `the line's text`)`, or the
-/// message alone when the parser gives no place.
-fn toml_message(text: &str, e: &toml::de::Error) -> String {
+/// The parser's error as [`IoError::Parse`]: what is wrong on one line, and where, when the parser gives a
+/// place: line and column (from 1), and the key and value of that line when it reads `key = value`.
+fn toml_error(text: &str, e: &toml::de::Error, source: &str) -> IoError {
     let what = e.message().trim().replace('\n', " ");
     let Some(span) = e.span() else {
-        return what;
+        return IoError::Parse {
+            file: source.to_string(),
+            message: what.clone(),
+            fault: Box::new(TomlFault { what, place: None }),
+        };
     };
     let at = span.start.min(text.len());
     let before = &text[..at];
@@ -148,10 +149,27 @@ fn toml_message(text: &str, e: &toml::de::Error) -> String {
     let line_start = before.rfind('\n').map_or(0, |i| i + 1);
     let column = before[line_start..].chars().count() + 1;
     let line_text = text[line_start..].lines().next().unwrap_or("").trim();
-    if line_text.is_empty() {
+    let entry = line_text
+        .split_once('=')
+        .filter(|_| !line_text.starts_with('['))
+        .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()));
+    let message = if line_text.is_empty() {
         format!("line {line}, column {column}: {what}")
     } else {
         format!("line {line}, column {column}: {what} (in `{line_text}`)")
+    };
+    let place = TomlPlace {
+        line,
+        column,
+        entry,
+    };
+    IoError::Parse {
+        file: source.to_string(),
+        message,
+        fault: Box::new(TomlFault {
+            what,
+            place: Some(place),
+        }),
     }
 }
 
@@ -164,20 +182,52 @@ pub(crate) fn read_text(path: &Path) -> Result<(String, String)> {
     }
 }
 
+/// A TOML file of the crate (task, waypoints), named by its source in every later message.
+pub(crate) trait TomlFile: serde::de::DeserializeOwned {
+    /// Sets the name of the file for messages.
+    fn set_source(&mut self, source: &str);
+}
+
+/// Parses the TOML text of a file named `source`.
+pub(crate) fn parse_file<T: TomlFile>(text: &str, source: &str) -> Result<T> {
+    let mut t: T = parse_toml(text, source)?;
+    t.set_source(source);
+    Ok(t)
+}
+
+/// Reads and parses the file at `path`.
+pub(crate) fn load_file<T: TomlFile>(path: &Path) -> Result<T> {
+    let (text, file) = read_text(path)?;
+    parse_file(&text, &file)
+}
+
+/// `parse` and `load` of a [`TomlFile`] type: `$what` names the file in their docs.
+macro_rules! toml_file {
+    ($type:ty, $what:literal) => {
+        impl $crate::task::TomlFile for $type {
+            fn set_source(&mut self, source: &str) {
+                self.source = source.to_string();
+            }
+        }
+
+        impl $type {
+            #[doc = concat!("Parses the TOML text of a ", $what, "; `source` names the file in every later message.")]
+            pub fn parse(text: &str, source: &str) -> $crate::error::Result<Self> {
+                $crate::task::parse_file(text, source)
+            }
+
+            #[doc = concat!("Reads and parses a ", $what, ".")]
+            pub fn load(path: &std::path::Path) -> $crate::error::Result<Self> {
+                $crate::task::load_file(path)
+            }
+        }
+    };
+}
+pub(crate) use toml_file;
+
+toml_file!(TaskFile, "task file");
+
 impl TaskFile {
-    /// Parses TOML text; `source` names the file in every later message.
-    pub fn parse(text: &str, source: &str) -> Result<Self> {
-        let mut t: TaskFile = parse_toml(text, source)?;
-        t.source = source.to_string();
-        Ok(t)
-    }
-
-    /// Reads and parses a task file.
-    pub fn load(path: &Path) -> Result<Self> {
-        let (text, file) = read_text(path)?;
-        Self::parse(&text, &file)
-    }
-
     pub(crate) fn invalid(
         &self,
         key: &str,

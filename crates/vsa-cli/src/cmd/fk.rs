@@ -1,22 +1,19 @@
 //! `vsa fk`: tool pose and 6 x n Jacobian at a configuration.
 
-use vsa_io::FkDocument;
+use vsa_io::commands::{FkRequest, fk};
 use vsa_io::names::{FkFrame, wire_name};
 
-use crate::args::{ChainArgs, LimitArgs, joint_values};
+use crate::args::{ChainArgs, PostureArgs};
 use crate::error::CliResult;
-use crate::text::{fmt_row, print_json, print_rows};
+use crate::text::{fmt_row, present, print_rows};
 
 /// Arguments of `vsa fk`.
 #[derive(clap::Args, Debug)]
 pub struct FkArgs {
     #[command(flatten)]
     chain: ChainArgs,
-    /// Joint values, comma-separated, rad or m, in the chain's joint order.
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
     #[command(flatten)]
-    limits: LimitArgs,
+    posture: PostureArgs,
     /// Jacobian frame.
     #[arg(long, value_enum, default_value_t = FkFrame::WorldAligned)]
     frame: FkFrame,
@@ -28,11 +25,15 @@ pub struct FkArgs {
 /// Runs `vsa fk`.
 pub fn run(a: &FkArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
-    let q = joint_values(&chain, &a.q, "q", a.limits)?;
-    let doc = FkDocument::compute(&chain, &q, a.frame)?;
-    if a.json {
-        return print_json(&doc);
-    }
+    let (q, limits) = a.posture.parse()?;
+    let request = FkRequest {
+        q,
+        limits,
+        frame: a.frame,
+    };
+    let Some(doc) = present(fk(&chain, &request)?, a.json)? else {
+        return Ok(());
+    };
     println!(
         "chain {} ({} joints): {}",
         chain.name(),

@@ -2,23 +2,21 @@
 
 use std::path::PathBuf;
 
+use vsa_io::StiffnessRun;
+use vsa_io::commands::{StiffnessRequest, stiffness};
 use vsa_io::names::wire_name;
-use vsa_io::{StiffnessDocument, StiffnessRun, Task, TaskFile};
 
-use crate::args::{ChainArgs, LimitArgs, joint_values};
+use crate::args::{ChainArgs, PostureArgs};
 use crate::error::CliResult;
-use crate::text::{count, print_errors, print_joint_table, print_json, print_rows};
+use crate::text::{count, present, print_errors, print_joint_table, print_rows};
 
 /// Arguments of `vsa stiffness`.
 #[derive(clap::Args, Debug)]
 pub struct StiffnessArgs {
     #[command(flatten)]
     chain: ChainArgs,
-    /// Joint values, comma-separated.
-    #[arg(long, allow_hyphen_values = true)]
-    q: String,
     #[command(flatten)]
-    limits: LimitArgs,
+    posture: PostureArgs,
     /// Task file (TOML, see docs/TASKS.md).
     #[arg(long)]
     task: PathBuf,
@@ -33,38 +31,23 @@ pub struct StiffnessArgs {
     json: bool,
 }
 
-/// Loads a task file and prints its warnings on stderr.
-pub fn load_task(path: &std::path::Path) -> CliResult<TaskFile> {
-    let task = TaskFile::load(path)?;
-    for w in task.warnings() {
-        eprintln!("vsa: warning: {w}");
-    }
-    Ok(task)
-}
-
-/// Resolves a task file against the chain and prints, on stderr, which task space was chosen when the file
-/// names none and the chain spans fewer than six directions.
-pub fn resolve_task(file: &TaskFile, chain: &vsa_kinematics::Chain) -> CliResult<Task> {
-    let task = file.resolve(chain)?;
-    if let Some(note) = &task.task_space_note {
-        eprintln!("vsa: note: {note}");
-    }
-    Ok(task)
-}
-
 /// Runs `vsa stiffness`.
 pub fn run(a: &StiffnessArgs) -> CliResult<()> {
     let chain = a.chain.load()?;
-    let q = joint_values(&chain, &a.q, "q", a.limits)?;
-    let task = resolve_task(&load_task(&a.task)?, &chain)?;
-    let run = StiffnessRun {
-        starts: a.starts,
-        seed: a.seed,
+    let task = crate::common::task(&a.task, &chain)?;
+    let (q, limits) = a.posture.parse()?;
+    let request = StiffnessRequest {
+        task,
+        q,
+        limits,
+        run: StiffnessRun {
+            starts: a.starts,
+            seed: a.seed,
+        },
     };
-    let doc = StiffnessDocument::compute(&chain, &q, &task, run)?;
-    if a.json {
-        return print_json(&doc);
-    }
+    let Some(doc) = present(stiffness(&chain, &request)?, a.json)? else {
+        return Ok(());
+    };
     println!(
         "method {} ({}, {}, stopped: {})",
         wire_name(&doc.method),

@@ -10,8 +10,10 @@ use crate::error::{NullspaceError, Result};
 use crate::task::{StiffnessFrame, StiffnessTask};
 
 /// Evaluates `B(q) = ||K_C^best(q) - K_CD||_G`, reusing kinematics data, the stiffness solver and the last
-/// optimal stiffness (warm starts) between calls. One evaluator per thread. After construction,
-/// [`Evaluator::objective`] and [`Evaluator::objective_and_gradient`] allocate nothing.
+/// optimal stiffness (warm starts) between calls. One evaluator per thread. Once the first evaluation has
+/// sized the inner stiffness solve's buffers, [`Evaluator::objective`] and
+/// [`Evaluator::objective_and_gradient`] allocate nothing, warm or cold (also after
+/// [`Evaluator::set_task`], [`Evaluator::reset_warm_start`] and [`Evaluator::set_warm_stiffness`]).
 #[derive(Debug)]
 pub struct Evaluator<'a> {
     chain: &'a Chain,

@@ -313,3 +313,89 @@ fn task_spaces_below_six_do_not_allocate() {
         }
     }
 }
+
+/// `TrackingSolver::solve` (what the posture search and the stiffness chooser call at every step) allocates
+/// nothing after its first solve: the warm re-solves, a cold solve after `reset` and a warm solve from
+/// `set_warm_start`, for the spatial task of a 7-DoF arm and the x-y task of a planar 3R arm.
+#[test]
+fn tracking_solves_do_not_allocate() {
+    use vsa_stiffness::{MethodUsed, TrackingSolver};
+    let lwr = Chain::from_urdf_file(
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../fixtures/robots/lwr4.urdf"
+        ),
+        None,
+        "lwr_flange",
+    )
+    .unwrap();
+    let cases: Vec<(&str, Chain, TaskSpace, Vec<f64>)> = vec![
+        (
+            "LWR4, spatial",
+            lwr,
+            TaskSpace::SPATIAL,
+            vec![0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2],
+        ),
+        (
+            "planar 3R, x-y",
+            planar(3),
+            TaskSpace::PLANAR_XY,
+            vec![0.4, 1.1, -0.7],
+        ),
+    ];
+    for (label, chain, space, mut q) in cases {
+        let (m, n) = (space.dim(), chain.dof());
+        let diag = [1500.0, 1000.0, 800.0, 60.0, 40.0, 30.0];
+        let target = CartesianStiffness::diagonal(&diag[..m]).unwrap();
+        let g = WeightMatrix::uniform(m);
+        let bounds = JointStiffnessBounds::uniform(n, 10.0, 1e4).unwrap();
+        let mut data = chain.new_data();
+        let mut jt = nalgebra::DMatrix::zeros(m, n);
+        let mut jacobian = |q: &[f64], jt: &mut nalgebra::DMatrix<f64>| {
+            space.select_jacobian(
+                compute_jacobian(&chain, &mut data, q, JacobianFrame::Tool).unwrap(),
+                jt,
+            );
+        };
+        let mut tracking = TrackingSolver::new(SolveOptions::default());
+        jacobian(&q, &mut jt);
+        // The first solve (cold) sizes every buffer.
+        let first = tracking.solve(&jt, &target, &g, &bounds).unwrap();
+        assert_eq!(first.method, MethodUsed::Global);
+        let mut k = first.k.clone();
+        let mut methods = Vec::with_capacity(32);
+
+        let before = allocations();
+        for step in 0..20 {
+            q[0] += 0.01;
+            q[n - 1] -= 0.005 * (step % 3) as f64;
+            jacobian(&q, &mut jt);
+            if step == 10 {
+                tracking.reset();
+            }
+            if step == 15 {
+                tracking.set_warm_start(&k);
+            }
+            let sol = tracking.solve(&jt, &target, &g, &bounds).unwrap();
+            assert!(sol.objective.is_finite() && sol.k.len() == n);
+            methods.push(sol.method);
+            k.copy_from_slice(&sol.k);
+        }
+        let after = allocations();
+        assert_eq!(
+            after - before,
+            0,
+            "{label}: {} allocations in 20 tracking solves",
+            after - before
+        );
+        // The loop went through every kind of solve it claims to cover.
+        assert_eq!(methods[10], MethodUsed::Global, "{label}: cold after reset");
+        assert!(
+            methods
+                .iter()
+                .enumerate()
+                .all(|(i, &mu)| i == 10 || mu == MethodUsed::Warm),
+            "{label}: {methods:?}"
+        );
+    }
+}

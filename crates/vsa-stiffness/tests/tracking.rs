@@ -73,3 +73,40 @@ fn tracking_solver_follows_a_moving_posture() {
         MethodUsed::Warm
     );
 }
+
+/// A warm solve that fails (a Jacobian with a NaN) keeps the warm start: the next solve is warm, from the
+/// same stiffness, and gives the same result as without the failure.
+#[test]
+fn a_failed_warm_solve_keeps_the_warm_start() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../fixtures/robots/lwr4.urdf"
+    );
+    let chain = Chain::from_urdf_file(path, None, "lwr_flange").unwrap();
+    let mut data = chain.new_data();
+    let target = CartesianStiffness::diagonal(&[1500.0, 1000.0, 800.0, 60.0, 40.0, 30.0]).unwrap();
+    let g = WeightMatrix::paper_eq17();
+    let bounds = JointStiffnessBounds::uniform(7, 10.0, 1e4).unwrap();
+    let q = [0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2];
+    let j = TaskSpace::SPATIAL
+        .jacobian(compute_jacobian(&chain, &mut data, &q, JacobianFrame::Tool).unwrap());
+    let mut q2 = q;
+    q2[2] += 0.01;
+    let j2 = TaskSpace::SPATIAL
+        .jacobian(compute_jacobian(&chain, &mut data, &q2, JacobianFrame::Tool).unwrap());
+    let mut bad = j2.clone();
+    bad[(0, 0)] = f64::NAN;
+
+    let mut plain = TrackingSolver::new(SolveOptions::default());
+    plain.solve(&j, &target, &g, &bounds).unwrap();
+    let expected = plain.solve(&j2, &target, &g, &bounds).unwrap().clone();
+
+    let mut tracking = TrackingSolver::new(SolveOptions::default());
+    let k_cold = tracking.solve(&j, &target, &g, &bounds).unwrap().k.clone();
+    assert!(tracking.solve(&bad, &target, &g, &bounds).is_err());
+    assert_eq!(tracking.solution().k, k_cold, "the warm start is kept");
+    let after = tracking.solve(&j2, &target, &g, &bounds).unwrap();
+    assert_eq!(after.method, MethodUsed::Warm);
+    assert_eq!(after.k, expected.k);
+    assert_eq!(after.objective, expected.objective);
+}

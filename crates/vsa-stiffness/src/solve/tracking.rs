@@ -17,6 +17,9 @@ pub struct TrackingSolver {
     solver: StiffnessSolver,
     /// The last solution; its `k` is the warm start of the next solve.
     solution: StiffnessSolution,
+    /// The warm start of the solve under way (a copy of `solution.k`, which the solve overwrites), kept
+    /// between solves so that its capacity is reused.
+    k0: Vec<f64>,
     /// Whether the next solve is warm.
     warm: bool,
     /// Options of every solve (the cold one uses `options.method`).
@@ -29,6 +32,7 @@ impl TrackingSolver {
         TrackingSolver {
             solver: StiffnessSolver::new(),
             solution: StiffnessSolution::default(),
+            k0: Vec::new(),
             warm: false,
             options,
         }
@@ -44,20 +48,22 @@ impl TrackingSolver {
         bounds: &JointStiffnessBounds,
     ) -> Result<&StiffnessSolution> {
         if self.warm {
-            let k0 = std::mem::take(&mut self.solution.k);
+            self.k0.clear();
+            self.k0.extend_from_slice(&self.solution.k);
             let r = self.solver.solve_warm_into(
                 j,
                 target,
                 weights,
                 bounds,
                 WarmStart {
-                    k0: &k0,
+                    k0: &self.k0,
                     options: &self.options,
                 },
                 &mut self.solution,
             );
             if r.is_err() {
-                self.solution.k = k0;
+                self.solution.k.clear();
+                self.solution.k.extend_from_slice(&self.k0);
             }
             r?;
         } else {
@@ -69,6 +75,9 @@ impl TrackingSolver {
                 &self.options,
                 &mut self.solution,
             )?;
+            // The warm start's buffer gets its capacity now, so no later solve allocates it.
+            self.k0.clear();
+            self.k0.reserve(self.solution.k.len());
             self.warm = true;
         }
         Ok(&self.solution)

@@ -2,7 +2,7 @@
 //! translation invariant, nested representatives, bad input.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use vsa_atlas::{
     AtlasError, AtlasOptions, Continuation, Grid, GridAxis, Origin, PointOutcome, Reachability,

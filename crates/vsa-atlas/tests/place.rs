@@ -2,7 +2,7 @@
 //! worst waypoint, bad input.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use vsa_atlas::{
     AtlasError, AtlasOptions, BasePlacement, Continuation, GridAxis, ToolPoint, atlas, place,

@@ -4,7 +4,7 @@
 //! (`fixtures/reference/aba.json`, written by `fixtures/reference/generate_pinocchio_aba.py`); bad input.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3, Vector6};
 use proptest::prelude::*;

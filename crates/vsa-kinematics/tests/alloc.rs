@@ -3,7 +3,7 @@
 #![allow(unsafe_code)]
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use nalgebra::{DMatrix, Matrix6xX};
 use vsa_kinematics::{

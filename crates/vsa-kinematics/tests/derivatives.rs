@@ -3,7 +3,7 @@
 //! configurations inside the limits of every robot fixture).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use nalgebra::{Matrix6xX, Vector3, Vector6};
 use proptest::prelude::*;

@@ -3,7 +3,7 @@
 //! RNEA = CRBA, C qd = nle - g, M_dot - 2 C skew-symmetric, forward dynamics inverts RNEA, energy balance.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use proptest::prelude::*;
 use serde::Deserialize;

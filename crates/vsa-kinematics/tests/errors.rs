@@ -1,7 +1,7 @@
 //! Bad input: each case gives a clear error naming what is wrong, never a panic.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use vsa_kinematics::{
     Chain, ChainBuilder, JacobianFrame, JointLimits, KinematicsError, Pose, compute_jacobian,

@@ -2,7 +2,7 @@
 //! other.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use nalgebra::Vector3;
 use proptest::prelude::*;

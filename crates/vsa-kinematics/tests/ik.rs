@@ -1,7 +1,7 @@
 //! Inverse kinematics round trips and the projection onto a pose.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use nalgebra::DVector;
 use proptest::prelude::*;

@@ -1,7 +1,7 @@
 //! Singular values, rank and the nullspace basis (faer SVD).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use nalgebra::DMatrix;
 use proptest::prelude::*;

@@ -2,7 +2,7 @@
 //! the advice for rank-deficient tasks.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use nalgebra::Vector3;
 use vsa_kinematics::{

@@ -2,7 +2,7 @@
 //! limits, mimic joints), what is not a URDF, malformed elements named by line, and the tree API.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
+use crate::common;
 
 use nalgebra::{Rotation3, Vector3};
 use vsa_kinematics::random::{SplitMix64, uniform_configuration};

@@ -5,13 +5,11 @@
 //! Skips with a printed reason only when no Chromium is installed and the run is not CI (`CI` unset);
 //! `.ci/run` installs it. `VSA_CHROMIUM` names another binary.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{TestResult, lwr4, paper_like_task, search};
+use crate::common::{TestResult, lwr4, paper_like_task, search};
 use vsa_nullspace::StiffnessFrame;
 use vsa_view::{OptimizeSceneOptions, SelfMotion, optimize_scene, render_html};
 

@@ -2,11 +2,9 @@
 //! and that every option changes what is drawn.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-mod common;
-
 use std::path::{Path, PathBuf};
 
-use common::{TestResult, paper_like_task};
+use crate::common::{TestResult, paper_like_task};
 use vsa_kinematics::{Chain, Pose, forward_kinematics};
 use vsa_nullspace::{Evaluator, StiffnessFrame};
 use vsa_view::{MeshOptions, attach_meshes, load_meshes, posture_scene, resolve_mesh};

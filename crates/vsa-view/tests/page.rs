@@ -1,9 +1,7 @@
 //! The page is self-contained (no http(s) in any src or href, no stylesheet or font from elsewhere), carries
 //! the scene as JSON, and embeds exactly the pinned three.js files.
 
-mod common;
-
-use common::{TestResult, lwr4, paper_like_task};
+use crate::common::{TestResult, lwr4, paper_like_task};
 use sha2::{Digest, Sha256};
 use vsa_nullspace::StiffnessFrame;
 use vsa_view::{Scene, posture_scene, render_html};

@@ -1,8 +1,6 @@
 //! The scene's numbers are the library's results for the same inputs.
 
-mod common;
-
-use common::{TestResult, close, lwr4, paper_like_task, robot, search};
+use crate::common::{TestResult, close, lwr4, paper_like_task, robot, search};
 use vsa_kinematics::{JacobianFrame, TaskSpace, compute_jacobian, forward_kinematics};
 use vsa_nullspace::bench_support::{objective_along, random_task};
 use vsa_nullspace::{SelfMotionOptions, StiffnessFrame, StiffnessTask, self_motion_sweep};

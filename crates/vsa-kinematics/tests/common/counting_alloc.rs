@@ -1,6 +1,6 @@
 //! A counting global allocator for the allocation tests of the workspace (included by path from the tests of
-//! `vsa-kinematics`, `vsa-stiffness` and `vsa-plant`). Counts per thread: the test harness's other threads
-//! may allocate at any time.
+//! `vsa-kinematics`, `vsa-stiffness`, `vsa-nullspace` and `vsa-plant`). Counts per thread: the other tests of
+//! the same binary run on the harness's other threads and may allocate at any time.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;

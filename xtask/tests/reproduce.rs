@@ -7,7 +7,7 @@
 use std::path::PathBuf;
 use std::process::Command;
 
-mod figures;
+use crate::figures;
 
 fn temp(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("xtask-test-{}-{name}", std::process::id()));

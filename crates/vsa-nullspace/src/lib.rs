@@ -30,6 +30,8 @@ pub mod bench_support;
 mod bfgs;
 mod error;
 mod evaluator;
+#[cfg(feature = "bench-support")]
+pub mod heldout;
 mod manifold;
 mod objective;
 mod optimize;

@@ -16,14 +16,18 @@ use vsa_kinematics::Chain;
 use vsa_nullspace::heldout::{REFERENCE_SEEDS, TASKS, heldout_task, kind_of, systems};
 use vsa_nullspace::{OptimizeOptions, optimize};
 
-const HEADER: &str = "task,kind,weights,best_known,spread,representatives,b_seed1000,b_seed1001,b_seed1002,seconds";
+const HEADER: &str =
+    "task,kind,weights,best_known,spread,representatives,b_seed1000,b_seed1001,b_seed1002,seconds";
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
     let mut args: Vec<String> = std::env::args().skip(1).collect();
     let mut n = 2000;
     if let Some(at) = args.iter().position(|a| a == "--representatives") {
-        n = args.get(at + 1).ok_or("--representatives needs a number")?.parse()?;
+        n = args
+            .get(at + 1)
+            .ok_or("--representatives needs a number")?
+            .parse()?;
         args.drain(at..at + 2);
     }
     for system in systems() {
@@ -31,7 +35,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             continue;
         }
         let chain = Chain::from_urdf_file(format!("{root}/{}", system.urdf), None, system.tip)?;
-        let path = format!("{root}/fixtures/quality/heldout_best_known_{}.csv", system.name);
+        let path = format!(
+            "{root}/fixtures/quality/heldout_best_known_{}.csv",
+            system.name
+        );
         let before = std::fs::read_to_string(&path).unwrap_or_default();
         let mut out = format!("{HEADER}\n");
         let mut done = Vec::new();

@@ -17,7 +17,7 @@ use std::time::Instant;
 use vsa_kinematics::Chain;
 use vsa_nullspace::bench_support::{best_known_values, random_task};
 use vsa_nullspace::heldout::{SEARCH_SEEDS, heldout_task, parse_best_known, systems};
-use vsa_nullspace::{Confidence, OptimizeOptions, StiffnessTask, optimize};
+use vsa_nullspace::{Confidence, OptimizeOptions, StiffnessTask, Verdict, optimize};
 
 /// One measured (task, seed) pair.
 struct Run {
@@ -53,17 +53,28 @@ fn tasks(
 ) -> Result<Vec<(usize, StiffnessTask, f64)>, Box<dyn std::error::Error>> {
     let mut out = Vec::new();
     if set == "tuning" {
-        let text = std::fs::read_to_string(format!("{root}/fixtures/reference/posture_best_known.json"))?;
-        for (i, b) in best_known_values(&text, system.urdf).into_iter().enumerate() {
+        let text =
+            std::fs::read_to_string(format!("{root}/fixtures/reference/posture_best_known.json"))?;
+        for (i, b) in best_known_values(&text, system.urdf)
+            .into_iter()
+            .enumerate()
+        {
             out.push((i, random_task(chain, i as u64)?, b));
         }
     } else {
-        let path = format!("{root}/fixtures/quality/heldout_best_known_{}.csv", system.name);
+        let path = format!(
+            "{root}/fixtures/quality/heldout_best_known_{}.csv",
+            system.name
+        );
         let Ok(text) = std::fs::read_to_string(&path) else {
             return Ok(out);
         };
         for row in parse_best_known(&text)? {
-            out.push((row.task, heldout_task(chain, system, row.task)?, row.best_known));
+            out.push((
+                row.task,
+                heldout_task(chain, system, row.task)?,
+                row.best_known,
+            ));
         }
     }
     Ok(out)
@@ -82,12 +93,24 @@ fn summary(runs: &[Run], set: &str, system: &str) -> Option<String> {
     let hits0 = seed0.iter().filter(|x| x.ratio <= 1.01).count();
     let worst = r.iter().map(|x| x.ratio).fold(0.0, f64::max);
     let ms = r.iter().map(|x| x.ms).sum::<f64>() / r.len() as f64;
+    let miss = |x: &&&Run| x.ratio > 1.01;
     let confirmed_miss = r
         .iter()
-        .filter(|x| x.ratio > 1.01 && x.confidence.stop == vsa_nullspace::StopReason::Confirmed)
+        .filter(miss)
+        .filter(|x| x.confidence.stop == vsa_nullspace::StopReason::Confirmed)
+        .count();
+    let certain_miss = r
+        .iter()
+        .filter(miss)
+        .filter(|x| x.confidence.verdict() == Verdict::Certain)
+        .count();
+    let likely_miss = r
+        .iter()
+        .filter(miss)
+        .filter(|x| x.confidence.verdict() == Verdict::Likely)
         .count();
     Some(format!(
-        "| {set} | {system} | {} x {} | {hits}/{} ({:.1} %) | {hits0}/{} | {worst:.4} | {confirmed_miss} | {ms:.1} ms |",
+        "| {set} | {system} | {} x {} | {hits}/{} ({:.1} %) | {hits0}/{} | {worst:.4} | {confirmed_miss} | {certain_miss} | {likely_miss} | {ms:.1} ms |",
         r.len() / SEARCH_SEEDS.len(),
         SEARCH_SEEDS.len(),
         r.len(),
@@ -104,6 +127,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         arg(&args, "--systems").map(|s| s.split(',').map(String::from).collect());
     let options = OptimizeOptions::default();
     println!(
+        "| set | system | tasks x seeds | within 1 % | seed 0 | worst | misses confirmed | misses certain | misses likely | time per task |\n|---|---|---|---|---|---|---|---|---|---|"
+    );
+    println!(
         "threads {}, load at start {}",
         rayon::current_num_threads(),
         load()
@@ -114,7 +140,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             continue;
         }
         for system in systems() {
-            if only.as_ref().is_some_and(|o| !o.iter().any(|x| x == system.name)) {
+            if only
+                .as_ref()
+                .is_some_and(|o| !o.iter().any(|x| x == system.name))
+            {
                 continue;
             }
             let chain = Chain::from_urdf_file(format!("{root}/{}", system.urdf), None, system.tip)?;
@@ -146,19 +175,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     println!("load at end {}", load());
     if let Some(path) = arg(&args, "--out") {
         let mut out = String::from(
-            "set,system,task,seed,ratio,stop,representatives,converged,distinct_optima,best_hits,ms\n",
+            "set,system,task,seed,ratio,stop,verdict,representatives,converged,distinct_optima,best_hits,ms\n",
         );
         for r in &runs {
             let c = r.confidence;
             let _ = writeln!(
                 out,
-                "{},{},{},{},{:.6},{},{},{},{},{},{:.1}",
+                "{},{},{},{},{:.6},{},{},{},{},{},{},{:.1}",
                 r.set,
                 r.system,
                 r.task,
                 r.seed,
                 r.ratio,
                 c.stop.name(),
+                c.verdict().name(),
                 c.representatives,
                 c.converged_searches,
                 c.distinct_optima,

@@ -188,10 +188,15 @@ pub fn heldout_task(chain: &Chain, system: &HeldOutSystem, index: usize) -> Resu
     let axes: Rotation3<f64> = if kind == TaskKind::Home && (index / 6) % 2 == 0 {
         Rotation3::identity()
     } else {
-        UnitQuaternion::from_quaternion(Quaternion::new(g[0], g[1], g[2], g[3])).to_rotation_matrix()
+        UnitQuaternion::from_quaternion(Quaternion::new(g[0], g[1], g[2], g[3]))
+            .to_rotation_matrix()
     };
     let mut logu = |lo: f64, hi: f64| (lo.ln() + (hi.ln() - lo.ln()) * rng.uniform()).exp();
-    let lt = [logu(200.0, 5000.0), logu(200.0, 5000.0), logu(200.0, 5000.0)];
+    let lt = [
+        logu(200.0, 5000.0),
+        logu(200.0, 5000.0),
+        logu(200.0, 5000.0),
+    ];
     let lr = [logu(10.0, 300.0), logu(10.0, 300.0), logu(10.0, 300.0)];
     Ok(StiffnessTask {
         pose,
@@ -235,8 +240,10 @@ pub fn parse_best_known(text: &str) -> std::result::Result<Vec<BestKnownRow>, St
     for (i, line) in lines.filter(|(_, l)| !l.trim().is_empty()) {
         let f: Vec<&str> = line.split(',').collect();
         let get = |c: usize, name: &str| {
-            f.get(c)
-                .ok_or(format!("best-known file, line {}: no field '{name}'", i + 1))
+            f.get(c).ok_or(format!(
+                "best-known file, line {}: no field '{name}'",
+                i + 1
+            ))
         };
         let bad = |name: &str, v: &str| format!("best-known file, line {}: {name} = '{v}'", i + 1);
         let task = get(t, "task")?;

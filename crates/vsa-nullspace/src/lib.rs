@@ -48,7 +48,7 @@ pub use evaluator::Evaluator;
 pub use manifold::{SelfMotionOptions, nullspace_step, random_walk, self_motion_sweep};
 pub use optimize::{
     Confidence, OptimizeOptions, OptimizeResult, SearchMethod, StartPosture, StopReason, Stopping,
-    optimize, representatives, search_from,
+    Verdict, optimize, representatives, search_from,
 };
 pub use planar_base::SampleSpace;
 pub use progress::{ProgressFn, ProgressHook};

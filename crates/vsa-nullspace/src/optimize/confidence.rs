@@ -25,6 +25,32 @@ impl StopReason {
     }
 }
 
+/// What a [`Confidence`] report concludes about the best `B` (see [`Confidence::verdict`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// At least [`Confidence::CERTAIN_HITS`] searches run to convergence from their representatives,
+    /// without screening (every representative searched in full), reached the best `B`.
+    Certain,
+    /// Evidence for the best, but from a screened search: the stopping rule confirmed it (enough converged
+    /// searches reached it), or the converged searches cluster in few optima (fewer than
+    /// [`Confidence::CLUSTERED`] of them distinct). A screened search can miss a basin whose screened value
+    /// ranks low, however often the finalists agree.
+    Likely,
+    /// Thin evidence: few converged searches reached the best, most of them ended in optima of their own.
+    Uncertain,
+}
+
+impl Verdict {
+    /// The name used on the command line and in documents (`certain`, `likely`, `uncertain`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::Certain => "certain",
+            Verdict::Likely => "likely",
+            Verdict::Uncertain => "uncertain",
+        }
+    }
+}
+
 /// How sure an [`OptimizeResult`](crate::OptimizeResult) is, from the searches that ran to convergence (the finalists, or every
 /// representative without screening).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,6 +81,36 @@ impl Confidence {
     /// Relative improvement of the best `B` below which a batch counts as no improvement for
     /// [`Stopping::Stall`](super::Stopping::Stall).
     pub const STALL: f64 = 1e-4;
+
+    /// Converged searches at the best `B` that a [`Verdict::Certain`] needs (with every representative
+    /// searched in full); the same number as the default `hits` of [`Stopping::Stall`](super::Stopping::Stall).
+    pub const CERTAIN_HITS: usize = 3;
+
+    /// Share of distinct optima among the converged searches below which a search that was not confirmed
+    /// counts as [`Verdict::Likely`] (the searches cluster in few basins). Chosen on the tuning tasks
+    /// (`bench_support::random_task(chain, 0..10)`, sampling seeds 0..5): there, 9 of the 10 stalled searches
+    /// below it were within 1 % of the best known `B`, and 13 of the 54 above it.
+    pub const CLUSTERED: f64 = 0.7;
+
+    /// The verdict of this report: [`Verdict::Certain`] if every representative was searched to convergence
+    /// (no screening) and at least [`Confidence::CERTAIN_HITS`] of them reached the best; [`Verdict::Likely`]
+    /// if a screened search was confirmed, or its converged searches cluster (fewer than
+    /// [`Confidence::CLUSTERED`] distinct); [`Verdict::Uncertain`] otherwise. Measured on the held-out tasks
+    /// (docs/PERFORMANCE.md): a confirmed screened search was more than 1 % above the best known `B` on a
+    /// few of them, so the default search's `confirmed` is not a certainty.
+    pub fn verdict(&self) -> Verdict {
+        let full = self.converged_searches > 0 && self.converged_searches == self.representatives;
+        if full && self.best_hits >= Self::CERTAIN_HITS {
+            return Verdict::Certain;
+        }
+        let clustered =
+            (self.distinct_optima as f64) < Self::CLUSTERED * self.converged_searches as f64;
+        if self.stop == StopReason::Confirmed || clustered {
+            Verdict::Likely
+        } else {
+            Verdict::Uncertain
+        }
+    }
 
     /// Whether `a` and `c` count as the same optimum (within [`Confidence::SAME_OPTIMUM`], relative).
     pub(crate) fn same_optimum(a: f64, c: f64) -> bool {
@@ -100,5 +156,45 @@ mod tests {
         let mut b = vec![1.0, 1.0 + 5e-4, 1.002];
         let c = Confidence::of(&mut b, StopReason::Cap, 3);
         assert_eq!((c.distinct_optima, c.best_hits), (2, 2));
+    }
+
+    #[test]
+    fn verdict_needs_full_searches_for_certainty() {
+        let report =
+            |stop, representatives, converged_searches, distinct_optima, best_hits| Confidence {
+                stop,
+                representatives,
+                converged_searches,
+                distinct_optima,
+                best_hits,
+            };
+        // Every representative in full, three at the best: certain; two: not.
+        assert_eq!(
+            report(StopReason::Cap, 40, 40, 30, 3).verdict(),
+            Verdict::Certain
+        );
+        assert_eq!(
+            report(StopReason::Cap, 40, 40, 30, 2).verdict(),
+            Verdict::Uncertain
+        );
+        assert_eq!(
+            report(StopReason::Cap, 40, 40, 20, 2).verdict(),
+            Verdict::Likely
+        );
+        // Screened: confirmed is likely at best, however many hits.
+        assert_eq!(
+            report(StopReason::Confirmed, 50, 12, 3, 9).verdict(),
+            Verdict::Likely
+        );
+        // Stalled: clustered (6 of 10 distinct) is likely, 7 of 10 is not.
+        assert_eq!(
+            report(StopReason::Stalled, 150, 10, 6, 1).verdict(),
+            Verdict::Likely
+        );
+        assert_eq!(
+            report(StopReason::Stalled, 150, 10, 7, 2).verdict(),
+            Verdict::Uncertain
+        );
+        assert_eq!(Verdict::Likely.name(), "likely");
     }
 }

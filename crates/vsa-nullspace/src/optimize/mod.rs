@@ -22,7 +22,7 @@ mod start;
 use finalists::{nested_finalists, screened_searches};
 use start::start_sample;
 
-pub use confidence::{Confidence, StopReason};
+pub use confidence::{Confidence, StopReason, Verdict};
 pub use method::SearchMethod;
 pub use options::{OptimizeOptions, Stopping};
 pub use start::StartPosture;

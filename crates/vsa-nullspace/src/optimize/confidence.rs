@@ -88,8 +88,8 @@ impl Confidence {
 
     /// Share of distinct optima among the converged searches below which a search that was not confirmed
     /// counts as [`Verdict::Likely`] (the searches cluster in few basins). Chosen on the tuning tasks
-    /// (`bench_support::random_task(chain, 0..10)`, sampling seeds 0..5): there, 9 of the 10 stalled searches
-    /// below it were within 1 % of the best known `B`, and 13 of the 54 above it.
+    /// (`bench_support::random_task(chain, 0..10)`, sampling seeds 0..5): there, 10 of the 11 stalled searches
+    /// below it were within 1 % of the best known `B`, and 13 of the 53 above it.
     pub const CLUSTERED: f64 = 0.7;
 
     /// The verdict of this report: [`Verdict::Certain`] if every representative was searched to convergence

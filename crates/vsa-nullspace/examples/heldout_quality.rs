@@ -44,13 +44,16 @@ fn load() -> String {
         .join(" ")
 }
 
+/// A task index, the task and its best known `B`.
+type IndexedTask = (usize, StiffnessTask, f64);
+
 /// The tasks of `set` on `system` with their best known values.
 fn tasks(
     root: &str,
     set: &str,
     system: &vsa_nullspace::heldout::HeldOutSystem,
     chain: &Chain,
-) -> Result<Vec<(usize, StiffnessTask, f64)>, Box<dyn std::error::Error>> {
+) -> Result<Vec<IndexedTask>, Box<dyn std::error::Error>> {
     let mut out = Vec::new();
     if set == "tuning" {
         let text =

@@ -143,7 +143,7 @@ impl Weights {
 /// three tasks (paper for blocks 0, 2, 4, ..., uniform for 1, 3, ...), so each kind has both weightings.
 pub fn kind_of(index: usize) -> (TaskKind, Weights) {
     let kind = [TaskKind::Home, TaskKind::Boundary, TaskKind::Interior][index % 3];
-    let weights = if (index / 3) % 2 == 0 {
+    let weights = if (index / 3).is_multiple_of(2) {
         Weights::Paper
     } else {
         Weights::Uniform
@@ -185,7 +185,7 @@ pub fn heldout_task(chain: &Chain, system: &HeldOutSystem, index: usize) -> Resu
     let mut data = chain.new_data();
     let pose = *vsa_kinematics::forward_kinematics(chain, &mut data, &q)?;
     let g: Vec<f64> = (0..4).map(|_| rng.normal()).collect();
-    let axes: Rotation3<f64> = if kind == TaskKind::Home && (index / 6) % 2 == 0 {
+    let axes: Rotation3<f64> = if kind == TaskKind::Home && (index / 6).is_multiple_of(2) {
         Rotation3::identity()
     } else {
         UnitQuaternion::from_quaternion(Quaternion::new(g[0], g[1], g[2], g[3]))

@@ -30,6 +30,8 @@ pub mod bench_support;
 mod bfgs;
 mod error;
 mod evaluator;
+#[cfg(feature = "bench-support")]
+pub mod heldout;
 mod manifold;
 mod objective;
 mod optimize;
@@ -46,7 +48,7 @@ pub use evaluator::Evaluator;
 pub use manifold::{SelfMotionOptions, nullspace_step, random_walk, self_motion_sweep};
 pub use optimize::{
     Confidence, OptimizeOptions, OptimizeResult, SearchMethod, StartPosture, StopReason, Stopping,
-    optimize, representatives, search_from,
+    Verdict, optimize, representatives, search_from,
 };
 pub use planar_base::SampleSpace;
 pub use progress::{ProgressFn, ProgressHook};

@@ -8,29 +8,19 @@ use vsa_atlas::{AtlasEntry, Continuation, Grid, GridAxis, Origin, PointOutcome, 
 use vsa_nullspace::StiffnessTask;
 
 use crate::columns::{Column, Columns, Spec};
-use crate::error::{to_py, vsa_err};
+use crate::error::{io_err, to_py, vsa_err};
 use crate::keywords::natural;
 use crate::robot::Robot;
 use crate::task::Task;
-use crate::threads::with_threads;
 
-/// The library's task of an atlas: the task's stiffness, weights, bounds and its pose's orientation.
+/// The library's task of an atlas or a placement (`command`): the task at its pose, which must be spatial.
 pub(crate) fn atlas_task(
     py: Python<'_>,
     r: &Robot,
     t: &Task,
-    what: &str,
+    command: vsa_io::SpatialCommand,
 ) -> PyResult<StiffnessTask> {
-    let task = t.resolve(py, &r.chain)?;
-    if task.space.dim() != 6 {
-        return Err(vsa_err(format!(
-            "{}: the {what} needs a spatial (6 x 6) task; task_space has dimension {}",
-            task.source,
-            task.space.dim()
-        )));
-    }
-    let pose = t.file.pose().map_err(to_py)?;
-    Ok(crate::documents::stiffness_task(&task, pose))
+    t.resolve(py, &r.chain)?.spatial(command).map_err(io_err)
 }
 
 /// Tool points from a (P, 3) array of positions or a (P, 4, 4) array of homogeneous poses.
@@ -274,7 +264,7 @@ pub fn atlas(
     );
     let block = natural(block, "block")?;
     let r = robot.get();
-    let ns_task = atlas_task(robot.py(), r, task.get(), "atlas")?;
+    let ns_task = atlas_task(robot.py(), r, task.get(), vsa_io::SpatialCommand::Atlas)?;
     let points = tool_points(positions)?;
     if representatives == 0 {
         return Err(vsa_err("representatives must be at least 1"));
@@ -291,11 +281,11 @@ pub fn atlas(
     let map = robot
         .py()
         .detach(|| {
-            with_threads(threads, || {
-                vsa_atlas::atlas(&r.chain, &ns_task, &points, &options).map_err(|e| e.to_string())
+            vsa_io::with_threads(threads, || {
+                Ok(vsa_atlas::atlas(&r.chain, &ns_task, &points, &options)?)
             })
         })
-        .map_err(vsa_err)?;
+        .map_err(io_err)?;
     Ok(AtlasResult {
         cols: atlas_columns(&map.entries, r, map.scale),
     })

@@ -1,60 +1,21 @@
-//! `stiffness` and `optimize`: the `vsa stiffness` / `vsa optimize` computations, returning their documents
-//! (`results.rs`).
+//! `stiffness` and `optimize`: the requests of `vsa stiffness` / `vsa optimize`, run by the same
+//! `vsa_io::commands` functions as the command, returning their documents (`results.rs`).
 
 use pyo3::prelude::*;
-use vsa_io::{OptimizeDocument, OptimizeRun, StiffnessDocument, StiffnessRun};
-use vsa_nullspace::StiffnessTask;
+use vsa_io::commands::{self, OptimizeRequest, Optimized, StiffnessRequest};
+use vsa_io::{LimitPolicy, OptimizeRun, StiffnessRun};
 
 use crate::convert::floats;
-use crate::error::{to_py, vsa_err, warn};
-use crate::keywords::{limit_policy, natural, natural_opt, search_method};
+use crate::error::{io_err, warn, warn_inputs};
+use crate::keywords::{natural, natural_opt, search_method};
 use crate::results::{OptimizeResult, StiffnessResult};
 use crate::robot::Robot;
 use crate::task::Task;
-use crate::threads::with_threads;
 
-/// A joint vector given by the user (`what` names it): one finite value per joint, a plausible magnitude,
-/// inside the joint limits unless `policy` allows it (as the `vsa` command checks `--q`). Allowed values
-/// outside the limits and degree-like values become Python `UserWarning`s.
-pub(crate) fn joint_vector(
-    robot: &Robot,
-    v: &Bound<'_, PyAny>,
-    what: &str,
-    policy: vsa_io::LimitPolicy,
-) -> PyResult<Vec<f64>> {
-    let f = floats(v, what, 1)?;
-    let q = f.slice()?.to_vec();
-    let allow = "pass allow_outside_limits=True to stiffness or optimize";
-    let input = if what == "q0" {
-        vsa_io::Input::Q0
-    } else {
-        vsa_io::Input::Q
-    };
-    let warnings =
-        vsa_io::check_joint_values(&robot.chain, &q, input, policy).map_err(|e| match e {
-            vsa_io::IoError::OutsideLimits { input, message } => {
-                crate::error::vsa_err(format!("{input}{message}; {allow} to use it anyway"))
-            }
-            e => to_py(e),
-        })?;
-    for w in warnings {
-        warn(v.py(), &w.to_string())?;
-    }
-    Ok(q)
-}
-
-/// [`joint_vector`] for the start posture `q0` of a search: outside the limits (if allowed) it is clamped
-/// into them, with a warning, since the searches run inside them (as `vsa optimize --q0`).
-pub(crate) fn start_vector(
-    robot: &Robot,
-    v: &Bound<'_, PyAny>,
-    policy: vsa_io::LimitPolicy,
-) -> PyResult<Vec<f64>> {
-    let mut q0 = joint_vector(robot, v, "q0", policy)?;
-    if let Some(w) = vsa_io::clamp_start(&robot.chain, &mut q0) {
-        warn(v.py(), &w.to_string())?;
-    }
-    Ok(q0)
+/// The floats of a joint vector given by the user (`input` names it in messages), unchecked: the command
+/// checks them (one finite value per joint, a plausible magnitude, inside the joint limits unless allowed).
+pub(crate) fn values(v: &Bound<'_, PyAny>, input: vsa_io::Input) -> PyResult<Vec<f64>> {
+    Ok(floats(v, input.name(), 1)?.slice()?.to_vec())
 }
 
 /// Best joint stiffness of `robot` at posture `q` for `task` (as `vsa stiffness`): the Jacobian in the
@@ -74,16 +35,22 @@ pub fn stiffness(
     let starts = starts.map(|s| natural(s, "starts")).transpose()?;
     let seed = crate::keywords::seed(seed)?;
     let (r, t) = (robot.get(), task.get());
-    let q = joint_vector(r, q, "q", limit_policy(allow_outside_limits))?;
-    let resolved = t.resolve(robot.py(), &r.chain)?;
-    let run = StiffnessRun {
-        starts: starts.unwrap_or(0),
-        seed,
+    let q = values(q, vsa_io::Input::Q)?;
+    let request = StiffnessRequest {
+        task: t.resolve(robot.py(), &r.chain)?,
+        q,
+        limits: LimitPolicy::from(allow_outside_limits),
+        run: StiffnessRun {
+            starts: starts.unwrap_or(0),
+            seed,
+        },
     };
-    let doc = robot
+    let solved = robot
         .py()
-        .detach(|| StiffnessDocument::compute(&r.chain, &q, &resolved, run))
-        .map_err(to_py)?;
+        .detach(|| commands::stiffness(&r.chain, &request))
+        .map_err(io_err)?;
+    warn_inputs(robot.py(), &solved.warnings)?;
+    let doc = solved.document;
     Ok(StiffnessResult {
         doc,
         task_text: t.text.clone(),
@@ -126,20 +93,7 @@ pub fn optimize(
     let method = search_method(method)?;
     let threads = natural_opt(threads, "threads")?;
     let patience = natural_opt(patience, "patience")?;
-    let allow = limit_policy(allow_outside_limits);
-    let q0 = q0.map(|v| start_vector(r, v, allow)).transpose()?;
-    let resolved = t.resolve(robot.py(), &r.chain)?;
-    if resolved.space.dim() != 6 {
-        return Err(to_py(vsa_io::IoError::Robot {
-            file: resolved.source.clone(),
-            message: format!(
-                "optimize needs a spatial (6 x 6) task; task_space has dimension {}",
-                resolved.space.dim()
-            ),
-        }));
-    }
-    let pose = t.file.pose().map_err(to_py)?;
-    let ns_task = stiffness_task(&resolved, pose);
+    let q0 = q0.map(|v| values(v, vsa_io::Input::Q0)).transpose()?;
     let run = OptimizeRun {
         q0,
         representatives,
@@ -147,40 +101,30 @@ pub fn optimize(
         seed,
         patience,
     };
-    let options = OptimizeDocument::options(&run).map_err(to_py)?;
-    // `OptimizeDocument::compute` without dropping the search: the document is built from the same
-    // library result, which `view` needs for its sliders.
-    let (doc, search) = robot
+    let task = t.resolve(robot.py(), &r.chain)?;
+    let request = OptimizeRequest::new(task, run, LimitPolicy::from(allow_outside_limits), threads);
+    let optimized = robot
         .py()
-        .detach(|| {
-            with_threads(threads, || {
-                let start = std::time::Instant::now();
-                let search = vsa_nullspace::optimize(&r.chain, &ns_task, &options)
-                    .map_err(|e| vsa_io::search_error(e, &resolved, &pose).to_string())?;
-                let elapsed = start.elapsed().as_secs_f64();
-                let doc = OptimizeDocument::new(&r.chain, &resolved, &run, &search, elapsed);
-                Ok((doc, search))
-            })
-        })
-        .map_err(vsa_err)?;
-    for w in &doc.warnings {
-        warn(robot.py(), w)?;
-    }
-    Ok(OptimizeResult {
-        doc,
-        search: Some(search),
-        run,
-        task_text: t.text.clone(),
-    })
+        .detach(|| commands::optimize(&r.chain, &request))
+        .map_err(io_err)?;
+    optimize_result(robot.py(), optimized, request.run, &t.text)
 }
 
-/// The library's problem for a resolved task at `pose` (as `vsa optimize` and `vsa view` build it).
-pub(crate) fn stiffness_task(task: &vsa_io::Task, pose: vsa_kinematics::Pose) -> StiffnessTask {
-    StiffnessTask {
-        pose,
-        stiffness: task.desired.clone(),
-        frame: task.frame.stiffness_frame(),
-        weights: task.weights.clone(),
-        bounds: task.bounds.clone(),
+/// The result of an optimize run, its warnings (about `q0`, then the document's) emitted as `UserWarning`s.
+pub(crate) fn optimize_result(
+    py: Python<'_>,
+    optimized: Optimized,
+    run: OptimizeRun,
+    task_text: &str,
+) -> PyResult<OptimizeResult> {
+    warn_inputs(py, &optimized.warnings)?;
+    for w in &optimized.document.warnings {
+        warn(py, w)?;
     }
+    Ok(OptimizeResult {
+        doc: optimized.document,
+        search: Some(optimized.result),
+        run,
+        task_text: task_text.to_string(),
+    })
 }

@@ -29,3 +29,19 @@ pub(crate) fn warn(py: Python<'_>, message: &str) -> PyResult<()> {
     let category = py.get_type::<pyo3::exceptions::PyUserWarning>();
     PyErr::warn(py, &category, &text, 1)
 }
+
+/// A library error in the words of Python: an input's name is the keyword's, and a value outside the joint
+/// limits says which keyword allows it (the `vsa` command names its flags instead).
+pub(crate) fn io_err(e: vsa_io::IoError) -> PyErr {
+    match e {
+        vsa_io::IoError::OutsideLimits { input, message } => vsa_err(format!(
+            "{input}{message}; pass allow_outside_limits=True to stiffness or optimize to use it anyway"
+        )),
+        other => to_py(other),
+    }
+}
+
+/// Emits the warnings about a command's inputs as `UserWarning`s, in order.
+pub(crate) fn warn_inputs(py: Python<'_>, warnings: &[vsa_io::InputWarning]) -> PyResult<()> {
+    warnings.iter().try_for_each(|w| warn(py, &w.to_string()))
+}

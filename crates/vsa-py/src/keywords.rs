@@ -34,15 +34,6 @@ pub(crate) fn natural_opt(v: Option<i128>, name: &str) -> PyResult<Option<usize>
     v.map(|v| natural(v, name)).transpose()
 }
 
-/// The policy of an `allow_outside_limits` argument.
-pub(crate) fn limit_policy(allow_outside_limits: bool) -> vsa_io::LimitPolicy {
-    if allow_outside_limits {
-        vsa_io::LimitPolicy::Allow
-    } else {
-        vsa_io::LimitPolicy::Refuse
-    }
-}
-
 /// The posture search named `name` as the CLI spells it (`analytic`, `exhaustive`, `paper`).
 pub(crate) fn search_method(name: &str) -> PyResult<vsa_io::names::SearchMethodName> {
     serde_json::from_value(serde_json::Value::String(name.into())).map_err(|_| {

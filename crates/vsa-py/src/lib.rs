@@ -26,7 +26,6 @@ mod robot;
 mod stiffness;
 mod task;
 mod task_args;
-mod threads;
 mod view;
 mod view_args;
 

@@ -14,7 +14,6 @@ use crate::error::{to_py, vsa_err};
 use crate::results::json_loads;
 use crate::robot::Robot;
 use crate::task::Task;
-use crate::threads::with_threads;
 
 /// The result of `place`: every candidate placement and the best one.
 ///
@@ -248,7 +247,7 @@ fn waypoints(r: &Robot, obj: &Bound<'_, PyAny>) -> PyResult<Vec<StiffnessTask>> 
                 "waypoints[{i}] is not a Task (give Task objects with a pose)"
             ))
         })?;
-        let task = crate::atlas::atlas_task(obj.py(), r, t.get(), "placement")
+        let task = crate::atlas::atlas_task(obj.py(), r, t.get(), vsa_io::SpatialCommand::Place)
             .map_err(|e| vsa_err(format!("waypoints[{i}]: {e}")))?;
         out.push(task);
     }
@@ -334,14 +333,13 @@ pub fn place(
     let (placement, elapsed) = robot
         .py()
         .detach(|| {
-            with_threads(threads, || {
+            vsa_io::with_threads(threads, || {
                 let start = std::time::Instant::now();
-                let p = vsa_atlas::place(&r.chain, &tasks, &candidates, &options)
-                    .map_err(|e| e.to_string())?;
+                let p = vsa_atlas::place(&r.chain, &tasks, &candidates, &options)?;
                 Ok((p, start.elapsed().as_secs_f64()))
             })
         })
-        .map_err(vsa_err)?;
+        .map_err(crate::error::io_err)?;
     let doc = PlaceDocument::new(&r.chain, &placement, &run, elapsed);
     PlacementResult::new(&placement, &doc, r.chain.dof())
 }

@@ -11,7 +11,6 @@ use vsa_kinematics::{Chain, IkOptions, JacobianFrame, KinematicsData};
 use crate::convert::{array2_out, array3_out, floats, output_array3, pose_out, vector_out};
 use crate::error::{to_py, vsa_err};
 use crate::jacobians::{PARALLEL_BLOCK, PARALLEL_MIN_BATCH, fill_jacobians, overlap, write_rows};
-use crate::threads::with_threads;
 
 /// Parses a frame name exactly as `vsa fk --frame` does.
 pub fn parse_frame(frame: &str) -> PyResult<JacobianFrame> {
@@ -102,15 +101,8 @@ impl Robot {
         let xml = std::fs::read_to_string(&path)
             .map_err(|e| vsa_err(format!("cannot read URDF {file}: {e}")))?;
         let chain = py
-            .detach(|| Chain::from_urdf_file(&path, base.as_deref(), tip))
-            .map_err(|e| {
-                let msg = e.to_string();
-                if msg.contains(&file) {
-                    vsa_err(msg)
-                } else {
-                    vsa_err(format!("{file}: {msg}"))
-                }
-            })?;
+            .detach(|| vsa_io::load_chain(&path, base.as_deref(), tip))
+            .map_err(to_py)?;
         // Absolute, so that `view(meshes=True)` still finds the file after a change of directory.
         let path = std::path::absolute(&path).unwrap_or(path);
         Ok(Robot::build(xml, base, Some(path), chain))
@@ -366,15 +358,16 @@ impl Robot {
                 })
             } else {
                 py.detach(|| {
-                    with_threads(threads, || {
+                    vsa_io::with_threads(threads, || {
                         out.par_chunks_mut(6 * n * PARALLEL_BLOCK)
                             .zip(input.par_chunks(n * PARALLEL_BLOCK))
                             .try_for_each_init(
                                 || chain.new_data(),
                                 |d, (o, q)| fill_jacobians(chain, d, q, o, frame),
                             )
-                            .map_err(|e| e.to_string())
+                            .map_err(vsa_io::IoError::from)
                     })
+                    .map_err(|e| e.to_string())
                 })
             }
             .map_err(vsa_err)?;

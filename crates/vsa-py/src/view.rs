@@ -3,15 +3,15 @@
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use vsa_io::{OptimizeDocument, StiffnessDocument, StiffnessRun};
+use vsa_io::commands::{self, OptimizeRequest, StiffnessRequest, ViewOf, ViewRequest, Viewed};
+use vsa_io::{LimitPolicy, SpatialCommand, StiffnessRun};
 use vsa_view::{EmbedOptions, OptimizeSceneOptions, Scene, ViewError};
 
-use crate::documents::stiffness_task;
-use crate::error::{to_py, vsa_err};
+use crate::documents::values;
+use crate::error::{io_err, to_py, vsa_err, warn_inputs};
 use crate::results::{OptimizeResult, StiffnessResult, json_loads};
 use crate::robot::Robot;
 use crate::task::Task;
-use crate::threads::with_threads;
 use crate::view_args::{ViewArgs, ViewOptions, view_options};
 
 /// A 3-D view of a robot with the desired and the obtained Cartesian stiffness at its tool: the page of
@@ -107,52 +107,50 @@ fn check_same(
     Ok(())
 }
 
-/// The scene of one posture with its joint stiffness; the task pose is the tool pose at `q`.
+/// The scene of one posture with its joint stiffness (of a `StiffnessResult`); the task pose is the tool
+/// pose at `q`.
 fn posture(r: &Robot, task: &vsa_io::Task, q: &[f64], k: &[f64]) -> PyResult<Scene> {
     let mut data = r.chain.new_data();
     let pose = *vsa_kinematics::forward_kinematics(&r.chain, &mut data, q).map_err(to_py)?;
-    vsa_view::posture_scene(&r.chain, &stiffness_task(task, pose), q, k).map_err(view_err)
+    let task = task
+        .spatial_at(pose, SpatialCommand::View)
+        .map_err(io_err)?;
+    vsa_view::posture_scene(&r.chain, &task, q, k).map_err(view_err)
 }
 
-/// The scene of a posture search: `search` (an earlier `optimize` result) or a new search with `args`.
+/// The scene of the searches of an `optimize` result (its own sliders), on `threads` threads.
 fn searched(
     py: Python<'_>,
     r: &Robot,
-    t: &Task,
     task: &vsa_io::Task,
-    search: Option<&vsa_nullspace::OptimizeResult>,
-    args: &ViewOptions,
+    search: &vsa_nullspace::OptimizeResult,
+    o: &ViewOptions,
 ) -> PyResult<Scene> {
-    let pose = t.file.pose().map_err(to_py)?;
-    let ns_task = stiffness_task(task, pose);
+    let task = task.spatial(SpatialCommand::View).map_err(io_err)?;
     let options = OptimizeSceneOptions {
-        self_motion: args.self_motion,
+        self_motion: o.self_motion,
     };
-    let mut dropped = None;
-    let scene = py
-        .detach(|| {
-            with_threads(args.threads, || {
-                let fresh;
-                let result = match search {
-                    Some(s) => s,
-                    None => {
-                        let opts = vsa_io::OptimizeDocument::options(&args.run)
-                            .map_err(|e| e.to_string())?;
-                        fresh = vsa_nullspace::optimize(&r.chain, &ns_task, &opts)
-                            .map_err(|e| vsa_io::search_error(e, task, &pose).to_string())?;
-                        dropped = fresh.start.warning("q0");
-                        &fresh
-                    }
-                };
-                vsa_view::optimize_scene(&r.chain, &ns_task, result, &options)
-                    .map_err(|e| e.to_string())
-            })
+    py.detach(|| {
+        vsa_io::with_threads(o.threads, || {
+            Ok(vsa_view::optimize_scene(&r.chain, &task, search, &options)?)
         })
-        .map_err(vsa_err)?;
-    if let Some(w) = dropped {
-        crate::error::warn(py, &w)?;
+    })
+    .map_err(io_err)
+}
+
+/// Runs `vsa view`'s request (`vsa_io::commands::view`, the meshes left to [`crate::meshes::attach`]), with
+/// its warnings as `UserWarning`s: those about the inputs, then those of the optimize run.
+fn run_view(py: Python<'_>, r: &Robot, request: &ViewRequest) -> PyResult<Viewed> {
+    let viewed = py
+        .detach(|| commands::view(&r.chain, request))
+        .map_err(io_err)?;
+    warn_inputs(py, &viewed.warnings)?;
+    if let Some(o) = &viewed.optimized {
+        for w in &o.document.warnings {
+            crate::error::warn(py, w)?;
+        }
     }
-    Ok(scene)
+    Ok(viewed)
 }
 
 /// A 3-D view (as `vsa view`) of `robot` for `task`. `q` chooses what is shown:
@@ -221,50 +219,44 @@ fn view_of(
     let (r, t) = (robot.get(), task.get());
     let py = robot.py();
     let resolved = t.resolve(py, &r.chain)?;
-    if resolved.space.dim() != 6 {
-        return Err(vsa_err(format!(
-            "{}: view needs a spatial (6 x 6) task; task_space has dimension {}",
-            resolved.source,
-            resolved.space.dim()
-        )));
-    }
+    resolved
+        .check_spatial(SpatialCommand::View)
+        .map_err(io_err)?;
     let mut scene = match q.filter(|v| !v.is_none()) {
         Some(obj) if obj.is_instance_of::<StiffnessResult>() => {
-            view_options(r, "stiffness result", options)?;
+            view_options("stiffness result", options)?;
             let res = obj.cast::<StiffnessResult>()?.get();
             check_same("result", &res.task_text, &res.doc.joint_names, r, t)?;
             posture(r, &resolved, &res.doc.q, &res.doc.k)?
         }
         Some(obj) if obj.is_instance_of::<OptimizeResult>() => {
-            let o = view_options(r, "result", options)?;
+            let o = view_options("result", options)?;
             let res = obj.cast::<OptimizeResult>()?.get();
             check_same("result", &res.task_text, &res.doc.joint_names, r, t)?;
-            let rerun;
-            let search = match &res.search {
-                Some(s) => s,
-                None => {
-                    // An unpickled result: the same search again, from its own options.
-                    rerun = rerun_search(py, r, t, &resolved, res, o.threads)?;
-                    &rerun
-                }
-            };
-            searched(py, r, t, &resolved, Some(search), &o)?
+            match &res.search {
+                Some(search) => searched(py, r, &resolved, search, &o)?,
+                // An unpickled result: the same search again, from its own options.
+                None => rerun_search(py, r, resolved, res, &o)?,
+            }
         }
         Some(obj) => {
-            let o = view_options(r, "posture", options)?;
-            let q = crate::documents::joint_vector(r, obj, "q", vsa_io::LimitPolicy::Refuse)?;
-            let run = StiffnessRun {
-                starts: o.starts,
-                seed: o.run.seed,
-            };
-            let doc = py
-                .detach(|| StiffnessDocument::compute(&r.chain, &q, &resolved, run))
-                .map_err(to_py)?;
-            posture(r, &resolved, &q, &doc.k)?
+            let o = view_options("posture", options)?;
+            let of = ViewOf::Posture(StiffnessRequest {
+                task: resolved,
+                q: values(obj, vsa_io::Input::Q)?,
+                limits: LimitPolicy::Refuse,
+                run: StiffnessRun {
+                    starts: o.starts,
+                    seed: o.run.seed,
+                },
+            });
+            run_view(py, r, &ViewRequest { of, meshes: None })?.scene
         }
         None => {
-            let o = view_options(r, "search", options)?;
-            searched(py, r, t, &resolved, None, &o)?
+            let o = view_options("search", options)?;
+            let search = OptimizeRequest::new(resolved, o.run, LimitPolicy::Refuse, o.threads);
+            let of = ViewOf::Search(search, o.self_motion);
+            run_view(py, r, &ViewRequest { of, meshes: None })?.scene
         }
     };
     if let Some(m) = &meshes {
@@ -276,27 +268,31 @@ fn view_of(
     Ok(View { scene, html })
 }
 
-/// The search of an unpickled `optimize` result, run again from its own options (deterministic for any
-/// thread count). Errors unless it ends at the document's posture, stiffness and objective to the last bit,
-/// after as many representatives, converged searches and distinct optima (the sliders show them): a result
-/// computed by another version of the package (or on another machine) would otherwise show other postures.
+/// The view of an unpickled `optimize` result: its search run again from its own options by
+/// `vsa_io::commands::view` (deterministic for any thread count; its start posture was accepted when the
+/// result was made, and its warnings were given then). Errors unless it ends at the document's posture,
+/// stiffness and objective to the last bit, after as many representatives, converged searches and distinct
+/// optima (the sliders show them): a result computed by another version of the package (or on another
+/// machine) would otherwise show other postures.
 fn rerun_search(
     py: Python<'_>,
     r: &Robot,
-    t: &Task,
-    task: &vsa_io::Task,
+    task: vsa_io::Task,
     res: &OptimizeResult,
-    threads: Option<usize>,
-) -> PyResult<vsa_nullspace::OptimizeResult> {
-    let ns_task = stiffness_task(task, t.file.pose().map_err(to_py)?);
-    let options = OptimizeDocument::options(&res.run).map_err(to_py)?;
-    let search = py
-        .detach(|| {
-            with_threads(threads, || {
-                vsa_nullspace::optimize(&r.chain, &ns_task, &options).map_err(|e| e.to_string())
-            })
-        })
-        .map_err(vsa_err)?;
+    o: &ViewOptions,
+) -> PyResult<Scene> {
+    let search = OptimizeRequest::new(task, res.run.clone(), LimitPolicy::Allow, o.threads);
+    let request = ViewRequest {
+        of: ViewOf::Search(search, o.self_motion),
+        meshes: None,
+    };
+    let viewed = py
+        .detach(|| commands::view(&r.chain, &request))
+        .map_err(io_err)?;
+    let Some(optimized) = &viewed.optimized else {
+        return Err(vsa_err("internal: the view of a search has no search"));
+    };
+    let search = &optimized.result;
     let (b, d, c) = (&search.best, &res.doc, &search.confidence);
     let differs = [
         (b.objective != d.objective)
@@ -323,5 +319,5 @@ fn rerun_search(
              run optimize again"
         )));
     }
-    Ok(search)
+    Ok(viewed.scene)
 }

@@ -8,7 +8,6 @@ use vsa_view::SelfMotion;
 
 use crate::error::vsa_err;
 use crate::keywords::{natural, natural_opt, search_method};
-use crate::robot::Robot;
 
 /// The keyword arguments of `view` that apply to some kinds of view only, and the kinds each applies to.
 const VIEW_OPTIONS: [(&str, &str); 9] = [
@@ -63,7 +62,7 @@ pub(crate) struct ViewOptions {
 
 /// Reads the keyword arguments for a view of kind `kind` ("search", "posture" or "result"); a keyword that
 /// does not apply to that kind is an error (it would be silently ignored otherwise).
-pub(crate) fn view_options(r: &Robot, kind: &str, a: &ViewArgs<'_>) -> PyResult<ViewOptions> {
+pub(crate) fn view_options(kind: &str, a: &ViewArgs<'_>) -> PyResult<ViewOptions> {
     for (key, kinds) in VIEW_OPTIONS {
         if a.given(key) && !kinds.split(' ').any(|k| k == kind) {
             return Err(vsa_err(format!(
@@ -72,11 +71,11 @@ pub(crate) fn view_options(r: &Robot, kind: &str, a: &ViewArgs<'_>) -> PyResult<
             )));
         }
     }
-    let q0 = a.q0.as_ref();
-    let refuse = vsa_io::LimitPolicy::Refuse;
     let run = OptimizeRun {
-        q0: q0
-            .map(|v| crate::documents::start_vector(r, v, refuse))
+        q0: a
+            .q0
+            .as_ref()
+            .map(|v| crate::documents::values(v, vsa_io::Input::Q0))
             .transpose()?,
         representatives: a
             .representatives

@@ -86,6 +86,27 @@ def test_optimize_document_equals_the_cli(lwr4, task):
     np.testing.assert_allclose(lwr4.fk(r.q), pose, atol=1e-9)
 
 
+def test_optimize_from_a_start_outside_the_limits_equals_the_cli(lwr4, task):
+    # The start is checked, clamped into the limits and searched from by the same function as the command's.
+    start = [0.1, 2.2, 0.0, -1.2, 0.0, 0.8, 0.0]
+    with pytest.warns(UserWarning) as record:
+        r = vsa.optimize(lwr4, task, representatives=4, seed=1, q0=start, allow_outside_limits=True)
+    said = [str(w.message) for w in record]
+    assert any("outside its limits" in m for m in said) and any("clamped into them" in m for m in said), said
+    expected = cli_json(
+        "optimize", "--urdf", str(LWR4), "--tip", "lwr_flange", "--task", str(TASK),
+        "--representatives", "4", "--seed", "1", "--q0", ",".join(map(str, start)), "--allow-outside-limits",
+    )
+    assert without_time(r.to_dict()) == without_time(expected)
+    refused = cli("optimize", "--urdf", str(LWR4), "--tip", "lwr_flange", "--task", str(TASK),
+                  "--representatives", "4", "--q0", ",".join(map(str, start)))
+    with pytest.raises(vsa.VsaError) as e:
+        vsa.optimize(lwr4, task, representatives=4, q0=start)
+    # The same message, each in its own words for the way to allow it.
+    said = str(e.value).split("; pass allow_outside_limits=True")[0].replace("q0 entry", "entry")
+    assert said in refused.stderr.replace("--q0 entry", "entry")
+
+
 def task_pose(task):
     # The task file's pose: position and roll-pitch-yaw (180, 0, 0) degrees.
     p = np.eye(4)

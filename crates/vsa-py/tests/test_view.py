@@ -68,6 +68,21 @@ def test_view_equals_the_page_of_the_cli(lwr4, task, tmp_path):
     assert page_scene(out.read_text()) == vsa.view(lwr4, task, representatives=6, sweep_samples=5).scene
 
 
+def test_views_of_a_start_and_of_an_unpickled_result_equal_the_page_of_the_cli(lwr4, task, tmp_path):
+    import pickle
+
+    q0 = [0.2, 0.4, -0.1, -1.3, 0.2, 0.9, 0.1]
+    out = tmp_path / "start.html"
+    run = cli("view", "--urdf", str(LWR4), "--tip", "lwr_flange", "--task", str(TASK), "--representatives", "5",
+              "--seed", "3", "--q0", ",".join(map(str, q0)), "--sweep-samples", "3", "--out", str(out))
+    assert run.returncode == 0, run.stderr
+    page = page_scene(out.read_text())
+    assert page == vsa.view(lwr4, task, representatives=5, seed=3, q0=q0, sweep_samples=3).scene
+    # The search of an unpickled result is run again by the same function: the same page.
+    result = pickle.loads(pickle.dumps(vsa.optimize(lwr4, task, representatives=5, seed=3, q0=q0)))
+    assert vsa.view(lwr4, task, result, sweep_samples=3).scene == page
+
+
 def test_search_view_has_the_optimum_and_its_sliders(lwr4, task):
     result = vsa.optimize(lwr4, task, representatives=8)
     v = vsa.view(lwr4, task, result, sweep_samples=4)

@@ -24,7 +24,7 @@ const SEARCHES: [&str; 9] = [
 const MESSAGE_NAMES: [&str; 7] = ["msg", "message", "note", "err", "e", "what", "reason"];
 
 /// Places allowed to read message text: (file, the text of the line, why).
-const ALLOWED: [(&str, &str, &str); 6] = [
+const ALLOWED: [(&str, &str, &str); 2] = [
     (
         "crates/vsa-cli/src/main.rs",
         "message.contains(\"Broken pipe\")",
@@ -34,26 +34,6 @@ const ALLOWED: [(&str, &str, &str); 6] = [
         "crates/vsa-cli/src/cmd/batch/line.rs",
         "e.to_string().replace(\" at line 1 column \", \" at column \")",
         "serde_json gives its message only with the position, which a batch record gives per line",
-    ),
-    (
-        "crates/vsa-py/src/meshes.rs",
-        "note.contains(\"not drawn\")",
-        "pending in the Python package: Note::reports_meshes",
-    ),
-    (
-        "crates/vsa-py/src/robot.rs",
-        "msg.contains(&file)",
-        "pending in the Python package: vsa_io::load_chain (IoError::Chain)",
-    ),
-    (
-        "crates/vsa-py/src/task.rs",
-        "what.rsplit_once(\" (in `\")",
-        "pending in the Python package: the fields of IoError::Parse",
-    ),
-    (
-        "crates/vsa-py/src/task.rs",
-        "message.split_once(\": \")",
-        "pending in the Python package: the fields of IoError::Parse",
     ),
 ];
 

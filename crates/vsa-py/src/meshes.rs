@@ -87,10 +87,8 @@ pub(crate) fn attach(
             request.urdf.display()
         ))
     })?;
-    for note in &scene.notes {
-        if note.contains("not drawn") || note == vsa_view::NO_MESH_NOTE {
-            crate::error::warn(py, note)?;
-        }
+    for note in scene.notes.iter().filter(|n| n.reports_meshes()) {
+        crate::error::warn(py, &note.text)?;
     }
     Ok(())
 }

@@ -21,23 +21,19 @@ pub struct Task {
     pub(crate) text: String,
 }
 
-/// A parser message about the task-file text written for `Task(...)`, in terms of its arguments:
-/// "what (in `key = value`)" becomes "argument = value: what" (`[weights] preset` and `matrix` are the
-/// argument `weights`).
-fn built_message(what: &str) -> String {
-    let Some((what, line)) = what.rsplit_once(" (in `") else {
-        return what.to_string();
-    };
-    let line = line.trim_end_matches(')').trim_end_matches('`');
-    match line.split_once(" = ") {
+/// A parser fault in the task-file text written for `Task(...)`, in terms of its arguments: what is wrong
+/// on a `key = value` line becomes "argument = value: what" (`[weights] preset` and `matrix` are the argument
+/// `weights`). The line and column are of text the user never wrote, so they are left out.
+fn built_message(fault: &vsa_io::TomlFault) -> String {
+    match fault.place.as_ref().and_then(|p| p.entry.as_ref()) {
         Some((key, value)) => {
-            let argument = match key {
+            let argument = match key.as_str() {
                 "preset" | "matrix" => "weights",
                 other => other,
             };
-            format!("{argument} = {value}: {what}")
+            format!("{argument} = {value}: {}", fault.what)
         }
-        None => what.to_string(),
+        None => fault.what.clone(),
     }
 }
 
@@ -65,12 +61,8 @@ impl Task {
         let file = TaskFile::parse(&text, source).map_err(|e| match e {
             // A task built from arrays has no file: the parser's line, column and line text are of text the
             // user never wrote, so only what is wrong is kept.
-            vsa_io::IoError::Parse { message, .. } if source == BUILT => {
-                let what = message
-                    .split_once(": ")
-                    .filter(|(at, _)| at.starts_with("line "))
-                    .map_or(message.as_str(), |(_, what)| what);
-                vsa_err(format!("{BUILT}: {}", built_message(what)))
+            vsa_io::IoError::Parse { fault, .. } if source == BUILT => {
+                vsa_err(format!("{BUILT}: {}", built_message(&fault)))
             }
             other => to_py(other),
         })?;

@@ -4,7 +4,8 @@
 use numpy::PyArray2;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
-use vsa_atlas::{AtlasEntry, Continuation, Grid, GridAxis, Origin, PointOutcome, ToolPoint};
+use vsa_atlas::{AtlasEntry, Grid, GridAxis, Origin, PointOutcome, ToolPoint};
+use vsa_io::commands::AtlasRequest;
 use vsa_nullspace::StiffnessTask;
 
 use crate::columns::{Column, Columns, Spec};
@@ -63,15 +64,6 @@ fn tool_points(obj: &Bound<'_, PyAny>) -> PyResult<Vec<ToolPoint>> {
         return Err(vsa_err("positions has no point (P = 0)"));
     }
     Ok(points)
-}
-
-/// The continuation of `block` (as `vsa atlas --block`).
-fn continuation(block: usize) -> PyResult<Continuation> {
-    match block {
-        0 => Err(vsa_err("block must be at least 1 (1: no continuation)")),
-        1 => Ok(Continuation::Off),
-        size => Ok(Continuation::blocks(size)),
-    }
 }
 
 /// The columns of an atlas: one row per point, NaN (or 0 for counts) where a point is unreachable.
@@ -264,30 +256,24 @@ pub fn atlas(
     );
     let block = natural(block, "block")?;
     let r = robot.get();
-    let ns_task = atlas_task(robot.py(), r, task.get(), vsa_io::SpatialCommand::Atlas)?;
-    let points = tool_points(positions)?;
-    if representatives == 0 {
-        return Err(vsa_err("representatives must be at least 1"));
-    }
-    let run = vsa_io::AtlasRun {
-        representatives,
-        seed,
+    let request = AtlasRequest {
+        task: task.get().resolve(robot.py(), &r.chain)?,
+        points: tool_points(positions)?,
+        run: vsa_io::AtlasRun {
+            representatives,
+            seed,
+        },
+        block,
+        shard: vsa_io::commands::Shard::default(),
+        threads,
+        out: String::new(),
     };
-    run.check().map_err(to_py)?;
-    let options = vsa_atlas::AtlasOptions {
-        continuation: continuation(block)?,
-        ..run.options()
-    };
-    let map = robot
+    let atlased = robot
         .py()
-        .detach(|| {
-            vsa_io::with_threads(threads, || {
-                Ok(vsa_atlas::atlas(&r.chain, &ns_task, &points, &options)?)
-            })
-        })
+        .detach(|| vsa_io::commands::atlas(&r.chain, &request, &()))
         .map_err(io_err)?;
     Ok(AtlasResult {
-        cols: atlas_columns(&map.entries, r, map.scale),
+        cols: atlas_columns(&atlased.entries, r, atlased.document.scale),
     })
 }
 

@@ -14,6 +14,7 @@ use crate::error::{to_py, vsa_err};
 use crate::results::json_loads;
 use crate::robot::Robot;
 use crate::task::Task;
+use vsa_io::commands::PlaceRequest;
 
 /// The result of `place`: every candidate placement and the best one.
 ///
@@ -321,25 +322,18 @@ pub fn place(
     let r = robot.get();
     let tasks = self::waypoints(r, waypoints)?;
     let candidates = self::region(region)?;
-    if representatives == 0 {
-        return Err(vsa_err("representatives must be at least 1"));
-    }
-    let run = AtlasRun {
-        representatives,
-        seed,
+    let request = PlaceRequest {
+        waypoints: tasks,
+        region: candidates,
+        run: AtlasRun {
+            representatives,
+            seed,
+        },
+        threads,
     };
-    run.check().map_err(to_py)?;
-    let options = run.options();
-    let (placement, elapsed) = robot
+    let placed = robot
         .py()
-        .detach(|| {
-            vsa_io::with_threads(threads, || {
-                let start = std::time::Instant::now();
-                let p = vsa_atlas::place(&r.chain, &tasks, &candidates, &options)?;
-                Ok((p, start.elapsed().as_secs_f64()))
-            })
-        })
+        .detach(|| vsa_io::commands::place(&r.chain, &request, &()))
         .map_err(crate::error::io_err)?;
-    let doc = PlaceDocument::new(&r.chain, &placement, &run, elapsed);
-    PlacementResult::new(&placement, &doc, r.chain.dof())
+    PlacementResult::new(&placed.placement, &placed.document, r.chain.dof())
 }

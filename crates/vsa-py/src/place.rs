@@ -14,7 +14,7 @@ use crate::error::{to_py, vsa_err};
 use crate::results::json_loads;
 use crate::robot::Robot;
 use crate::task::Task;
-use crate::threads::with_threads;
+use vsa_io::commands::PlaceRequest;
 
 /// The result of `place`: every candidate placement and the best one.
 ///
@@ -248,7 +248,7 @@ fn waypoints(r: &Robot, obj: &Bound<'_, PyAny>) -> PyResult<Vec<StiffnessTask>> 
                 "waypoints[{i}] is not a Task (give Task objects with a pose)"
             ))
         })?;
-        let task = crate::atlas::atlas_task(obj.py(), r, t.get(), "placement")
+        let task = crate::atlas::atlas_task(obj.py(), r, t.get(), vsa_io::SpatialCommand::Place)
             .map_err(|e| vsa_err(format!("waypoints[{i}]: {e}")))?;
         out.push(task);
     }
@@ -322,26 +322,18 @@ pub fn place(
     let r = robot.get();
     let tasks = self::waypoints(r, waypoints)?;
     let candidates = self::region(region)?;
-    if representatives == 0 {
-        return Err(vsa_err("representatives must be at least 1"));
-    }
-    let run = AtlasRun {
-        representatives,
-        seed,
+    let request = PlaceRequest {
+        waypoints: tasks,
+        region: candidates,
+        run: AtlasRun {
+            representatives,
+            seed,
+        },
+        threads,
     };
-    run.check().map_err(to_py)?;
-    let options = run.options();
-    let (placement, elapsed) = robot
+    let placed = robot
         .py()
-        .detach(|| {
-            with_threads(threads, || {
-                let start = std::time::Instant::now();
-                let p = vsa_atlas::place(&r.chain, &tasks, &candidates, &options)
-                    .map_err(|e| e.to_string())?;
-                Ok((p, start.elapsed().as_secs_f64()))
-            })
-        })
-        .map_err(vsa_err)?;
-    let doc = PlaceDocument::new(&r.chain, &placement, &run, elapsed);
-    PlacementResult::new(&placement, &doc, r.chain.dof())
+        .detach(|| vsa_io::commands::place(&r.chain, &request, &()))
+        .map_err(crate::error::io_err)?;
+    PlacementResult::new(&placed.placement, &placed.document, r.chain.dof())
 }

@@ -4,7 +4,7 @@
 //! 2. `cargo build -p vsa-cli` (the `vsa` binary, which the Python tests compare `.to_dict()` with);
 //! 3. a virtual environment in `target/python` (`python3 -m venv`, then `pip install` of the test
 //!    requirements, with `dask` and `distributed` for the Dask test; skipped when the requirements have not
-//!    changed since the last run);
+//!    changed since the last run), made while step 1 runs;
 //! 4. the Python package built into it once with `maturin develop` (the dev profile: optimised
 //!    dependencies, our crates at opt-level 1, the build `cargo test` just did is reused);
 //! 5. `pytest crates/vsa-py/tests` (values against `fixtures/reference`, the CLI's JSON, pickling, threads,
@@ -106,6 +106,10 @@ fn target_dir(root: &Path) -> PathBuf {
 /// fails naming each part that failed.
 pub fn run_all(root: &Path, opts: &Options) -> Result<()> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
+    // The virtual environment is made (a download of about half a minute on a fresh machine) while cargo
+    // builds and runs the Rust tests, which need the processors and not the network.
+    let venv_dir = root.join("target").join("python");
+    let venv = std::thread::spawn(move || ensure_venv(&venv_dir));
     let rust = if opts.python_only {
         Ok(())
     } else {
@@ -117,7 +121,14 @@ pub fn run_all(root: &Path, opts: &Options) -> Result<()> {
     if let Err(e) = &rust {
         eprintln!("xtask test: {e:#}; running the Python suite anyway");
     }
-    let python = run_python(root, opts, &cargo);
+    let python = venv
+        .join()
+        .unwrap_or_else(|_| {
+            Err(anyhow::anyhow!(
+                "the set-up of the virtual environment panicked"
+            ))
+        })
+        .and_then(|python| run_python(root, opts, &cargo, &python));
     match (rust, python) {
         (Ok(()), Ok(())) => Ok(()),
         (Err(r), Ok(())) => bail!("the Rust tests failed ({r:#}); the Python tests passed"),
@@ -126,14 +137,14 @@ pub fn run_all(root: &Path, opts: &Options) -> Result<()> {
     }
 }
 
-/// Steps 2-5: the `vsa` binary, the virtual environment, the package, pytest.
-fn run_python(root: &Path, opts: &Options, cargo: &str) -> Result<()> {
+/// Steps 2, 4 and 5 (step 3, the virtual environment of `python`, is made beside step 1): the `vsa` binary,
+/// the package, pytest.
+fn run_python(root: &Path, opts: &Options, cargo: &str, python: &Path) -> Result<()> {
     run(
         Command::new(cargo).args(["build", "-p", "vsa-cli", "--bin", "vsa"]),
         "cargo build -p vsa-cli (the vsa binary for the comparison tests)",
     )?;
     let venv = root.join("target").join("python");
-    let python = ensure_venv(&venv)?;
     let maturin = python.with_file_name(if cfg!(windows) {
         "maturin.exe"
     } else {
@@ -152,7 +163,7 @@ fn run_python(root: &Path, opts: &Options, cargo: &str) -> Result<()> {
     )?;
     let vsa = target_dir(root).join("debug").join("vsa");
     run(
-        Command::new(&python)
+        Command::new(python)
             .args(["-m", "pytest", "crates/vsa-py/tests", "-q"])
             .args(&opts.pytest_args)
             .env("VSA_BIN", &vsa)

@@ -9,22 +9,19 @@ use std::collections::{BTreeMap, BTreeSet};
 
 /// Each package of a `cargo tree` (one resolve, so one feature set per package) with its features.
 fn tree(args: &[&str]) -> BTreeMap<String, BTreeSet<String>> {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
-    let out = std::process::Command::new(cargo)
-        .current_dir(root)
-        .args(["tree", "--locked", "--offline", "--prefix", "none"])
-        .args(["-f", "{p}|{f}"])
-        .args(args)
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "cargo tree {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let mut all = vec![
+        "tree",
+        "--locked",
+        "--offline",
+        "--prefix",
+        "none",
+        "-f",
+        "{p}|{f}",
+    ];
+    all.extend_from_slice(args);
+    let stdout = crate::cargo::cargo_stdout(&all);
     let mut packages = BTreeMap::new();
-    for line in String::from_utf8(out.stdout).unwrap().lines() {
+    for line in String::from_utf8(stdout).unwrap().lines() {
         let line = line.replace(" (*)", "");
         if let Some((package, features)) = line.trim().split_once('|') {
             let set = features

@@ -5,6 +5,7 @@
 mod figures;
 
 mod alias;
+mod cargo;
 mod features;
 mod msrv;
 mod reproduce;

@@ -35,21 +35,17 @@ fn host_triple() -> String {
 
 #[test]
 fn no_locked_dependency_needs_a_newer_rust_than_the_declared_one() {
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
     let host = host_triple();
-    let out = std::process::Command::new(cargo)
-        .current_dir(root)
-        .args(["metadata", "--format-version", "1", "--locked", "--offline"])
-        .args(["--filter-platform", &host])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let meta: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let stdout = crate::cargo::cargo_stdout(&[
+        "metadata",
+        "--format-version",
+        "1",
+        "--locked",
+        "--offline",
+        "--filter-platform",
+        &host,
+    ]);
+    let meta: serde_json::Value = serde_json::from_slice(&stdout).unwrap();
     let members: Vec<&str> = meta["workspace_members"]
         .as_array()
         .unwrap()

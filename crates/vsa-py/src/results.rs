@@ -56,6 +56,70 @@ fn names<T: Serialize>(values: &[T]) -> Vec<String> {
     values.iter().map(wire_name).collect()
 }
 
+/// The `#[pymethods]` of a result class: the attributes both documents have (read from `self.doc`), the
+/// dict of the JSON, and the class's own methods (`$own`). One block, because pyo3 takes one `#[pymethods]`
+/// per class.
+macro_rules! result_methods {
+    ($class:ident, $command:literal, { $($own:tt)* }) => {
+        #[pymethods]
+        impl $class {
+            /// The posture (n,), rad or m.
+            #[getter]
+            fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                vector_out(py, &self.doc.q)
+            }
+            /// Joint stiffnesses (n,), N/m or Nm/rad; `+inf` for rigid joints.
+            #[getter]
+            fn k<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+                vector_out(py, &self.doc.k)
+            }
+            /// The chain's joints, in the order of `q` and `k`.
+            #[getter]
+            fn joint_names(&self) -> Vec<String> {
+                self.doc.joint_names.clone()
+            }
+            /// `B = ||K_C - K_CD||_G`.
+            #[getter]
+            fn objective(&self) -> f64 {
+                self.doc.objective
+            }
+            /// The obtained stiffness (m, m) in the task frame.
+            #[getter]
+            fn cartesian_stiffness<'py>(
+                &self,
+                py: Python<'py>,
+            ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+                rows_out(py, &self.doc.cartesian_stiffness)
+            }
+            /// The error vector of eq. (11) (axis angles in degrees, relative errors as fractions), or
+            /// `None` if it could not be formed (a task that is not spatial).
+            #[getter]
+            fn errors<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+                self.doc
+                    .errors
+                    .as_ref()
+                    .map(|e| errors_dict(py, e))
+                    .transpose()
+            }
+            /// Per joint: `"free"`, `"k_min"`, `"k_max"` or `"rigid"`.
+            #[getter]
+            fn active_bounds(&self) -> Vec<String> {
+                names(&self.doc.active_bounds)
+            }
+            /// The frame of the stiffness: `"tool"` or `"world"`.
+            #[getter]
+            fn frame(&self) -> String {
+                wire_name(&self.doc.frame)
+            }
+            #[doc = concat!("The document as a dict: the keys and numbers of `", $command, "`.")]
+            fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+                to_dict(py, &self.doc)
+            }
+            $($own)*
+        }
+    };
+}
+
 /// The best joint stiffness at a fixed posture (the document of `vsa stiffness --json`). It pickles, every
 /// number exact.
 #[pyclass(module = "vsa_stiffness", frozen)]
@@ -65,53 +129,12 @@ pub struct StiffnessResult {
     pub(crate) task_text: String,
 }
 
-#[pymethods]
-impl StiffnessResult {
-    /// The posture (n,), rad or m.
-    #[getter]
-    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vector_out(py, &self.doc.q)
-    }
-    /// Joint stiffnesses (n,), N/m or Nm/rad; `+inf` for rigid joints.
-    #[getter]
-    fn k<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vector_out(py, &self.doc.k)
-    }
-    /// The chain's joints, in the order of `q` and `k`.
-    #[getter]
-    fn joint_names(&self) -> Vec<String> {
-        self.doc.joint_names.clone()
-    }
-    /// `||K_C - K_CD||_G`.
-    #[getter]
-    fn objective(&self) -> f64 {
-        self.doc.objective
-    }
-    /// The obtained stiffness (m, m) in the task frame.
-    #[getter]
-    fn cartesian_stiffness<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        rows_out(py, &self.doc.cartesian_stiffness)
-    }
-    /// The error vector of eq. (11) (axis angles in degrees, relative errors as fractions) for a spatial
-    /// task, else `None`.
-    #[getter]
-    fn errors<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        self.doc
-            .errors
-            .as_ref()
-            .map(|e| errors_dict(py, e))
-            .transpose()
-    }
+result_methods!(StiffnessResult, "vsa stiffness --json", {
     /// The algorithm of the stiffness solve (`"exact-linear"`, `"compliance-fit"`, `"stiffness-space-local"`,
     /// `"stiffness-space-global"` or `"stiffness-space-warm"`).
     #[getter]
     fn method(&self) -> String {
         wire_name(&self.doc.method)
-    }
-    /// Per joint: `"free"`, `"k_min"`, `"k_max"` or `"rigid"`.
-    #[getter]
-    fn active_bounds(&self) -> Vec<String> {
-        names(&self.doc.active_bounds)
     }
     /// Starts of the stiffness solve that were run.
     #[getter]
@@ -133,19 +156,10 @@ impl StiffnessResult {
     fn kkt_residual(&self) -> f64 {
         self.doc.kkt_residual
     }
-    /// The frame of the stiffness: `"tool"` or `"world"`.
-    #[getter]
-    fn frame(&self) -> String {
-        wire_name(&self.doc.frame)
-    }
     /// The task-space directions (the rows and columns of the stiffness), e.g. `["vx", "vy", "wz"]`.
     #[getter]
     fn task_space(&self) -> Vec<String> {
         self.doc.task_space.clone()
-    }
-    /// The document as a dict: the keys and numbers of `vsa stiffness --json`.
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        to_dict(py, &self.doc)
     }
     /// Pickle support: the document's JSON (numbers exact) and the task text.
     fn __reduce__<'py>(
@@ -169,7 +183,7 @@ impl StiffnessResult {
             self.doc.objective, self.doc.k
         )
     }
-}
+});
 
 /// Posture and joint stiffness for the task's pose (the document of `vsa optimize --json`). It pickles, every
 /// number exact (so `dask` and `multiprocessing` can return it).
@@ -185,48 +199,7 @@ pub struct OptimizeResult {
     pub(crate) task_text: String,
 }
 
-#[pymethods]
-impl OptimizeResult {
-    /// The posture found (n,), rad or m.
-    #[getter]
-    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vector_out(py, &self.doc.q)
-    }
-    /// Joint stiffnesses there (n,); `+inf` for rigid joints.
-    #[getter]
-    fn k<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vector_out(py, &self.doc.k)
-    }
-    /// The chain's joints, in the order of `q` and `k`.
-    #[getter]
-    fn joint_names(&self) -> Vec<String> {
-        self.doc.joint_names.clone()
-    }
-    /// `B(q) = ||K_C - K_CD||_G`.
-    #[getter]
-    fn objective(&self) -> f64 {
-        self.doc.objective
-    }
-    /// The obtained stiffness (6, 6) in the task frame.
-    #[getter]
-    fn cartesian_stiffness<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        rows_out(py, &self.doc.cartesian_stiffness)
-    }
-    /// The error vector of eq. (11) (axis angles in degrees, relative errors as fractions), or `None` if it
-    /// could not be formed.
-    #[getter]
-    fn errors<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
-        self.doc
-            .errors
-            .as_ref()
-            .map(|e| errors_dict(py, e))
-            .transpose()
-    }
-    /// Per joint: `"free"`, `"k_min"`, `"k_max"` or `"rigid"`.
-    #[getter]
-    fn active_bounds(&self) -> Vec<String> {
-        names(&self.doc.active_bounds)
-    }
+result_methods!(OptimizeResult, "vsa optimize --json", {
     /// The pose error of the posture: `{"position_m": ..., "rotation_rad": ...}`.
     #[getter]
     fn pose_error<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
@@ -281,11 +254,6 @@ impl OptimizeResult {
     fn elapsed_s(&self) -> f64 {
         self.doc.elapsed_s
     }
-    /// The frame of the stiffness: `"tool"` or `"world"`.
-    #[getter]
-    fn frame(&self) -> String {
-        wire_name(&self.doc.frame)
-    }
     /// How sure the search is: `stop` (`"stalled"`, `"confirmed"` or `"cap"`), `representatives`,
     /// `converged_searches`, `distinct_optima` and `best_hits`.
     #[getter]
@@ -303,10 +271,6 @@ impl OptimizeResult {
     #[getter]
     fn warnings(&self) -> Vec<String> {
         self.doc.warnings.clone()
-    }
-    /// The document as a dict: the keys and numbers of `vsa optimize --json` (`elapsed_s` is this run's).
-    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        to_dict(py, &self.doc)
     }
     /// Pickle support: the document's JSON (numbers exact), the task text and the search's options (the
     /// local searches themselves are not kept: `view` of an unpickled result runs the same search again).
@@ -370,4 +334,4 @@ impl OptimizeResult {
             self.doc.objective, self.doc.q
         )
     }
-}
+});

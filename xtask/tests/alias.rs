@@ -12,16 +12,7 @@ fn the_xtask_alias_does_not_hide_the_build() {
     let alias = config["alias"]["xtask"].as_str().unwrap();
     let words: Vec<&str> = alias.split_whitespace().collect();
     assert_eq!(words.first(), Some(&"run"), "{alias}");
-    // Optimised: the reproduction's searches run in seconds only with optimisation.
-    let profile = words
-        .windows(2)
-        .find(|w| w[0] == "--profile")
-        .map(|w| w[1])
-        .unwrap_or_else(|| panic!("the alias names no --profile: {alias}"));
-    let profiles: toml::Table =
-        toml::from_str(&std::fs::read_to_string(root.join("Cargo.toml")).unwrap()).unwrap();
-    let chosen = &profiles["profile"][profile];
-    assert_eq!(chosen["inherits"].as_str(), Some("release"), "{chosen}");
+    assert!(words.contains(&"--release"), "{alias}");
     for hiding in ["--quiet", "-q"] {
         assert!(
             !words.contains(&hiding),

@@ -14,3 +14,6 @@ mod optimize;
 mod pipes;
 mod postures;
 mod view;
+
+#[path = "../../vsa-kinematics/tests/common/every_file.rs"]
+mod every_file;

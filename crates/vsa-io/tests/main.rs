@@ -4,3 +4,6 @@
 mod commands;
 mod documents;
 mod task_file;
+
+#[path = "../../vsa-kinematics/tests/common/every_file.rs"]
+mod every_file;

@@ -7,17 +7,28 @@ use vsa_stiffness::{
     StopReason, TrackingSolver, WeightMatrix,
 };
 
-#[test]
-fn tracking_solver_follows_a_moving_posture() {
+/// The LWR4, a diagonal target stiffness, the weights of eq. (17) and uniform bounds: the problem both
+/// tracking tests solve.
+fn lwr4_problem() -> (
+    Chain,
+    CartesianStiffness,
+    WeightMatrix,
+    JointStiffnessBounds,
+) {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../fixtures/robots/lwr4.urdf"
     );
     let chain = Chain::from_urdf_file(path, None, "lwr_flange").unwrap();
-    let mut data = chain.new_data();
     let target = CartesianStiffness::diagonal(&[1500.0, 1000.0, 800.0, 60.0, 40.0, 30.0]).unwrap();
-    let g = WeightMatrix::paper_eq17();
     let bounds = JointStiffnessBounds::uniform(7, 10.0, 1e4).unwrap();
+    (chain, target, WeightMatrix::paper_eq17(), bounds)
+}
+
+#[test]
+fn tracking_solver_follows_a_moving_posture() {
+    let (chain, target, g, bounds) = lwr4_problem();
+    let mut data = chain.new_data();
     let opts = SolveOptions::default();
     let mut tracking = TrackingSolver::new(opts);
     let mut fresh = StiffnessSolver::new();
@@ -78,15 +89,8 @@ fn tracking_solver_follows_a_moving_posture() {
 /// same stiffness, and gives the same result as without the failure.
 #[test]
 fn a_failed_warm_solve_keeps_the_warm_start() {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../fixtures/robots/lwr4.urdf"
-    );
-    let chain = Chain::from_urdf_file(path, None, "lwr_flange").unwrap();
+    let (chain, target, g, bounds) = lwr4_problem();
     let mut data = chain.new_data();
-    let target = CartesianStiffness::diagonal(&[1500.0, 1000.0, 800.0, 60.0, 40.0, 30.0]).unwrap();
-    let g = WeightMatrix::paper_eq17();
-    let bounds = JointStiffnessBounds::uniform(7, 10.0, 1e4).unwrap();
     let q = [0.3, 0.8, -0.4, -1.3, 0.5, 0.9, -0.2];
     let j = TaskSpace::SPATIAL
         .jacobian(compute_jacobian(&chain, &mut data, &q, JacobianFrame::Tool).unwrap());
